@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(windhover VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(WINDHOVER_WERROR "Treat warnings on project code as errors" ON)
+option(WINDHOVER_BUILD_TESTS "Build the GoogleTest suites" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Warnings for project code only (third-party headers come in as SYSTEM).
+add_library(windhover_warnings INTERFACE)
+target_compile_options(windhover_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  -Wdouble-promotion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  $<$<BOOL:${WINDHOVER_WERROR}>:-Werror>)
+
+# Firmware code: no exceptions, no RTTI, as on the target.
+add_library(windhover_firmware_flags INTERFACE)
+target_compile_options(windhover_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+target_compile_definitions(windhover_firmware_flags INTERFACE EIGEN_NO_IO EIGEN_MPL2_ONLY)
+
+add_subdirectory(hal)
+add_subdirectory(firmware)
+add_subdirectory(sitl)
+add_subdirectory(tools)
+
+if(WINDHOVER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

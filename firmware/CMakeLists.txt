@@ -1,0 +1,8 @@
+# Target-independent flight code. Depends on Eigen (fixed sizes) and the HAL interfaces only;
+# built without exceptions or RTTI.
+add_subdirectory(math)        # windhover_math: guarded ops, saturating conversions, Q formats
+add_subdirectory(can)         # windhover_can: the one CAN frame codec (firmware and plant)
+add_subdirectory(control)     # windhover_control: PID, position/attitude controllers, mixer
+add_subdirectory(trajectory)  # windhover_trajectory: reference trajectories (25)-(30)
+add_subdirectory(estimation)  # windhover_estimation: estimator slot (nominal, oracle)
+add_subdirectory(app)         # windhover_flight: the flight task wiring algorithms to ports
