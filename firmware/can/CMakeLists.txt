@@ -1,0 +1,9 @@
+# windhover_can: the one CAN frame codec (DroneCAN ESC/NodeStatus, E2E-protected sensor frames),
+# linked by the flight firmware and by the plant.
+add_library(windhover_can STATIC
+  dronecan.cpp
+  esc_scaling.cpp
+  sensor_frames.cpp)
+target_link_libraries(windhover_can
+  PUBLIC windhover_math windhover_hal_api windhover_firmware_flags
+  PRIVATE windhover_warnings)

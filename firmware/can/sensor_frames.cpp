@@ -1,0 +1,239 @@
+#include "firmware/can/sensor_frames.hpp"
+
+#include "firmware/math/saturate.hpp"
+
+namespace windhover::can {
+namespace {
+
+constexpr std::uint32_t kMask24 = 0xFFFFFFu;
+constexpr std::size_t kIdxAByte = kSignalAStartBit / 8u;
+constexpr std::size_t kIdxBByte = kSignalBStartBit / 8u;
+
+void put_u24(std::array<std::uint8_t, 8>& d, std::size_t at, std::uint32_t v) noexcept {
+  d[at] = static_cast<std::uint8_t>(v & 0xFFu);
+  d[at + 1] = static_cast<std::uint8_t>((v >> 8) & 0xFFu);
+  d[at + 2] = static_cast<std::uint8_t>((v >> 16) & 0xFFu);
+}
+
+std::uint32_t get_u24(const std::array<std::uint8_t, 8>& d, std::size_t at) noexcept {
+  return static_cast<std::uint32_t>(d[at]) | (static_cast<std::uint32_t>(d[at + 1]) << 8) |
+         (static_cast<std::uint32_t>(d[at + 2]) << 16);
+}
+
+/// Encodes the two values of frame spec f; returns the number clipped.
+std::size_t encode_pair(const FrameSpec& f, double a, double b, AliveCounter counter,
+                        hal::CanFrame& out) noexcept {
+  const auto ea = encode_signed24(a, f.a.scale);
+  const auto eb = encode_signed24(b, f.b.scale);
+  out = make_e2e_frame(f.id, counter, ea.value, eb.value, ea.intervened, eb.intervened);
+  return (ea.intervened ? 1u : 0u) + (eb.intervened ? 1u : 0u);
+}
+
+std::size_t popcount2(std::uint8_t flags) noexcept {
+  return ((flags & kClippedAMask) != 0 ? 1u : 0u) + ((flags & kClippedBMask) != 0 ? 1u : 0u);
+}
+
+std::uint16_t slot_flag_bits(std::uint8_t flags, std::size_t slot) noexcept {
+  std::uint16_t bits = 0;
+  if ((flags & kClippedAMask) != 0) bits = static_cast<std::uint16_t>(bits | 1u);
+  if ((flags & kClippedBMask) != 0) bits = static_cast<std::uint16_t>(bits | 2u);
+  return static_cast<std::uint16_t>(bits << (2u * slot));
+}
+
+}  // namespace
+
+math::Guarded<std::uint32_t> encode_signed24(double value, double scale) noexcept {
+  const auto g = math::saturate_signed_bits<kValueBits>(value / scale);
+  // Modular int32 -> uint32 conversion (well defined), then keep the 24-bit pattern.
+  return {static_cast<std::uint32_t>(g.value) & kMask24, g.intervened};
+}
+
+double decode_signed24(std::uint32_t raw24, double scale) noexcept {
+  const std::uint32_t r = raw24 & kMask24;
+  const std::int32_t v =
+      static_cast<std::int32_t>(r) - ((r & 0x800000u) != 0 ? static_cast<std::int32_t>(kTickModulus) : 0);
+  return static_cast<double>(v) * scale;
+}
+
+hal::CanFrame make_e2e_frame(std::uint16_t id, AliveCounter counter, std::uint32_t raw_a24,
+                             std::uint32_t raw_b24, bool clipped_a, bool clipped_b) noexcept {
+  hal::CanFrame f;
+  f.id = id;
+  f.len = kE2eFrameLen;
+  std::uint8_t b1 = counter.value();
+  if (clipped_a) b1 = static_cast<std::uint8_t>(b1 | kClippedAMask);
+  if (clipped_b) b1 = static_cast<std::uint8_t>(b1 | kClippedBMask);
+  f.data[1] = b1;
+  put_u24(f.data, kIdxAByte, raw_a24 & kMask24);
+  put_u24(f.data, kIdxBByte, raw_b24 & kMask24);
+  f.data[0] = e2e_crc(id, f.data);
+  return f;
+}
+
+std::size_t encode_sensor_frames(const SensorSample& s, AliveCounter counter,
+                                 std::array<hal::CanFrame, kSensorFrameCount>& out) noexcept {
+  std::size_t clipped = 0;
+  clipped += encode_pair(kFrameSpecs[0], s.pos_m[0], s.pos_m[1], counter, out[0]);
+  clipped += encode_pair(kFrameSpecs[1], s.pos_m[2], s.vel_mps[2], counter, out[1]);
+  clipped += encode_pair(kFrameSpecs[2], s.vel_mps[0], s.vel_mps[1], counter, out[2]);
+  clipped += encode_pair(kFrameSpecs[3], s.acc_mps2[0], s.acc_mps2[1], counter, out[3]);
+  clipped += encode_pair(kFrameSpecs[4], s.acc_mps2[2], s.att_rad[2], counter, out[4]);
+  clipped += encode_pair(kFrameSpecs[5], s.att_rad[0], s.att_rad[1], counter, out[5]);
+  clipped += encode_pair(kFrameSpecs[6], s.rate_radps[0], s.rate_radps[1], counter, out[6]);
+  // 0x107: rate_r scaled, tick unsigned modulo 2^24 (a wrapping sample index, not a measurement).
+  const FrameSpec& f7 = kFrameSpecs[7];
+  const auto r = encode_signed24(s.rate_radps[2], f7.a.scale);
+  out[7] = make_e2e_frame(f7.id, counter, r.value, s.tick % kTickModulus, r.intervened, false);
+  clipped += r.intervened ? 1u : 0u;
+  return clipped;
+}
+
+std::size_t encode_truth_frames(const TruthSample& t, AliveCounter counter,
+                                std::array<hal::CanFrame, kTruthFrameCount>& out) noexcept {
+  std::size_t clipped = 0;
+  clipped += encode_pair(kFrameSpecs[8], t.mass_kg, t.dist_mps2[2], counter, out[0]);
+  clipped += encode_pair(kFrameSpecs[9], t.dist_mps2[0], t.dist_mps2[1], counter, out[1]);
+  return clipped;
+}
+
+// ---- FrameSetReceiver ---------------------------------------------------------------------------
+
+FrameSetReceiver::FrameSetReceiver(std::size_t first, std::size_t count,
+                                   std::uint8_t max_delta) noexcept
+    : first_(first), count_(count) {
+  for (Slot& s : slots_) s.check = E2eCounterCheck(max_delta);
+}
+
+void FrameSetReceiver::resync() noexcept {
+  for (Slot& s : slots_) s.check.reset();
+  set_mask_ = 0;
+  has_pending_ = false;
+}
+
+RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
+  const std::size_t idx = frame_index(frame.id);
+  if (frame.extended || frame.remote || frame.error || idx < first_ || idx >= first_ + count_) {
+    ++counters_.unknown_id;
+    return RxStatus::kUnknownId;
+  }
+  const std::size_t slot = idx - first_;
+  const bool closes_set = slot + 1 == count_;
+  if (frame.len != kE2eFrameLen) {
+    ++counters_.bad_dlc;
+    if (closes_set) set_mask_ = 0;
+    return RxStatus::kBadDlc;
+  }
+  if (e2e_crc(kFrameSpecs[idx].id, frame.data) != frame.data[0]) {
+    ++counters_.bad_crc;
+    if (closes_set) set_mask_ = 0;
+    return RxStatus::kBadCrc;
+  }
+  const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0Fu);
+  if (counter >= AliveCounter::kModulus || (frame.data[1] & kReservedMask) != 0) {
+    ++counters_.malformed;
+    if (closes_set) set_mask_ = 0;
+    return RxStatus::kMalformed;
+  }
+  Slot& s = slots_[slot];
+  const E2eCounterCheck::Result r = s.check.check(counter);
+  switch (r.status) {
+    case RxStatus::kRepeated: ++counters_.repeated; break;
+    case RxStatus::kWrongSequence: ++counters_.wrong_sequence; break;
+    case RxStatus::kOkSomeLost: counters_.lost += r.lost; break;
+    default: break;
+  }
+  if (!accepted(r.status)) {
+    if (closes_set) set_mask_ = 0;
+    return r.status;
+  }
+  ++counters_.ok;
+  s.flags = static_cast<std::uint8_t>(frame.data[1] & (kClippedAMask | kClippedBMask));
+  counters_.sender_clipped += static_cast<std::uint32_t>(popcount2(s.flags));
+  s.raw_a = get_u24(frame.data, kIdxAByte);
+  s.raw_b = get_u24(frame.data, kIdxBByte);
+  if (set_mask_ == 0 || counter != set_counter_) {
+    set_counter_ = counter;
+    set_mask_ = 0;
+  }
+  set_mask_ = static_cast<std::uint16_t>(set_mask_ | (1u << slot));
+  if (closes_set) {
+    const auto full = static_cast<std::uint16_t>((1u << count_) - 1u);
+    if (set_mask_ == full) {
+      if (has_pending_) ++counters_.overwritten;
+      Snapshot snap;
+      for (std::size_t i = 0; i < count_; ++i) {
+        snap.raw_a[i] = slots_[i].raw_a;
+        snap.raw_b[i] = slots_[i].raw_b;
+        snap.clipped_mask = static_cast<std::uint16_t>(snap.clipped_mask |
+                                                       slot_flag_bits(slots_[i].flags, i));
+      }
+      snap.counter = counter;
+      pending_ = snap;
+      has_pending_ = true;
+      ++counters_.snapshots;
+    } else {
+      ++counters_.incomplete_snapshot;
+    }
+    set_mask_ = 0;
+  }
+  return r.status;
+}
+
+bool FrameSetReceiver::take_snapshot(Snapshot& out) noexcept {
+  if (!has_pending_) return false;
+  out = pending_;
+  has_pending_ = false;
+  return true;
+}
+
+// ---- SensorReceiver / TruthReceiver -------------------------------------------------------------
+
+SensorReceiver::SensorReceiver(std::uint8_t max_delta) noexcept
+    : FrameSetReceiver(0, kSensorFrameCount, max_delta) {}
+
+bool SensorReceiver::take(SensorSample& out) noexcept {
+  std::uint16_t ignored = 0;
+  return take(out, ignored);
+}
+
+bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexcept {
+  Snapshot snap;
+  if (!take_snapshot(snap)) return false;
+  const auto a = [&](std::size_t i) { return decode_signed24(snap.raw_a[i], kFrameSpecs[i].a.scale); };
+  const auto b = [&](std::size_t i) { return decode_signed24(snap.raw_b[i], kFrameSpecs[i].b.scale); };
+  SensorSample s;
+  s.pos_m = {a(0), b(0), a(1)};
+  s.vel_mps = {a(2), b(2), b(1)};
+  s.acc_mps2 = {a(3), b(3), a(4)};
+  s.att_rad = {a(5), b(5), b(4)};
+  s.rate_radps = {a(6), b(6), a(7)};
+  s.tick = snap.raw_b[7] & kMask24;
+  out = s;
+  clipped_mask = snap.clipped_mask;
+  return true;
+}
+
+TruthReceiver::TruthReceiver(std::uint8_t max_delta) noexcept
+    : FrameSetReceiver(kSensorFrameCount, kTruthFrameCount, max_delta) {}
+
+bool TruthReceiver::take(TruthSample& out) noexcept {
+  std::uint16_t ignored = 0;
+  return take(out, ignored);
+}
+
+bool TruthReceiver::take(TruthSample& out, std::uint16_t& clipped_mask) noexcept {
+  Snapshot snap;
+  if (!take_snapshot(snap)) return false;
+  const std::size_t m = kSensorFrameCount;      // kFrameSpecs index of 0x1F0
+  const std::size_t d = kSensorFrameCount + 1;  // 0x1F1
+  TruthSample t;
+  t.mass_kg = decode_signed24(snap.raw_a[0], kFrameSpecs[m].a.scale);
+  t.dist_mps2 = {decode_signed24(snap.raw_a[1], kFrameSpecs[d].a.scale),
+                 decode_signed24(snap.raw_b[1], kFrameSpecs[d].b.scale),
+                 decode_signed24(snap.raw_b[0], kFrameSpecs[m].b.scale)};
+  out = t;
+  clipped_mask = snap.clipped_mask;
+  return true;
+}
+
+}  // namespace windhover::can
