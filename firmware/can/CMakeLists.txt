@@ -5,5 +5,5 @@ add_library(windhover_can STATIC
   esc_scaling.cpp
   sensor_frames.cpp)
 target_link_libraries(windhover_can
-  PUBLIC windhover_math windhover_hal_api windhover_firmware_flags
-  PRIVATE windhover_warnings)
+  PUBLIC windhover_math windhover_hal_api
+  PRIVATE windhover_firmware_flags windhover_warnings)

@@ -1,0 +1,100 @@
+// The flight task: the thin runtime that wires the control algorithms to the CAN port.
+//
+// Once per control period (Ts = 10 ms) step() drains the port, and when a complete sensor
+// snapshot has arrived runs the cascade
+//   outer PIDs -> position laws (18)-(20) -> attitude PIDs + (10)-(12) compensation -> mixer
+// and sends one DroneCAN RawCommand. No allocation, no exceptions, no OS calls.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/can/dronecan.hpp"
+#include "firmware/can/sensor_frames.hpp"
+#include "firmware/control/attitude_controller.hpp"
+#include "firmware/control/mixer.hpp"
+#include "firmware/control/pid.hpp"
+#include "firmware/control/position_law.hpp"
+#include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/trajectory/trajectory.hpp"
+#include "hal/can_port.hpp"
+
+namespace windhover::app {
+
+struct FlightConfig {
+  control::VehicleParams vehicle{};
+  control::CascadeGains gains{};
+  trajectory::Kind trajectory = trajectory::Kind::kHelicalLemniscate;
+  estimation::Mode estimator = estimation::Mode::kNominal;
+  double yaw_ref_rad = 0.0;          ///< the paper flies with yaw 0
+  std::uint8_t node_id = 10;         ///< DroneCAN node ID of the flight controller
+  std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
+  std::uint8_t status_priority = 24; ///< NodeStatus priority
+  std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
+};
+
+/// What the task computed in its last control sample (for logs and tests).
+struct FlightTelemetry {
+  std::uint64_t tick = 0;
+  double t_s = 0.0;
+  bool commanded = false;  ///< a RawCommand was sent this tick
+  bool priming = false;    ///< first sample: filters primed, rotors commanded to zero
+  std::array<double, 3> reference_m{};
+  std::array<double, 3> accel_cmd_mps2{};  ///< rX, rY, rZ
+  control::ControlVector u{};
+  double roll_ref_rad = 0.0;
+  double pitch_ref_rad = 0.0;
+  control::RotorSpeeds omega_radps{};
+  std::array<std::int16_t, 4> esc_cmd{};
+  estimation::Estimates estimates{};
+};
+
+struct FlightCounters {
+  std::uint64_t snapshots = 0;         ///< complete sensor snapshots used
+  std::uint64_t missed_snapshots = 0;  ///< ticks without a new snapshot (no command sent)
+  std::uint64_t rejected_frames = 0;   ///< sensor/truth frames the E2E receivers refused
+  std::uint64_t foreign_frames = 0;    ///< frames not addressed to the flight task
+  std::uint64_t tilt_singular = 0;     ///< (18) singular branch taken
+  std::uint64_t roll_guarded = 0;      ///< (19) guard: thrust zero or asin clamped
+  std::uint64_t pitch_guarded = 0;     ///< (20) guard
+  std::uint64_t saturated_rotors = 0;  ///< rotor-samples at a speed limit
+  std::uint64_t clipped_commands = 0;  ///< ESC command values that had to be clipped
+  std::uint64_t send_failures = 0;
+};
+
+class FlightTask {
+ public:
+  FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept;
+
+  /// One control period. Call at the fixed rate 1 / Ts.
+  void step() noexcept;
+
+  [[nodiscard]] const FlightTelemetry& telemetry() const noexcept { return tel_; }
+  [[nodiscard]] const FlightCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] const can::SensorReceiver& sensor_receiver() const noexcept { return sensors_; }
+
+ private:
+  void drain_port() noexcept;
+  void control(const can::SensorSample& s) noexcept;
+  void send_rotor_command(const control::RotorSpeeds& omega) noexcept;
+  void send_node_status() noexcept;
+
+  FlightConfig cfg_;
+  hal::CanPort& port_;
+  can::SensorReceiver sensors_;
+  can::TruthReceiver truth_;
+  estimation::EstimatorSlot estimator_;
+  control::Pid pid_x_, pid_y_, pid_z_;
+  control::PositionLaw position_law_;
+  control::AttitudeController attitude_;
+  can::dronecan::TransferId esc_tid_{};
+  can::dronecan::TransferId status_tid_{};
+  std::array<double, 2> prev_roll_pitch_rad_{};
+  bool primed_ = false;
+  std::uint64_t tick_ = 0;
+  FlightTelemetry tel_{};
+  FlightCounters cnt_{};
+};
+
+}  // namespace windhover::app

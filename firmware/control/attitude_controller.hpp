@@ -1,0 +1,43 @@
+// Attitude loop: roll / pitch / yaw PIDs give angular acceleration commands; the
+// compensation terms of (10)-(12) invert the rotational model into u2, u3, u4.
+#pragma once
+
+#include <array>
+
+#include "firmware/control/pid.hpp"
+#include "firmware/control/vehicle.hpp"
+
+namespace windhover::control {
+
+struct AttitudeSetpoint {
+  double roll_rad = 0.0;
+  double pitch_rad = 0.0;
+  double yaw_rad = 0.0;
+};
+
+struct AttitudeState {
+  std::array<double, 3> att_rad{};     ///< roll, pitch, yaw
+  std::array<double, 3> rate_radps{};  ///< roll, pitch, yaw rates
+};
+
+/// u2, u3, u4 in rad^2/s^2 (differences of squared rotor speeds, eq. 9).
+struct TorqueCommand {
+  double u2 = 0.0;
+  double u3 = 0.0;
+  double u4 = 0.0;
+};
+
+class AttitudeController {
+ public:
+  AttitudeController(const VehicleParams& vehicle, const CascadeGains& gains, double ts_s) noexcept;
+  TorqueCommand update(const AttitudeSetpoint& sp, const AttitudeState& state) noexcept;
+  void reset() noexcept;
+
+ private:
+  VehicleParams v_;
+  Pid roll_;
+  Pid pitch_;
+  Pid yaw_;
+};
+
+}  // namespace windhover::control

@@ -1,0 +1,69 @@
+// Position control laws (18)-(20) of the paper, each singularity guarded in one function.
+//
+// Paper, section 3.2: the outer PIDs give acceleration commands rX, rY, rZ [m/s^2]; these
+// laws turn them into the collective command u1 (a sum of squared rotor speeds, rad^2/s^2)
+// and the roll / pitch references for the attitude loop, using the estimated mass and wind
+// disturbances and the attitude of the previous sample.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/control/vehicle.hpp"
+#include "firmware/math/guarded.hpp"
+
+namespace windhover::control {
+
+/// Below this |cos(theta) cos(phi)| the tilt is treated as singular (18, first branch).
+inline constexpr double kMinTiltCosine = 1e-6;
+/// Below this collective thrust |b u1| [N] the thrust is treated as zero (19), (20).
+inline constexpr double kMinThrust_N = 1e-9;
+
+/// (18): u1 = (rZ + g) m_est / b / (cos(theta) cos(phi)); when the cosine product is (near)
+/// zero the tilt compensation is dropped. intervened = that branch was taken.
+math::Guarded<double> collective_command(double rz_mps2, double mass_est_kg,
+                                         double thrust_coeff_Ns2, double tilt_cosine) noexcept;
+
+/// (19): phi_R = asin((rY + distY_est) m_est / (b u1)); holds the previous reference when the
+/// thrust is zero. intervened = thrust zero, or the asin argument left [-1, 1] (clamped).
+math::Guarded<double> roll_reference(double ry_mps2, double dist_y_est_mps2, double mass_est_kg,
+                                     double thrust_N, double previous_rad) noexcept;
+
+/// (20): theta_R = -asin((rX + distX_est) m_est / (b u1 cos(phi))); holds the previous
+/// reference when b u1 cos(phi) is zero. intervened as for roll_reference.
+math::Guarded<double> pitch_reference(double rx_mps2, double dist_x_est_mps2, double mass_est_kg,
+                                      double thrust_N, double cos_roll, double previous_rad) noexcept;
+
+struct PositionLawInput {
+  double rx_mps2 = 0.0;  ///< X PID output
+  double ry_mps2 = 0.0;  ///< Y PID output
+  double rz_mps2 = 0.0;  ///< Z PID output
+  double mass_est_kg = 0.0;
+  double dist_x_est_mps2 = 0.0;
+  double dist_y_est_mps2 = 0.0;
+  double roll_prev_rad = 0.0;   ///< phi at t_{i-1}
+  double pitch_prev_rad = 0.0;  ///< theta at t_{i-1}
+};
+
+struct PositionLawOutput {
+  double u1_rad2ps2 = 0.0;  ///< collective command, sum of squared rotor speeds
+  double roll_ref_rad = 0.0;
+  double pitch_ref_rad = 0.0;
+  bool tilt_singular = false;
+  bool roll_guarded = false;
+  bool pitch_guarded = false;
+};
+
+/// (18)-(20) with the reference memory they need.
+class PositionLaw {
+ public:
+  explicit PositionLaw(const VehicleParams& vehicle) noexcept : b_(vehicle.thrust_coeff_Ns2) {}
+  PositionLawOutput update(const PositionLawInput& in) noexcept;
+  void reset() noexcept { roll_ref_rad_ = pitch_ref_rad_ = 0.0; }
+
+ private:
+  double b_;
+  double roll_ref_rad_ = 0.0;
+  double pitch_ref_rad_ = 0.0;
+};
+
+}  // namespace windhover::control

@@ -1,0 +1,3 @@
+add_library(windhover_estimation STATIC estimator_slot.cpp)
+target_include_directories(windhover_estimation PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_estimation PRIVATE windhover_firmware_flags windhover_warnings)

@@ -1,0 +1,19 @@
+#include "firmware/estimation/estimator_slot.hpp"
+
+namespace windhover::estimation {
+
+std::string_view name(Mode mode) noexcept {
+  switch (mode) {
+    case Mode::kNominal: return "nominal";
+    case Mode::kOracle: return "oracle";
+  }
+  return "unknown";
+}
+
+std::optional<Mode> mode_from_name(std::string_view n) noexcept {
+  if (n == "nominal") return Mode::kNominal;
+  if (n == "oracle") return Mode::kOracle;
+  return std::nullopt;
+}
+
+}  // namespace windhover::estimation

@@ -1,0 +1,62 @@
+#include "sitl/plant.hpp"
+
+namespace windhover::sitl {
+
+Plant::Plant(const PlantConfig& config, WindModel& wind) noexcept
+    : cfg_(config), wind_(wind), x_(config.initial) {}
+
+Forces Plant::forces_at(double t, const State& x) const noexcept {
+  Forces f;
+  f.u = control::control_from_rotor_speeds(omega_);
+  f.mass_kg = total_mass_kg(cfg_.payload, cfg_.vehicle.mass_kg, t);
+  f.dist_mps2 = wind_.disturbance_mps2(t, x, f.mass_kg);
+  return f;
+}
+
+void Plant::step_period() noexcept {
+  const double t0 = time_s();
+  wind_.begin_period(t0);
+  const double h = cfg_.period_s / static_cast<double>(cfg_.substeps);
+  const std::array<double, 3> v0 = x_.vel_mps;
+  for (unsigned j = 0; j < cfg_.substeps; ++j) {
+    const double t = t0 + static_cast<double>(j) * h;
+    const StateDerivative k1 = derivative(x_, forces_at(t, x_), cfg_.vehicle);
+    const State x2 = advance(x_, k1, 0.5 * h);
+    const StateDerivative k2 = derivative(x2, forces_at(t + 0.5 * h, x2), cfg_.vehicle);
+    const State x3 = advance(x_, k2, 0.5 * h);
+    const StateDerivative k3 = derivative(x3, forces_at(t + 0.5 * h, x3), cfg_.vehicle);
+    const State x4 = advance(x_, k3, h);
+    const StateDerivative k4 = derivative(x4, forces_at(t + h, x4), cfg_.vehicle);
+    StateDerivative sum;
+    for (std::size_t i = 0; i < 3; ++i) {
+      sum.vel_mps[i] = (k1.vel_mps[i] + 2.0 * (k2.vel_mps[i] + k3.vel_mps[i]) + k4.vel_mps[i]) / 6.0;
+      sum.acc_mps2[i] = (k1.acc_mps2[i] + 2.0 * (k2.acc_mps2[i] + k3.acc_mps2[i]) + k4.acc_mps2[i]) / 6.0;
+      sum.rate_radps[i] = (k1.rate_radps[i] + 2.0 * (k2.rate_radps[i] + k3.rate_radps[i]) + k4.rate_radps[i]) / 6.0;
+      sum.ang_acc_radps2[i] = (k1.ang_acc_radps2[i] + 2.0 * (k2.ang_acc_radps2[i] + k3.ang_acc_radps2[i]) +
+                               k4.ang_acc_radps2[i]) / 6.0;
+    }
+    x_ = advance(x_, sum, h);
+  }
+  for (std::size_t i = 0; i < 3; ++i) mean_acc_mps2_[i] = (x_.vel_mps[i] - v0[i]) / cfg_.period_s;
+  have_mean_acc_ = true;
+  ++tick_;
+}
+
+SensorReading Plant::sense() const noexcept {
+  SensorReading s;
+  s.pos_m = x_.pos_m;
+  s.vel_mps = x_.vel_mps;
+  s.att_rad = x_.att_rad;
+  s.rate_radps = x_.rate_radps;
+  // Before the first period there is no mean yet: report the instantaneous acceleration.
+  s.acc_mps2 = have_mean_acc_ ? mean_acc_mps2_
+                              : derivative(x_, forces_at(time_s(), x_), cfg_.vehicle).acc_mps2;
+  return s;
+}
+
+PlantTruth Plant::truth() const noexcept {
+  const Forces f = forces_at(time_s(), x_);
+  return {f.mass_kg, f.dist_mps2};
+}
+
+}  // namespace windhover::sitl

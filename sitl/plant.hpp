@@ -1,0 +1,69 @@
+// The simulated vehicle: rigid body + payload + wind, fixed-step RK4 inside each control
+// period, and the noise-free sensor model the controller reads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/control/mixer.hpp"
+#include "firmware/control/vehicle.hpp"
+#include "sitl/payload.hpp"
+#include "sitl/rigid_body.hpp"
+#include "sitl/wind.hpp"
+
+namespace windhover::sitl {
+
+struct PlantConfig {
+  control::VehicleParams vehicle{};
+  PayloadProfile payload = PayloadProfile::kNone;
+  double period_s = control::kTs_s;
+  unsigned substeps = 10;  ///< RK4 steps per period: 10 -> 1 kHz
+  State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
+};
+
+/// What the flight controller's sensors report (noise-free): the state and the inertial
+/// acceleration, the latter as the mean over the last period (Delta v / Ts), i.e. an
+/// accelerometer sampled through a boxcar filter of one period.
+struct SensorReading {
+  std::array<double, 3> pos_m{};
+  std::array<double, 3> vel_mps{};
+  std::array<double, 3> acc_mps2{};
+  std::array<double, 3> att_rad{};
+  std::array<double, 3> rate_radps{};
+};
+
+struct PlantTruth {
+  double mass_kg = 0.0;
+  std::array<double, 3> dist_mps2{};
+};
+
+class Plant {
+ public:
+  Plant(const PlantConfig& config, WindModel& wind) noexcept;
+
+  /// Rotor speeds the ESCs hold over the next period [rad/s].
+  void set_rotor_speeds(const control::RotorSpeeds& omega_radps) noexcept { omega_ = omega_radps; }
+  /// Integrates [t, t + Ts] and advances the tick.
+  void step_period() noexcept;
+
+  [[nodiscard]] std::uint64_t tick() const noexcept { return tick_; }
+  [[nodiscard]] double time_s() const noexcept { return static_cast<double>(tick_) * cfg_.period_s; }
+  [[nodiscard]] const State& state() const noexcept { return x_; }
+  [[nodiscard]] const control::RotorSpeeds& rotor_speeds() const noexcept { return omega_; }
+  [[nodiscard]] SensorReading sense() const noexcept;
+  [[nodiscard]] PlantTruth truth() const noexcept;
+  [[nodiscard]] const PlantConfig& config() const noexcept { return cfg_; }
+
+ private:
+  Forces forces_at(double t_s, const State& x) const noexcept;
+
+  PlantConfig cfg_;
+  WindModel& wind_;
+  State x_;
+  control::RotorSpeeds omega_{};
+  std::array<double, 3> mean_acc_mps2_{};
+  bool have_mean_acc_ = false;
+  std::uint64_t tick_ = 0;
+};
+
+}  // namespace windhover::sitl

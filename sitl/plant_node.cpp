@@ -1,0 +1,59 @@
+#include "sitl/plant_node.hpp"
+
+#include "firmware/can/dronecan.hpp"
+#include "firmware/can/sensor_frames.hpp"
+
+namespace windhover::sitl {
+
+void PlantNode::publish() noexcept {
+  const SensorReading r = plant_.sense();
+  can::SensorSample s;
+  s.pos_m = r.pos_m;
+  s.vel_mps = r.vel_mps;
+  s.acc_mps2 = r.acc_mps2;
+  s.att_rad = r.att_rad;
+  s.rate_radps = r.rate_radps;
+  s.tick = static_cast<std::uint32_t>(plant_.tick() % can::kTickModulus);
+  std::array<hal::CanFrame, can::kSensorFrameCount> frames;
+  cnt_.clipped_fields += can::encode_sensor_frames(s, sensor_counter_, frames);
+  sensor_counter_.advance();
+  for (const hal::CanFrame& f : frames) {
+    if (port_.send(f) != hal::SendStatus::kOk) ++cnt_.send_failures;
+  }
+  ++cnt_.snapshots_sent;
+  if (!publish_truth_) return;
+  const PlantTruth t = plant_.truth();
+  std::array<hal::CanFrame, can::kTruthFrameCount> tf;
+  cnt_.clipped_fields += can::encode_truth_frames({t.mass_kg, t.dist_mps2}, truth_counter_, tf);
+  truth_counter_.advance();
+  for (const hal::CanFrame& f : tf) {
+    if (port_.send(f) != hal::SendStatus::kOk) ++cnt_.send_failures;
+  }
+}
+
+void PlantNode::receive() noexcept {
+  hal::ReceivedFrame rf;
+  while (port_.receive(rf)) {
+    const hal::CanFrame& f = rf.frame;
+    if (!f.extended || f.remote || f.error ||
+        ((f.id >> 8) & 0xFFFFu) != can::dronecan::kRawCommandTypeId) {
+      ++cnt_.foreign_frames;
+      continue;
+    }
+    can::dronecan::RawCommand cmd;
+    can::dronecan::TransferInfo info;
+    if (can::dronecan::decode_raw_command(f, cmd, info) != can::dronecan::Status::kOk) {
+      ++cnt_.bad_commands;
+      continue;
+    }
+    escs_.command(cmd.cmd, cmd.count, rf.timestamp_us);
+    ++cnt_.commands;
+  }
+}
+
+void PlantNode::advance(std::uint64_t now_us) noexcept {
+  plant_.set_rotor_speeds(escs_.output(now_us));
+  plant_.step_period();
+}
+
+}  // namespace windhover::sitl

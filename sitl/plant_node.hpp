@@ -1,0 +1,48 @@
+// The plant as a CAN node: publishes the sensor snapshot (and, in SITL, the disturbance
+// truth) of each tick, feeds received RawCommands to the ESCs, and integrates one period.
+#pragma once
+
+#include <cstdint>
+
+#include "firmware/can/e2e.hpp"
+#include "hal/can_port.hpp"
+#include "sitl/esc.hpp"
+#include "sitl/plant.hpp"
+
+namespace windhover::sitl {
+
+struct PlantNodeCounters {
+  std::uint64_t snapshots_sent = 0;
+  std::uint64_t clipped_fields = 0;     ///< sensor/truth values saturated by the codec
+  std::uint64_t commands = 0;           ///< RawCommands accepted
+  std::uint64_t bad_commands = 0;       ///< RawCommand frames that failed to decode
+  std::uint64_t foreign_frames = 0;     ///< other frames seen (e.g. NodeStatus)
+  std::uint64_t send_failures = 0;
+};
+
+class PlantNode {
+ public:
+  PlantNode(Plant& plant, hal::CanPort& port, bool publish_truth) noexcept
+      : plant_(plant), port_(port), escs_(plant.config().vehicle), publish_truth_(publish_truth) {}
+
+  /// Sends the sensor frames (0x100..0x107) of the current tick, then the truth frames.
+  void publish() noexcept;
+  /// Drains the port; RawCommands go to the ESCs, stamped with their receive time.
+  void receive() noexcept;
+  /// Applies the ESC outputs at now_us and integrates one control period.
+  void advance(std::uint64_t now_us) noexcept;
+
+  [[nodiscard]] const PlantNodeCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] const EscBank& escs() const noexcept { return escs_; }
+
+ private:
+  Plant& plant_;
+  hal::CanPort& port_;
+  EscBank escs_;
+  bool publish_truth_;
+  can::AliveCounter sensor_counter_{};
+  can::AliveCounter truth_counter_{};
+  PlantNodeCounters cnt_{};
+};
+
+}  // namespace windhover::sitl

@@ -1,0 +1,12 @@
+# candump log reader/writer (can-utils format).
+add_library(windhover_candump STATIC candump_log.cpp)
+target_include_directories(windhover_candump PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_candump PUBLIC windhover_hal_api PRIVATE windhover_warnings)
+
+# Lockstep scenario runner, metrics, CSV and trace logs: shared by windhover-sim, the
+# campaign and the functional tests.
+add_library(windhover_runner STATIC metrics.cpp scenario.cpp csv_log.cpp)
+target_include_directories(windhover_runner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_runner
+  PUBLIC windhover_flight windhover_sitl windhover_hal_mem windhover_candump
+  PRIVATE windhover_warnings)
