@@ -1,1 +1,5 @@
-# tests for functional
+# Functional tier: firmware + in-memory bus + plant, in lockstep.
+windhover_test(windhover_functional_tests
+  SOURCES test_pid_baseline.cpp test_determinism.cpp
+  LIBS windhover_runner
+  LABELS functional)

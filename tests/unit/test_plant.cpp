@@ -81,8 +81,9 @@ TEST(Payload, ProfilesOfEquations34And35) {
   EXPECT_EQ(total_mass_kg(PayloadProfile::kStep, m, 4.0), 3.0 * m);
   EXPECT_EQ(total_mass_kg(PayloadProfile::kSine, m, 3.99), m);
   EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 4.0), 2.0 * m, 1e-12);
-  EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 6.0), 3.0 * m, 1e-12);
-  EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 10.0), m, 1e-12);
+  EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 6.0), m, 1e-12);         // sin(3 pi / 2)
+  EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 8.0), 2.0 * m, 1e-12);   // sin(2 pi)
+  EXPECT_NEAR(total_mass_kg(PayloadProfile::kSine, m, 10.0), 3.0 * m, 1e-12);  // sin(5 pi / 2)
 }
 
 }  // namespace

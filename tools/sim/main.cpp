@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -14,8 +14,6 @@
 #include "tools/common/trace_writer.hpp"
 
 namespace wt = windhover::tools;
-using windhover::estimation::Mode;
-using windhover::sitl::PayloadProfile;
 using windhover::trajectory::Kind;
 
 namespace {
@@ -75,40 +73,45 @@ int main(int argc, char** argv) {
   CLI::App app{"windhover-sim: fly one SITL scenario in-process (firmware and plant on an "
                "in-memory CAN bus, lockstep) and print the tracking-error metrics."};
   wt::Scenario sc;
-  std::map<std::string, Kind> trajectories;
-  for (Kind k : windhover::trajectory::kAllKinds) trajectories[std::string(windhover::trajectory::name(k))] = k;
-  const std::map<std::string, PayloadProfile> payloads = {
-      {"none", PayloadProfile::kNone}, {"step", PayloadProfile::kStep}, {"sine", PayloadProfile::kSine}};
-  const std::map<std::string, Mode> estimators = {{"nominal", Mode::kNominal}, {"oracle", Mode::kOracle}};
-  const std::map<std::string, bool> escs = {{"reversible", true}, {"forward-only", false}};
-  bool reversible = true;
+  std::vector<std::string> trajectory_names;
+  for (Kind k : windhover::trajectory::kAllKinds) {
+    trajectory_names.emplace_back(windhover::trajectory::name(k));
+  }
+  std::string trajectory = "helical-lemniscate";
+  std::string payload = "step";
+  std::string estimator = "nominal";
+  std::string esc = "reversible";
   std::string csv_path;
   std::string trace_path;
   bool json = false;
 
-  app.add_option("--trajectory", sc.trajectory, "reference trajectory, eqs. (25)-(30)")
-      ->transform(CLI::CheckedTransformer(trajectories, CLI::ignore_case))
-      ->default_str("helical-lemniscate");
-  app.add_option("--payload", sc.payload, "payload profile: none, step (34), sine (35)")
-      ->transform(CLI::CheckedTransformer(payloads, CLI::ignore_case))
-      ->default_str("step");
-  app.add_option("--estimator", sc.estimator,
+  app.add_option("--trajectory", trajectory, "reference trajectory, eqs. (25)-(30)")
+      ->check(CLI::IsMember(trajectory_names))
+      ->capture_default_str();
+  app.add_option("--payload", payload, "payload profile: none, step (34), sine (35)")
+      ->check(CLI::IsMember({"none", "step", "sine"}))
+      ->capture_default_str();
+  app.add_option("--estimator", estimator,
                  "nominal (model mass, no disturbance) or oracle (true values from the plant)")
-      ->transform(CLI::CheckedTransformer(estimators, CLI::ignore_case))
-      ->default_str("nominal");
-  app.add_option("--esc", reversible,
-                 "ESC model: reversible (default; the paper's unconstrained u) or forward-only")
-      ->transform(CLI::CheckedTransformer(escs, CLI::ignore_case))
-      ->default_str("reversible");
-  app.add_option("--seed", sc.seed, "seed of the stochastic models")->default_val(1);
+      ->check(CLI::IsMember({"nominal", "oracle"}))
+      ->capture_default_str();
+  app.add_option("--esc", esc,
+                 "ESC model: reversible (the paper's unconstrained u1..u4) or forward-only")
+      ->check(CLI::IsMember({"reversible", "forward-only"}))
+      ->capture_default_str();
+  app.add_option("--seed", sc.seed, "seed of the stochastic models")->capture_default_str();
   app.add_option("--duration", sc.duration_s, "flight time [s]")
       ->check(CLI::Range(0.01, 3600.0))
-      ->default_val(15.0);
+      ->capture_default_str();
   app.add_option("--csv", csv_path, "write per-tick states, references, commands to FILE");
   app.add_option("--trace", trace_path, "write the bus traffic as a candump log to FILE");
   app.add_flag("--json", json, "print one JSON summary object on stdout");
   CLI11_PARSE(app, argc, argv);
-  sc.vehicle.reversible_rotors = reversible;
+  // The checks above admit only names these lookups know.
+  sc.trajectory = *windhover::trajectory::from_name(trajectory);
+  sc.payload = *windhover::sitl::payload_from_name(payload);
+  sc.estimator = *windhover::estimation::mode_from_name(estimator);
+  sc.vehicle.reversible_rotors = esc == "reversible";
 
   std::unique_ptr<wt::CsvLog> csv;
   if (!csv_path.empty()) {

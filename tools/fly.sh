@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The main job: install what is missing, build the host SITL target, fly the default
+# scenario (helical lemniscate, payload tripled at t = 4 s, PID baseline) and print the
+# metrics. Extra arguments go to windhover-sim (e.g. --json, --estimator oracle).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup-deps.sh
+cmake --preset default >/dev/null
+cmake --build --preset default -j "$(nproc)"
+exec build/bin/windhover-sim "$@"

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Every test: install what is missing, build, run the whole CTest suite, then the math suite
+# again under AddressSanitizer and UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/setup-deps.sh
+jobs="$(nproc)"
+
+cmake --preset default >/dev/null
+cmake --build --preset default -j "$jobs"
+ctest --preset default -j "$jobs"
+
+if [ -f tests/math/CMakeLists.txt ] && grep -q windhover_math_tests tests/math/CMakeLists.txt; then
+  cmake --preset asan >/dev/null
+  cmake --build --preset asan -j "$jobs" --target windhover_math_tests
+  ctest --preset asan -L math -j "$jobs"
+fi
