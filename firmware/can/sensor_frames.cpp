@@ -120,18 +120,18 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
   const bool closes_set = slot + 1 == count_;
   if (frame.len != kE2eFrameLen) {
     ++counters_.bad_dlc;
-    if (closes_set) set_mask_ = 0;
+    if (closes_set) abandon_partial_set();
     return RxStatus::kBadDlc;
   }
   if (e2e_crc(kFrameSpecs[idx].id, frame.data) != frame.data[0]) {
     ++counters_.bad_crc;
-    if (closes_set) set_mask_ = 0;
+    if (closes_set) abandon_partial_set();
     return RxStatus::kBadCrc;
   }
   const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0Fu);
   if (counter >= AliveCounter::kModulus || (frame.data[1] & kReservedMask) != 0) {
     ++counters_.malformed;
-    if (closes_set) set_mask_ = 0;
+    if (closes_set) abandon_partial_set();
     return RxStatus::kMalformed;
   }
   Slot& s = slots_[slot];
@@ -143,7 +143,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
     default: break;
   }
   if (!accepted(r.status)) {
-    if (closes_set) set_mask_ = 0;
+    if (closes_set) abandon_partial_set();
     return r.status;
   }
   ++counters_.ok;
@@ -152,8 +152,8 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
   s.raw_a = get_u24(frame.data, kIdxAByte);
   s.raw_b = get_u24(frame.data, kIdxBByte);
   if (set_mask_ == 0 || counter != set_counter_) {
+    abandon_partial_set();
     set_counter_ = counter;
-    set_mask_ = 0;
   }
   set_mask_ = static_cast<std::uint16_t>(set_mask_ | (1u << slot));
   if (closes_set) {
@@ -177,6 +177,11 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
     set_mask_ = 0;
   }
   return r.status;
+}
+
+void FrameSetReceiver::abandon_partial_set() noexcept {
+  if (set_mask_ != 0) ++counters_.incomplete_snapshot;
+  set_mask_ = 0;
 }
 
 bool FrameSetReceiver::take_snapshot(Snapshot& out) noexcept {

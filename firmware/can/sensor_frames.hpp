@@ -70,7 +70,9 @@ struct RxCounters {
   std::uint32_t bad_dlc = 0;
   std::uint32_t malformed = 0;       ///< counter 15 or reserved bits set under a valid CRC
   std::uint32_t unknown_id = 0;      ///< other IDs, extended, remote and error frames
-  std::uint32_t incomplete_snapshot = 0;  ///< closing frame accepted, set incomplete [sets]
+  /// Partial sets dropped [sets]: the closing frame came (accepted or rejected) while frames of
+  /// its set were missing, or frames of a new counter value began while a set was partial.
+  std::uint32_t incomplete_snapshot = 0;
   std::uint32_t snapshots = 0;            ///< complete sets [sets]
   std::uint32_t overwritten = 0;          ///< complete sets replaced before take() [sets]
   std::uint32_t sender_clipped = 0;       ///< clipped flags set in accepted frames [fields]
@@ -106,9 +108,10 @@ class FrameSetReceiver {
     std::uint8_t counter = 0;
   };
   bool take_snapshot(Snapshot& out) noexcept;
-  [[nodiscard]] std::size_t first() const noexcept { return first_; }
 
  private:
+  void abandon_partial_set() noexcept;
+
   std::size_t first_;
   std::size_t count_;
   std::array<Slot, kMaxFrames> slots_{};

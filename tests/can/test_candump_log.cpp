@@ -1,0 +1,243 @@
+// candump log writer and reader: exact output format, round trips, and every malformed case.
+#include "tools/common/candump_log.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+using namespace windhover::tools;
+using windhover::hal::CanFrame;
+
+namespace {
+
+CanFrame std_frame(std::uint32_t id, std::initializer_list<std::uint8_t> bytes) {
+  CanFrame f;
+  f.id = id;
+  for (const std::uint8_t b : bytes) f.data[f.len++] = b;
+  return f;
+}
+
+CandumpParseResult parse(std::string_view line, CandumpRecord& rec,
+                         CandumpParseOptions opt = {}) {
+  return parse_candump_line(line, rec, opt);
+}
+
+/// Parses a line that must fail with status at column; checks the record stayed untouched.
+void expect_error(std::string_view line, CandumpStatus status, std::size_t column) {
+  CandumpRecord rec;
+  rec.timestamp_us = 777;
+  rec.iface = "untouched";
+  rec.frame.id = 0x5A5;
+  rec.frame.len = 3;
+  const auto r = parse(line, rec);
+  EXPECT_EQ(r.status, status) << line << " -> " << to_string(r.status) << ": " << r.reason;
+  EXPECT_EQ(r.column, column) << line << ": " << r.reason;
+  EXPECT_FALSE(r.reason.empty()) << line;
+  EXPECT_EQ(rec.timestamp_us, 777u) << line;
+  EXPECT_EQ(rec.iface, "untouched") << line;
+  EXPECT_EQ(rec.frame.id, 0x5A5u) << line;
+  EXPECT_EQ(rec.frame.len, 3) << line;
+}
+
+}  // namespace
+
+TEST(CandumpWriter, MatchesCandumpLogFormat) {
+  // candump -l: "(%010ld.%06ld) %*s " then ID#DATA, uppercase, no separators.
+  EXPECT_EQ(*format_candump_line(1702400000123456u, "vcan0", std_frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF})),
+            "(1702400000.123456) vcan0 123#DEADBEEF");
+  EXPECT_EQ(*format_candump_line(0, "can0", std_frame(0x7, {})), "(0000000000.000000) can0 007#");
+  EXPECT_EQ(*format_candump_line(12000001, "vcan0", std_frame(0x7FF, {0x0a})),
+            "(0000000012.000001) vcan0 7FF#0A");
+  // More than 10 digits of seconds are written in full.
+  EXPECT_EQ(*format_candump_line(12345678901000000u, "vcan0", std_frame(0x1, {})),
+            "(12345678901.000000) vcan0 001#");
+}
+
+TEST(CandumpWriter, ExtendedRemoteAndErrorFrames) {
+  CanFrame ext = std_frame(0x0804060A, {0xE8, 0x0F, 0x40, 0x7B, 0x82, 0xE8, 0x0F, 0xC0});
+  ext.extended = true;
+  EXPECT_EQ(*format_candump_frame(ext), "0804060A#E80F407B82E80FC0");
+  CanFrame rtr;
+  rtr.id = 0x123;
+  rtr.remote = true;
+  EXPECT_EQ(*format_candump_frame(rtr), "123#R");
+  rtr.len = 5;
+  rtr.data[0] = 0xFF;  // data of a remote frame is not written
+  EXPECT_EQ(*format_candump_frame(rtr), "123#R5");
+  CanFrame err = std_frame(0x40, {0, 0, 0, 0, 0, 0, 0, 0});
+  err.error = true;  // CAN_ERR_BUSOFF
+  EXPECT_EQ(*format_candump_frame(err), "20000040#0000000000000000");
+}
+
+TEST(CandumpWriter, RefusesUnwritableFrames) {
+  EXPECT_FALSE(format_candump_frame(std_frame(0x800, {})));
+  CanFrame ext;
+  ext.extended = true;
+  ext.id = 0x20000000;
+  EXPECT_FALSE(format_candump_frame(ext));
+  CanFrame longf;
+  longf.len = 9;
+  EXPECT_FALSE(format_candump_frame(longf));
+  CanFrame err;
+  err.error = true;
+  err.remote = true;
+  EXPECT_FALSE(format_candump_frame(err));
+  EXPECT_FALSE(format_candump_line(0, "", std_frame(1, {})));
+  EXPECT_FALSE(format_candump_line(0, "vcan 0", std_frame(1, {})));
+  EXPECT_FALSE(format_candump_line(0, "a_very_long_interface", std_frame(1, {})));
+  std::ostringstream os;
+  CandumpWriter w(os);
+  EXPECT_FALSE(w.write(0, "vcan0", std_frame(0x800, {})));
+  EXPECT_EQ(os.str(), "");
+  EXPECT_EQ(w.lines_written(), 0u);
+}
+
+TEST(CandumpReader, ParsesTheDocumentedExample) {
+  CandumpRecord rec;
+  const auto r = parse("(1702400000.123456) vcan0 123#DEADBEEF", rec);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_EQ(rec.timestamp_us, 1702400000123456u);
+  EXPECT_EQ(rec.iface, "vcan0");
+  EXPECT_EQ(rec.frame, std_frame(0x123, {0xDE, 0xAD, 0xBE, 0xEF}));
+  EXPECT_FALSE(rec.frame.extended);
+}
+
+TEST(CandumpReader, AcceptsLowercaseSeparatorsDirectionAndPadding) {
+  CandumpRecord rec;
+  ASSERT_TRUE(parse("(0000000001.000002) vcan0 1ab#de.ad.be.ef", rec).ok());
+  EXPECT_EQ(rec.frame, std_frame(0x1AB, {0xDE, 0xAD, 0xBE, 0xEF}));
+  EXPECT_EQ(rec.timestamp_us, 1000002u);
+  ASSERT_TRUE(parse("(1.000000) vcan0 123#11 T", rec).ok());
+  EXPECT_EQ(rec.frame, std_frame(0x123, {0x11}));
+  ASSERT_TRUE(parse("(1.000000) vcan0 123#11 R\r", rec).ok());
+  ASSERT_TRUE(parse("(1.000000)   can1  123#.11.22", rec).ok());  // candump pads interfaces
+  EXPECT_EQ(rec.iface, "can1");
+  EXPECT_EQ(rec.frame, std_frame(0x123, {0x11, 0x22}));
+  ASSERT_TRUE(parse("(1.000000) vcan0 123#r", rec).ok());
+  EXPECT_TRUE(rec.frame.remote);
+}
+
+TEST(CandumpReader, OddCasesRoundTrip) {
+  CanFrame empty = std_frame(0x123, {});
+  CanFrame eight = std_frame(0x000, {1, 2, 3, 4, 5, 6, 7, 8});
+  CanFrame ext = std_frame(0x1FFFFFFF, {0xAB});
+  ext.extended = true;
+  CanFrame ext_small = std_frame(0x00000123, {});
+  ext_small.extended = true;  // 8 digits: extended even when the value would fit 11 bits
+  CanFrame rtr0;
+  rtr0.id = 0x7FF;
+  rtr0.remote = true;
+  CanFrame rtr8 = rtr0;
+  rtr8.len = 8;
+  CanFrame rtr_ext = rtr8;
+  rtr_ext.extended = true;
+  rtr_ext.id = 0x12345678;
+  rtr_ext.len = 3;
+  CanFrame err = std_frame(0x40, {0, 0, 0, 0, 0, 0, 0, 0});
+  err.error = true;
+  CanFrame err_empty;
+  err_empty.error = true;
+  err_empty.id = 0x1FFFFFFF;
+  std::ostringstream os;
+  CandumpWriter w(os);
+  const CanFrame frames[] = {empty, eight, ext, ext_small, rtr0, rtr8, rtr_ext, err, err_empty};
+  std::uint64_t t = 1702400000000000u;
+  for (const CanFrame& f : frames) ASSERT_TRUE(w.write(t += 1001, "vcan0", f));
+  EXPECT_EQ(w.lines_written(), std::size(frames));
+
+  std::istringstream is(os.str());
+  CandumpReader reader(is);
+  CandumpRecord rec;
+  CandumpError err_out;
+  t = 1702400000000000u;
+  for (const CanFrame& f : frames) {
+    ASSERT_EQ(reader.next(rec, err_out), CandumpReader::Result::kRecord) << err_out.to_string();
+    EXPECT_EQ(rec.timestamp_us, t += 1001);
+    EXPECT_EQ(rec.iface, "vcan0");
+    EXPECT_EQ(rec.frame, f) << *format_candump_frame(f);
+    EXPECT_EQ(rec.frame.data, f.data) << "bytes past len are zero on both sides";
+  }
+  EXPECT_EQ(reader.next(rec, err_out), CandumpReader::Result::kEof);
+  // Writing what was read gives the same bytes (deterministic output).
+  std::istringstream again(os.str());
+  CandumpReader r2(again);
+  std::ostringstream os2;
+  CandumpWriter w2(os2);
+  while (r2.next(rec, err_out) == CandumpReader::Result::kRecord) {
+    w2.write(rec.timestamp_us, rec.iface, rec.frame);
+  }
+  EXPECT_EQ(os2.str(), os.str());
+}
+
+TEST(CandumpReader, MalformedLinesGivePreciseErrors) {
+  // column is 1-based and points at the offending character.
+  expect_error("vcan0 123#00", CandumpStatus::kNotALogLine, 1);
+  expect_error("", CandumpStatus::kNotALogLine, 1);
+  expect_error("(1702400000) vcan0 123#00", CandumpStatus::kBadTimestamp, 12);
+  expect_error("(.123456) vcan0 123#00", CandumpStatus::kBadTimestamp, 2);
+  expect_error("(1.12345) vcan0 123#00", CandumpStatus::kBadTimestamp, 9);
+  expect_error("(1.1234567) vcan0 123#00", CandumpStatus::kBadTimestamp, 10);
+  expect_error("(1.12345x) vcan0 123#00", CandumpStatus::kBadTimestamp, 9);
+  expect_error("(1.123456 vcan0 123#00", CandumpStatus::kBadTimestamp, 10);
+  expect_error("(99999999999999999999.000000) vcan0 123#00", CandumpStatus::kBadTimestamp, 2);
+  expect_error("(1.123456)vcan0 123#00", CandumpStatus::kBadInterface, 11);
+  expect_error("(1.123456) ", CandumpStatus::kBadInterface, 12);
+  expect_error("(1.123456) abcdefghijklmnop 123#00", CandumpStatus::kBadInterface, 12);
+  expect_error("(1.123456) vcan0", CandumpStatus::kMissingFrame, 17);
+  expect_error("(1.123456) vcan0 12300", CandumpStatus::kMissingHash, 18);
+  expect_error("(1.123456) vcan0 12#00", CandumpStatus::kBadId, 18);
+  expect_error("(1.123456) vcan0 12345#00", CandumpStatus::kBadId, 18);
+  expect_error("(1.123456) vcan0 1G3#00", CandumpStatus::kBadId, 19);
+  expect_error("(1.123456) vcan0 800#00", CandumpStatus::kIdOutOfRange, 18);
+  expect_error("(1.123456) vcan0 FFF#00", CandumpStatus::kIdOutOfRange, 18);
+  expect_error("(1.123456) vcan0 40000000#00", CandumpStatus::kIdOutOfRange, 18);
+  expect_error("(1.123456) vcan0 A0000001#00", CandumpStatus::kIdOutOfRange, 18);
+  expect_error("(1.123456) vcan0 123##1DEAD", CandumpStatus::kFdNotSupported, 22);
+  expect_error("(1.123456) vcan0 123#R9", CandumpStatus::kBadRemote, 23);
+  expect_error("(1.123456) vcan0 123#R12", CandumpStatus::kBadRemote, 24);
+  expect_error("(1.123456) vcan0 20000040#R", CandumpStatus::kBadRemote, 27);
+  expect_error("(1.123456) vcan0 123#0G", CandumpStatus::kBadHex, 23);
+  expect_error("(1.123456) vcan0 123#G0", CandumpStatus::kBadHex, 22);
+  expect_error("(1.123456) vcan0 123#001", CandumpStatus::kBadHex, 24);
+  expect_error("(1.123456) vcan0 123#00..11", CandumpStatus::kBadHex, 25);
+  expect_error("(1.123456) vcan0 123#000102030405060708", CandumpStatus::kTooManyBytes, 38);
+  expect_error("(1.123456) vcan0 123#00 X", CandumpStatus::kTrailingGarbage, 25);
+  expect_error("(1.123456) vcan0 123#00 T T", CandumpStatus::kTrailingGarbage, 27);
+  expect_error("(1.123456) vcan0 123#00 Tx", CandumpStatus::kTrailingGarbage, 25);
+}
+
+TEST(CandumpReader, LenientModeSkipsNonLogLinesOnly) {
+  CandumpParseOptions lenient;
+  lenient.skip_non_log_lines = true;
+  CandumpRecord rec;
+  EXPECT_EQ(parse("# a comment", rec, lenient).status, CandumpStatus::kSkipped);
+  EXPECT_EQ(parse("", rec, lenient).status, CandumpStatus::kSkipped);
+  EXPECT_EQ(parse("(1.123456) vcan0 800#00", rec, lenient).status, CandumpStatus::kIdOutOfRange);
+
+  std::istringstream is(
+      "DROPCOUNT: dropped 1 CAN frame on 'vcan0' socket (total drops 1)\n"
+      "(1.000000) vcan0 123#01\n"
+      "\n"
+      "(2.000000) vcan0 123#zz\n"
+      "(3.000000) vcan0 124#02\n");
+  CandumpReader reader(is, lenient);
+  CandumpError e;
+  ASSERT_EQ(reader.next(rec, e), CandumpReader::Result::kRecord);
+  EXPECT_EQ(rec.timestamp_us, 1000000u);
+  ASSERT_EQ(reader.next(rec, e), CandumpReader::Result::kError);
+  EXPECT_EQ(e.line, 4u);
+  EXPECT_EQ(e.column, 22u);
+  EXPECT_EQ(e.status, CandumpStatus::kBadHex);
+  EXPECT_EQ(e.to_string(), "line 4, column 22: bad_hex: non-hex character 'z' in data");
+  EXPECT_EQ(rec.timestamp_us, 1000000u) << "record untouched on error";
+  ASSERT_EQ(reader.next(rec, e), CandumpReader::Result::kRecord) << "reading continues";
+  EXPECT_EQ(rec.frame.id, 0x124u);
+  EXPECT_EQ(reader.next(rec, e), CandumpReader::Result::kEof);
+
+  std::istringstream strict_is("# comment\n(1.000000) vcan0 123#01\n");
+  CandumpReader strict(strict_is);
+  ASSERT_EQ(strict.next(rec, e), CandumpReader::Result::kError);
+  EXPECT_EQ(e.line, 1u);
+  EXPECT_EQ(e.status, CandumpStatus::kNotALogLine);
+}

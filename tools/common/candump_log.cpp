@@ -1,0 +1,316 @@
+#include "tools/common/candump_log.hpp"
+
+#include <limits>
+#include <utility>
+
+namespace windhover::tools {
+namespace {
+
+constexpr std::uint32_t kCanErrFlag = 0x20000000u;  // linux/can.h CAN_ERR_FLAG
+constexpr std::size_t kMaxIfaceLen = 15;            // IFNAMSIZ - 1
+constexpr char kHexUpper[] = "0123456789ABCDEF";
+
+bool is_space(char c) noexcept { return c == ' ' || c == '\t'; }
+bool is_digit(char c) noexcept { return c >= '0' && c <= '9'; }
+
+int hex_value(char c) noexcept {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::string hex_id(std::uint32_t v, int digits) {
+  std::string s(static_cast<std::size_t>(digits), '0');
+  for (int i = digits - 1; i >= 0; --i) {
+    s[static_cast<std::size_t>(i)] = kHexUpper[v & 0xFu];
+    v >>= 4;
+  }
+  return s;
+}
+
+std::string quoted(char c) {
+  std::string s = "'";
+  if (c >= 0x20 && c < 0x7F) {
+    s += c;
+  } else {
+    s += "\\x";
+    s += kHexUpper[(static_cast<unsigned char>(c) >> 4) & 0xFu];
+    s += kHexUpper[static_cast<unsigned char>(c) & 0xFu];
+  }
+  s += "'";
+  return s;
+}
+
+CandumpParseResult fail(CandumpStatus s, std::size_t index, std::string reason) {
+  return {s, index + 1, std::move(reason)};
+}
+
+/// Parses the frame token [b, e) of line into frame.
+CandumpParseResult parse_frame(std::string_view line, std::size_t b, std::size_t e,
+                               hal::CanFrame& frame) {
+  std::size_t hash = b;
+  while (hash < e && line[hash] != '#') ++hash;
+  if (hash == e) return fail(CandumpStatus::kMissingHash, b, "frame has no '#' after the ID");
+  const std::size_t digits = hash - b;
+  std::uint32_t id = 0;
+  for (std::size_t i = b; i < hash; ++i) {
+    const int v = hex_value(line[i]);
+    if (v < 0) return fail(CandumpStatus::kBadId, i, "non-hex character " + quoted(line[i]) + " in ID");
+    if (digits <= 8) id = (id << 4) | static_cast<std::uint32_t>(v);
+  }
+  hal::CanFrame f;
+  if (digits == 3) {
+    if (id > hal::CanFrame::kMaxStdId) {
+      return fail(CandumpStatus::kIdOutOfRange, b, "standard ID 0x" + hex_id(id, 3) + " > 0x7FF");
+    }
+  } else if (digits == 8) {
+    if ((id & kCanErrFlag) != 0) {
+      if ((id & ~(kCanErrFlag | hal::CanFrame::kMaxExtId)) != 0) {
+        return fail(CandumpStatus::kIdOutOfRange, b, "error frame ID 0x" + hex_id(id, 8) +
+                                                         " has bits above CAN_ERR_FLAG set");
+      }
+      f.error = true;
+      id &= hal::CanFrame::kMaxExtId;
+    } else if (id > hal::CanFrame::kMaxExtId) {
+      return fail(CandumpStatus::kIdOutOfRange, b, "extended ID 0x" + hex_id(id, 8) + " > 0x1FFFFFFF");
+    } else {
+      f.extended = true;
+    }
+  } else {
+    return fail(CandumpStatus::kBadId, b,
+                "ID has " + std::to_string(digits) + " hex digits, expected 3 (standard) or 8 (extended)");
+  }
+  f.id = id;
+
+  std::size_t p = hash + 1;
+  if (p < e && line[p] == '#') {
+    return fail(CandumpStatus::kFdNotSupported, p, "CAN FD frame ('##') not supported");
+  }
+  if (p < e && (line[p] == 'R' || line[p] == 'r')) {
+    if (f.error) return fail(CandumpStatus::kBadRemote, p, "an error frame cannot be a remote frame");
+    f.remote = true;
+    ++p;
+    if (p < e) {
+      const int v = hex_value(line[p]);
+      if (v < 0 || v > 8) {
+        return fail(CandumpStatus::kBadRemote, p, "remote frame length " + quoted(line[p]) + " is not 0..8");
+      }
+      f.len = static_cast<std::uint8_t>(v);
+      ++p;
+    }
+    if (p < e) return fail(CandumpStatus::kBadRemote, p, "unexpected " + quoted(line[p]) + " after remote frame");
+    frame = f;
+    return {};
+  }
+  std::uint8_t n = 0;
+  while (p < e) {
+    if (line[p] == '.') {  // one optional separator before each byte, as can-utils accepts
+      ++p;
+      if (p == e) break;
+    }
+    const int hi = hex_value(line[p]);
+    if (hi < 0) return fail(CandumpStatus::kBadHex, p, "non-hex character " + quoted(line[p]) + " in data");
+    if (p + 1 == e) return fail(CandumpStatus::kBadHex, p, "odd number of hex digits in data");
+    const int lo = hex_value(line[p + 1]);
+    if (lo < 0) {
+      return fail(CandumpStatus::kBadHex, p + 1, "non-hex character " + quoted(line[p + 1]) + " in data");
+    }
+    if (n == 8) return fail(CandumpStatus::kTooManyBytes, p, "more than 8 data bytes");
+    f.data[n++] = static_cast<std::uint8_t>((hi << 4) | lo);
+    p += 2;
+  }
+  f.len = n;
+  frame = f;
+  return {};
+}
+
+}  // namespace
+
+std::string_view to_string(CandumpStatus s) noexcept {
+  switch (s) {
+    case CandumpStatus::kOk: return "ok";
+    case CandumpStatus::kSkipped: return "skipped";
+    case CandumpStatus::kNotALogLine: return "not_a_log_line";
+    case CandumpStatus::kBadTimestamp: return "bad_timestamp";
+    case CandumpStatus::kBadInterface: return "bad_interface";
+    case CandumpStatus::kMissingFrame: return "missing_frame";
+    case CandumpStatus::kMissingHash: return "missing_hash";
+    case CandumpStatus::kBadId: return "bad_id";
+    case CandumpStatus::kIdOutOfRange: return "id_out_of_range";
+    case CandumpStatus::kFdNotSupported: return "fd_not_supported";
+    case CandumpStatus::kBadRemote: return "bad_remote";
+    case CandumpStatus::kBadHex: return "bad_hex";
+    case CandumpStatus::kTooManyBytes: return "too_many_bytes";
+    case CandumpStatus::kTrailingGarbage: return "trailing_garbage";
+  }
+  return "unknown";
+}
+
+CandumpParseResult parse_candump_line(std::string_view line, CandumpRecord& out,
+                                      const CandumpParseOptions& options) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.empty() || line.front() != '(') {
+    if (options.skip_non_log_lines) return {CandumpStatus::kSkipped, 0, {}};
+    return fail(CandumpStatus::kNotALogLine, 0, "line does not start with '('");
+  }
+  // (SECONDS.MICROS)
+  std::size_t p = 1;
+  constexpr std::uint64_t kMaxSeconds =
+      (std::numeric_limits<std::uint64_t>::max() - 999999u) / 1000000u;
+  std::uint64_t sec = 0;
+  const std::size_t sec_begin = p;
+  while (p < line.size() && is_digit(line[p])) {
+    const auto d = static_cast<std::uint64_t>(line[p] - '0');
+    if (sec > (kMaxSeconds - d) / 10u) {
+      return fail(CandumpStatus::kBadTimestamp, sec_begin, "timestamp seconds too large");
+    }
+    sec = sec * 10u + d;
+    ++p;
+  }
+  if (p == sec_begin) return fail(CandumpStatus::kBadTimestamp, p, "timestamp has no seconds digits");
+  if (p >= line.size() || line[p] != '.') {
+    return fail(CandumpStatus::kBadTimestamp, p, "expected '.' after timestamp seconds");
+  }
+  ++p;
+  std::uint64_t usec = 0;
+  const std::size_t usec_begin = p;
+  while (p < line.size() && is_digit(line[p])) {
+    if (p - usec_begin == 6) {
+      return fail(CandumpStatus::kBadTimestamp, p, "timestamp needs exactly 6 fractional digits");
+    }
+    usec = usec * 10u + static_cast<std::uint64_t>(line[p] - '0');
+    ++p;
+  }
+  if (p - usec_begin != 6) {
+    return fail(CandumpStatus::kBadTimestamp, p, "timestamp needs exactly 6 fractional digits");
+  }
+  if (p >= line.size() || line[p] != ')') {
+    return fail(CandumpStatus::kBadTimestamp, p, "expected ')' after timestamp");
+  }
+  ++p;
+  // interface
+  const std::size_t after_ts = p;
+  while (p < line.size() && is_space(line[p])) ++p;
+  if (p == after_ts) return fail(CandumpStatus::kBadInterface, p, "expected a space after the timestamp");
+  const std::size_t if_begin = p;
+  while (p < line.size() && !is_space(line[p])) ++p;
+  if (p == if_begin) return fail(CandumpStatus::kBadInterface, p, "missing interface name");
+  if (p - if_begin > kMaxIfaceLen) {
+    return fail(CandumpStatus::kBadInterface, if_begin, "interface name longer than 15 characters");
+  }
+  const std::string_view iface = line.substr(if_begin, p - if_begin);
+  // frame
+  while (p < line.size() && is_space(line[p])) ++p;
+  if (p == line.size()) {
+    return fail(CandumpStatus::kMissingFrame, p, "no frame after the interface name");
+  }
+  const std::size_t fr_begin = p;
+  while (p < line.size() && !is_space(line[p])) ++p;
+  hal::CanFrame frame;
+  CandumpParseResult r = parse_frame(line, fr_begin, p, frame);
+  if (!r.ok()) return r;
+  // optional direction token, then nothing
+  while (p < line.size() && is_space(line[p])) ++p;
+  if (p < line.size() && (line[p] == 'T' || line[p] == 'R') &&
+      (p + 1 == line.size() || is_space(line[p + 1]))) {
+    ++p;
+    while (p < line.size() && is_space(line[p])) ++p;
+  }
+  if (p < line.size()) {
+    return fail(CandumpStatus::kTrailingGarbage, p, "unexpected " + quoted(line[p]) + " after the frame");
+  }
+  out.timestamp_us = sec * 1000000u + usec;
+  out.iface.assign(iface);
+  out.frame = frame;
+  return {};
+}
+
+std::optional<std::string> format_candump_frame(const hal::CanFrame& f) {
+  if (f.len > 8) return std::nullopt;
+  std::string s;
+  s.reserve(9 + 1 + 16);
+  if (f.error) {
+    if (f.remote || f.id > hal::CanFrame::kMaxExtId) return std::nullopt;
+    s = hex_id(f.id | kCanErrFlag, 8);
+  } else if (f.extended) {
+    if (f.id > hal::CanFrame::kMaxExtId) return std::nullopt;
+    s = hex_id(f.id, 8);
+  } else {
+    if (f.id > hal::CanFrame::kMaxStdId) return std::nullopt;
+    s = hex_id(f.id, 3);
+  }
+  s += '#';
+  if (f.remote) {
+    s += 'R';
+    if (f.len != 0) s += kHexUpper[f.len];
+    return s;
+  }
+  for (std::uint8_t i = 0; i < f.len; ++i) {
+    s += kHexUpper[f.data[i] >> 4];
+    s += kHexUpper[f.data[i] & 0xFu];
+  }
+  return s;
+}
+
+std::optional<std::string> format_candump_line(std::uint64_t timestamp_us, std::string_view iface,
+                                               const hal::CanFrame& frame) {
+  if (iface.empty() || iface.size() > kMaxIfaceLen) return std::nullopt;
+  for (const char c : iface) {
+    if (is_space(c) || c == '\n' || c == '\r' || c == '\0') return std::nullopt;
+  }
+  const auto fr = format_candump_frame(frame);
+  if (!fr) return std::nullopt;
+  // "(%010lu.%06lu) " without printf: seconds zero-padded to at least 10 digits.
+  std::string sec = std::to_string(timestamp_us / 1000000u);
+  if (sec.size() < 10) sec.insert(0, 10 - sec.size(), '0');
+  std::string usec = std::to_string(timestamp_us % 1000000u);
+  usec.insert(0, 6 - usec.size(), '0');
+  std::string line;
+  line.reserve(1 + sec.size() + 1 + 6 + 2 + iface.size() + 1 + fr->size());
+  line += '(';
+  line += sec;
+  line += '.';
+  line += usec;
+  line += ") ";
+  line += iface;
+  line += ' ';
+  line += *fr;
+  return line;
+}
+
+bool CandumpWriter::write(std::uint64_t timestamp_us, std::string_view iface,
+                          const hal::CanFrame& frame) {
+  const auto line = format_candump_line(timestamp_us, iface, frame);
+  if (!line) return false;
+  os_ << *line << '\n';
+  ++lines_;
+  return true;
+}
+
+std::string CandumpError::to_string() const {
+  std::string s = "line " + std::to_string(line);
+  if (column != 0) s += ", column " + std::to_string(column);
+  s += ": ";
+  s += windhover::tools::to_string(status);
+  if (!reason.empty()) s += ": " + reason;
+  return s;
+}
+
+CandumpReader::Result CandumpReader::next(CandumpRecord& out, CandumpError& error) {
+  while (std::getline(is_, line_)) {
+    ++line_no_;
+    CandumpRecord rec;
+    const CandumpParseResult r = parse_candump_line(line_, rec, options_);
+    if (r.status == CandumpStatus::kSkipped) continue;
+    if (!r.ok()) {
+      error = {line_no_, r.column, r.status, r.reason};
+      return Result::kError;
+    }
+    out = std::move(rec);
+    return Result::kRecord;
+  }
+  return Result::kEof;
+}
+
+}  // namespace windhover::tools
