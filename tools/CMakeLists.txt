@@ -2,7 +2,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(common)   # host-side libraries: candump log, scenario runner, metrics
-add_subdirectory(sim)      # windhover-sim
+add_subdirectory(sim)       # windhover-sim
+add_subdirectory(campaign)  # windhover-campaign
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qformat/CMakeLists.txt)
   add_subdirectory(qformat)  # windhover-qformat: prints the fixed-point format table
 endif()

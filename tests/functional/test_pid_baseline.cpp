@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "tests/functional/paper_tables.hpp"
+#include "tools/common/paper_tables.hpp"
 #include "tools/common/scenario.hpp"
 
 namespace windhover {
