@@ -451,7 +451,9 @@ typename T::storage_type random_raw(std::mt19937_64& rng) {
       const S edges[] = {T::kRawMin, static_cast<S>(T::kRawMin + 1), static_cast<S>(-1),
                          0, 1, static_cast<S>(T::kRawMax - 1), T::kRawMax,
                          static_cast<S>(T::kOne > T::kRawMax ? 2 : T::kOne),
-                         static_cast<S>(T::kOne > T::kRawMax ? -2 : -T::kOne)};
+                         static_cast<S>(T::kOne > T::kRawMax ? -2 : -T::kOne),
+                         // 0.5: times an odd raw, an exact tie for mul and div.
+                         static_cast<S>(T::kOne / 2), static_cast<S>(-T::kOne / 2)};
       return edges[bits % std::size(edges)];
     }
     case 1:
