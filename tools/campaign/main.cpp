@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   std::string payload = "step";
   std::vector<std::string> estimators = {"nominal", "oracle"};
   double duration_s = 15.0;
+  std::string esc = "reversible";
   bool json = false;
   app.add_option("--payload", payload, "payload profile: none, step (34), sine (35)")
       ->check(CLI::IsMember({"none", "step", "sine"}))
@@ -56,16 +57,21 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "flight time [s]")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
+  app.add_option("--esc", esc, "ESC model: reversible or forward-only (see docs/model.md)")
+      ->check(CLI::IsMember({"reversible", "forward-only"}))
+      ->capture_default_str();
   app.add_flag("--json", json, "print one JSON object on stdout instead of Markdown tables");
   CLI11_PARSE(app, argc, argv);
 
   wt::Scenario base;
   base.payload = *windhover::sitl::payload_from_name(payload);
   base.duration_s = duration_s;
+  base.vehicle.reversible_rotors = esc == "reversible";
 
   nlohmann::json out;
   out["payload"] = payload;
   out["duration_s"] = duration_s;
+  out["esc"] = esc;
   out["runs"] = nlohmann::json::array();
   struct Run {
     Kind kind;
@@ -96,8 +102,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   for (int table = 0; table < 2; ++table) {
-    std::printf("\n%s of the tracking error, payload %s, %.0f s (ours; paper in brackets)\n\n",
-                table == 0 ? "MSE" : "MAX", payload.c_str(), duration_s);
+    std::printf("\n%s of the tracking error, payload %s, %s ESCs, %.0f s (ours; paper in brackets)\n\n",
+                table == 0 ? "MSE" : "MAX", payload.c_str(), esc.c_str(), duration_s);
     std::printf("| trajectory | estimator | %s_x | %s_y | %s_z | %s_T |\n",
                 table == 0 ? "MSE" : "MAX", table == 0 ? "MSE" : "MAX", table == 0 ? "MSE" : "MAX",
                 table == 0 ? "MSE" : "MAX");
