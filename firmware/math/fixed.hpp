@@ -43,6 +43,9 @@ inline constexpr std::string_view kNegation = "-min saturates to max; flagged";
 inline constexpr std::string_view kFromFloat =
     "x * 2^F rounded to nearest, ties away from zero, then saturated; NaN gives 0, "
     "+Inf max, -Inf min; flagged when saturated or NaN";
+inline constexpr std::string_view kFromFixed =
+    "dropped fraction bits rounded to nearest, ties away from zero, then saturated; "
+    "equals from_double(x.to_double())";
 inline constexpr std::string_view kToDouble = "exact";
 inline constexpr std::string_view kToFloat =
     "exact when the storage has at most 24 significant bits, else to nearest, ties to even";
@@ -136,6 +139,21 @@ class Fixed {
     return static_cast<float>(raw_) * static_cast<float>(kResolution);
   }
 
+  /// Another Q format converted to this one: rounded to nearest, ties away from zero (when
+  /// bits of fraction are dropped), then saturated. Equal to from_double(x.to_double()).
+  template <int OtherInt, int OtherFrac>
+  [[nodiscard]] static constexpr Guarded<Fixed> from(Fixed<OtherInt, OtherFrac> x) noexcept {
+    // |raw| <= 2^31 and a shift of at most 31 fit in int64.
+    const std::int64_t raw = x.raw();
+    if constexpr (FracBits >= OtherFrac) {
+      return saturate64(raw * (std::int64_t{1} << (FracBits - OtherFrac)));
+    } else {
+      constexpr int kDrop = OtherFrac - FracBits;
+      constexpr std::int64_t half = std::int64_t{1} << (kDrop - 1);
+      return saturate64(raw >= 0 ? (raw + half) >> kDrop : -((-raw + half) >> kDrop));
+    }
+  }
+
   // ---- arithmetic reporting saturation ---------------------------------------------------
 
   [[nodiscard]] static constexpr Guarded<Fixed> add(Fixed a, Fixed b) noexcept {
@@ -206,6 +224,12 @@ class Fixed {
   static constexpr Guarded<Fixed> saturate(wide_type v) noexcept {
     if (v > wide_type{kRawMax}) return {max(), true};
     if (v < wide_type{kRawMin}) return {min(), true};
+    return {from_raw(static_cast<storage_type>(v)), false};
+  }
+
+  static constexpr Guarded<Fixed> saturate64(std::int64_t v) noexcept {
+    if (v > std::int64_t{kRawMax}) return {max(), true};
+    if (v < std::int64_t{kRawMin}) return {min(), true};
     return {from_raw(static_cast<storage_type>(v)), false};
   }
 

@@ -416,6 +416,55 @@ TYPED_TEST(Exhaustive16, UnaryOperationsAndConversions) {
   }
 }
 
+template <class T>
+typename T::storage_type random_raw(std::mt19937_64& rng);
+
+// Format conversion equals the exact double route (to_double is exact, from_double rounds by
+// the same rule), for every value of each 16-bit source format.
+template <class To, class From>
+void check_from_every_value() {
+  for (std::int32_t r = From::kRawMin; r <= From::kRawMax; ++r) {
+    const From x = From::from_raw(static_cast<typename From::storage_type>(r));
+    const auto got = To::template from<From::kIntBits, From::kFracBits>(x);
+    const auto want = To::from_double(x.to_double());
+    ASSERT_EQ(got.value, want.value) << r;
+    ASSERT_EQ(got.intervened, want.intervened) << r;
+  }
+}
+
+TEST(FixedConvert, EveryValueOfThe16BitFormats) {
+  check_from_every_value<q8_8, q15>();
+  check_from_every_value<q15, q8_8>();
+  check_from_every_value<q7, q15>();
+  check_from_every_value<q31, q15>();
+  check_from_every_value<q16_16, q8_8>();
+  check_from_every_value<q15, Fixed<16, 0>>();
+  check_from_every_value<Fixed<16, 0>, q8_8>();
+}
+
+TEST(FixedConvert, ThirtyTwoBitSourcesRandomized) {
+  std::mt19937_64 rng = test::seeded_rng();
+  const std::uint64_t cases = test::test_cases() / 4;
+  for (std::uint64_t i = 0; i < cases; ++i) {
+    const q31 a = q31::from_raw(random_raw<q31>(rng));
+    const q16_16 b = q16_16::from_raw(random_raw<q16_16>(rng));
+    ASSERT_EQ(q15::from(a).value, q15::from_double(a.to_double()).value) << a.raw();
+    ASSERT_EQ(q16_16::from(a).value, q16_16::from_double(a.to_double()).value) << a.raw();
+    const auto bq = q15::from(b);
+    const auto bd = q15::from_double(b.to_double());
+    ASSERT_EQ(bq.value, bd.value) << b.raw();
+    ASSERT_EQ(bq.intervened, bd.intervened) << b.raw();
+    ASSERT_EQ(q31::from(b).value, q31::from_double(b.to_double()).value) << b.raw();
+  }
+  // Ties away from zero when fraction bits are dropped; saturation when integer bits are.
+  EXPECT_EQ(q15::from(q31::from_raw(0x8000)).value.raw(), 1);    // 0.5 ulp of Q15
+  EXPECT_EQ(q15::from(q31::from_raw(-0x8000)).value.raw(), -1);
+  EXPECT_EQ(q15::from(q31::from_raw(0x7FFF)).value.raw(), 0);
+  EXPECT_EQ(q15::from(q16_16(1.0)).value, q15::max());
+  EXPECT_TRUE(q15::from(q16_16(1.0)).intervened);
+  EXPECT_FALSE(q15::from(q16_16(-1.0)).intervened);
+}
+
 // ---- exhaustive: every pair of the 8-bit formats ----------------------------------------
 
 template <class T>

@@ -124,7 +124,7 @@ std::string table() {
   std::string out;
   out += "Fixed-point formats (`firmware/math/fixed.hpp`, `Fixed<IntBits, FracBits>`, IntBits "
          "includes the sign bit; value = raw * resolution):\n\n";
-  out += "| type | format | storage | min | max | resolution (1 ulp) | to_float |\n";
+  out += "| type | Q(int.frac), sign in int | storage | min | max | resolution (1 ulp) | to_float |\n";
   out += "|---|---|---|---|---|---|---|\n";
   q_row<q7>(out, "q7");
   q_row<q15>(out, "q15");
@@ -151,6 +151,7 @@ std::string table() {
   rule("div by 0", fixed_policy::kDivByZero);
   rule("neg, abs", fixed_policy::kNegation);
   rule("from_double, from_float", fixed_policy::kFromFloat);
+  rule("from(other Q format)", fixed_policy::kFromFixed);
   rule("to_double", fixed_policy::kToDouble);
   rule("to_float", fixed_policy::kToFloat);
 
