@@ -12,6 +12,6 @@ ctest --preset default -j "$jobs"
 
 if [ -f tests/math/CMakeLists.txt ] && grep -q windhover_math_tests tests/math/CMakeLists.txt; then
   cmake --preset asan >/dev/null
-  cmake --build --preset asan -j "$jobs" --target windhover_math_tests
+  cmake --build --preset asan -j "$jobs" --target windhover_math_tests windhover-qformat
   ctest --preset asan -L math -j "$jobs"
 fi
