@@ -100,7 +100,9 @@ std::size_t encode_truth_frames(const TruthSample& t, AliveCounter counter,
 
 FrameSetReceiver::FrameSetReceiver(std::size_t first, std::size_t count,
                                    std::uint8_t max_delta) noexcept
-    : first_(first), count_(count) {
+    : first_(first < kFrameCount ? first : kFrameCount),
+      count_(count > kMaxFrames ? kMaxFrames : count) {
+  if (first_ + count_ > kFrameCount) count_ = kFrameCount - first_;
   for (Slot& s : slots_) s.check = E2eCounterCheck(max_delta);
 }
 

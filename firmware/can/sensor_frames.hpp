@@ -84,9 +84,6 @@ class FrameSetReceiver {
  public:
   static constexpr std::size_t kMaxFrames = 8;
 
-  /// first/count select kFrameSpecs[first, first + count); max_delta as E2eCounterCheck.
-  FrameSetReceiver(std::size_t first, std::size_t count, std::uint8_t max_delta) noexcept;
-
   /// Checks one received frame and stores its values when accepted. Never fails hard.
   RxStatus on_frame(const hal::CanFrame& frame) noexcept;
   [[nodiscard]] const RxCounters& counters() const noexcept { return counters_; }
@@ -94,6 +91,10 @@ class FrameSetReceiver {
   void resync() noexcept;
 
  protected:
+  /// first/count select kFrameSpecs[first, first + count) (clamped to the table and to
+  /// kMaxFrames); max_delta as E2eCounterCheck.
+  FrameSetReceiver(std::size_t first, std::size_t count, std::uint8_t max_delta) noexcept;
+
   struct Slot {
     E2eCounterCheck check;
     std::uint32_t raw_a = 0;
