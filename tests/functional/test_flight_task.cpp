@@ -1,0 +1,119 @@
+// The flight task on a bus: what it does with good, corrupted, stale and missing sensor
+// frames. Bad input costs the tick its command and is counted; nothing else changes.
+#include "firmware/app/flight_task.hpp"
+
+#include <gtest/gtest.h>
+
+#include "firmware/can/dronecan.hpp"
+#include "firmware/can/sensor_frames.hpp"
+#include "hal/mem/memory_bus.hpp"
+#include "hal/mem/sim_clock.hpp"
+
+namespace windhover {
+namespace {
+
+class FlightTaskOnBus : public ::testing::Test {
+ protected:
+  FlightTaskOnBus() : bus_(clock_), sensor_port_(*bus_.attach()), fc_port_(*bus_.attach()),
+                      esc_port_(*bus_.attach()), fc_(app::FlightConfig{}, fc_port_) {}
+
+  can::SensorSample hovering() const {
+    can::SensorSample s;
+    s.pos_m = {0.0, 0.0, 20.0};
+    return s;
+  }
+
+  std::array<hal::CanFrame, can::kSensorFrameCount> frames(std::uint8_t counter) const {
+    std::array<hal::CanFrame, can::kSensorFrameCount> f;
+    can::encode_sensor_frames(hovering(), can::AliveCounter(counter), f);
+    return f;
+  }
+
+  void send(const std::array<hal::CanFrame, can::kSensorFrameCount>& f) {
+    for (const auto& x : f) ASSERT_EQ(sensor_port_.send(x), hal::SendStatus::kOk);
+  }
+
+  // RawCommands the ESC side received since the last call.
+  int commands_seen() {
+    int n = 0;
+    hal::ReceivedFrame rf;
+    while (esc_port_.receive(rf)) {
+      can::dronecan::RawCommand cmd;
+      can::dronecan::TransferInfo info;
+      if (can::dronecan::decode_raw_command(rf.frame, cmd, info) == can::dronecan::Status::kOk) ++n;
+    }
+    return n;
+  }
+
+  hal::SimClock clock_;
+  hal::MemoryBus bus_;
+  hal::MemoryBus::Port& sensor_port_;
+  hal::MemoryBus::Port& fc_port_;
+  hal::MemoryBus::Port& esc_port_;
+  app::FlightTask fc_;
+};
+
+TEST_F(FlightTaskOnBus, FirstSnapshotPrimesWithZeroCommandThenFlies) {
+  send(frames(0));
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_TRUE(fc_.telemetry().priming);
+  for (double w : fc_.telemetry().omega_radps) EXPECT_EQ(w, 0.0);
+  send(frames(1));
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_FALSE(fc_.telemetry().priming);
+  EXPECT_GT(fc_.telemetry().omega_radps[0], 100.0);  // about hover speed
+  EXPECT_EQ(fc_.counters().snapshots, 2u);
+}
+
+TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsCommand) {
+  send(frames(0));
+  fc_.step();
+  commands_seen();
+  auto bad = frames(1);
+  bad[3].data[5] ^= 0x10;  // one bit of SENS_ACC_XY's payload
+  send(bad);
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 0);
+  EXPECT_EQ(fc_.counters().rejected_frames, 1u);
+  EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
+  // The next good snapshot (counter jumped by 2: "some lost") flies again.
+  send(frames(2));
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_EQ(fc_.counters().snapshots, 2u);
+}
+
+TEST_F(FlightTaskOnBus, RepeatedSnapshotIsRejectedAsStale) {
+  send(frames(0));
+  fc_.step();
+  send(frames(1));
+  fc_.step();
+  commands_seen();
+  send(frames(1));  // the same counter again: a stale or replayed snapshot
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 0);
+  EXPECT_EQ(fc_.counters().rejected_frames, 8u);
+  EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
+}
+
+TEST_F(FlightTaskOnBus, NoSensorsNoCommand) {
+  for (int k = 0; k < 5; ++k) fc_.step();
+  EXPECT_EQ(commands_seen(), 0);
+  EXPECT_EQ(fc_.counters().missed_snapshots, 5u);
+  EXPECT_EQ(fc_.counters().snapshots, 0u);
+}
+
+TEST_F(FlightTaskOnBus, ForeignFramesAreCountedNotUsed) {
+  hal::CanFrame junk;
+  junk.id = 0x321;
+  junk.len = 2;
+  sensor_port_.send(junk);
+  fc_.step();
+  EXPECT_EQ(fc_.counters().foreign_frames, 1u);
+  EXPECT_EQ(commands_seen(), 0);
+}
+
+}  // namespace
+}  // namespace windhover
