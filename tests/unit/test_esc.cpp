@@ -39,7 +39,7 @@ TEST(EscBank, MotorsStopAtTheCommandTimeout) {
   for (double w : esc.output(1'000'000 + kEscTimeout_us)) EXPECT_EQ(w, 0.0);
   EXPECT_TRUE(esc.timed_out());
   EXPECT_EQ(esc.timeouts(), 1u);
-X
+  static_cast<void>(esc.output(1'000'000 + 2 * kEscTimeout_us));
   EXPECT_EQ(esc.timeouts(), 1u);  // one timeout event, not one per poll
   esc.command({5000, 5000, 5000, 5000}, 4, 2'000'000);  // commands resume
   EXPECT_GT(esc.output(2'000'000)[0], 0.0);
