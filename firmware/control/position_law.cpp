@@ -7,10 +7,8 @@ namespace windhover::control {
 math::Guarded<double> collective_command(double rz_mps2, double mass_est_kg,
                                          double thrust_coeff_Ns2, double tilt_cosine) noexcept {
   const double upright = (rz_mps2 + kGravity_mps2) * mass_est_kg / thrust_coeff_Ns2;
-  if (std::fabs(tilt_cosine) < kMinTiltCosine || !std::isfinite(tilt_cosine)) {
-    return {upright, true};
-  }
-  return {upright / tilt_cosine, false};
+  // First branch of (18) when the cosine product is (near) zero or not finite.
+  return math::safe_div(upright, tilt_cosine, upright, kMinTiltCosine);
 }
 
 namespace {
