@@ -5,6 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup-deps.sh
+# Build output goes to stderr so that `tools/fly.sh --json` prints only the JSON on stdout.
 cmake --preset default >/dev/null
-cmake --build --preset default -j "$(nproc)"
+cmake --build --preset default -j "$(nproc)" >&2
 exec build/bin/windhover-sim "$@"
