@@ -5,17 +5,6 @@ windhover_test(windhover_math_tests
   LIBS windhover_math
   LABELS "unit;math")
 
-# CMake 3.25's gtest_discover_tests flattens list-valued PROPERTIES, so the discovered tests
-# get LABELS "unit" only and `ctest -L math` would find none. Re-apply both labels after
-# discovery: this script is included by CTest after the one gtest_discover_tests generated,
-# which defines windhover_math_tests_TESTS (the discovered names).
-set(_math_labels "${CMAKE_CURRENT_BINARY_DIR}/windhover_math_tests_labels.cmake")
-file(WRITE "${_math_labels}"
-  "if(windhover_math_tests_TESTS)\n"
-  "  set_tests_properties(\${windhover_math_tests_TESTS} PROPERTIES LABELS \"unit;math\")\n"
-  "endif()\n")
-set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_math_labels}")
-
 # GCC's -fsanitize=undefined leaves out float-cast-overflow, the very UB this code exists to
 # avoid (out-of-range float -> int). Add it to the math tests in a sanitizer build.
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
