@@ -7,7 +7,7 @@ Plant::Plant(const PlantConfig& config, WindModel& wind) noexcept
 
 Forces Plant::forces_at(double t, const State& x) const noexcept {
   Forces f;
-  f.u = control::control_from_rotor_speeds(omega_);
+  f.u = u_;
   f.mass_kg = total_mass_kg(cfg_.payload, cfg_.vehicle.mass_kg, t);
   f.dist_mps2 = wind_.disturbance_mps2(t, x, f.mass_kg);
   return f;

@@ -42,7 +42,10 @@ class Plant {
   Plant(const PlantConfig& config, WindModel& wind) noexcept;
 
   /// Rotor speeds the ESCs hold over the next period [rad/s].
-  void set_rotor_speeds(const control::RotorSpeeds& omega_radps) noexcept { omega_ = omega_radps; }
+  void set_rotor_speeds(const control::RotorSpeeds& omega_radps) noexcept {
+    omega_ = omega_radps;
+    u_ = control::control_from_rotor_speeds(omega_radps);
+  }
   /// Integrates [t, t + Ts] and advances the tick.
   void step_period() noexcept;
 
@@ -61,6 +64,7 @@ class Plant {
   WindModel& wind_;
   State x_;
   control::RotorSpeeds omega_{};
+  control::ControlVector u_{};  ///< (9) of omega_, held over the period
   std::array<double, 3> mean_acc_mps2_{};
   bool have_mean_acc_ = false;
   std::uint64_t tick_ = 0;

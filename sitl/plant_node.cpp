@@ -34,15 +34,15 @@ void PlantNode::publish() noexcept {
 void PlantNode::receive() noexcept {
   hal::ReceivedFrame rf;
   while (port_.receive(rf)) {
-    const hal::CanFrame& f = rf.frame;
-    if (!f.extended || f.remote || f.error ||
-        ((f.id >> 8) & 0xFFFFu) != can::dronecan::kRawCommandTypeId) {
-      ++cnt_.foreign_frames;
-      continue;
-    }
     can::dronecan::RawCommand cmd;
     can::dronecan::TransferInfo info;
-    if (can::dronecan::decode_raw_command(f, cmd, info) != can::dronecan::Status::kOk) {
+    const can::dronecan::Status st = can::dronecan::decode_raw_command(rf.frame, cmd, info);
+    if (st == can::dronecan::Status::kNotExtended || st == can::dronecan::Status::kWrongType ||
+        st == can::dronecan::Status::kServiceFrame) {
+      ++cnt_.foreign_frames;  // not a RawCommand (sensor frames, NodeStatus, ...)
+      continue;
+    }
+    if (st != can::dronecan::Status::kOk) {
       ++cnt_.bad_commands;
       continue;
     }
