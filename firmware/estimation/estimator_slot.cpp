@@ -5,6 +5,7 @@ namespace windhover::estimation {
 std::string_view name(Mode mode) noexcept {
   switch (mode) {
     case Mode::kNominal: return "nominal";
+    case Mode::kNeuro: return "neuro";
     case Mode::kOracle: return "oracle";
   }
   return "unknown";
@@ -12,6 +13,7 @@ std::string_view name(Mode mode) noexcept {
 
 std::optional<Mode> mode_from_name(std::string_view n) noexcept {
   if (n == "nominal") return Mode::kNominal;
+  if (n == "neuro") return Mode::kNeuro;
   if (n == "oracle") return Mode::kOracle;
   return std::nullopt;
 }

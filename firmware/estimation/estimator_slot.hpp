@@ -11,7 +11,7 @@
 
 namespace windhover::estimation {
 
-enum class Mode : std::uint8_t { kNominal, kOracle };
+enum class Mode : std::uint8_t { kNominal, kNeuro, kOracle };
 
 std::string_view name(Mode mode) noexcept;
 std::optional<Mode> mode_from_name(std::string_view name) noexcept;

@@ -5,8 +5,10 @@ target_link_libraries(windhover_candump PUBLIC windhover_hal_api PRIVATE windhov
 
 # Lockstep scenario runner, metrics, CSV and trace logs: shared by windhover-sim, the
 # campaign and the functional tests.
-add_library(windhover_runner STATIC metrics.cpp scenario.cpp csv_log.cpp)
+add_library(windhover_runner STATIC metrics.cpp scenario.cpp scenario_cli.cpp summary.cpp
+  csv_log.cpp)
 target_include_directories(windhover_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_runner
-  PUBLIC windhover_flight windhover_sitl windhover_hal_mem windhover_candump
+  PUBLIC windhover_flight windhover_sitl windhover_hal_mem windhover_candump CLI11::CLI11
+         nlohmann_json::nlohmann_json
   PRIVATE windhover_warnings)

@@ -6,6 +6,33 @@
 
 namespace windhover::tools {
 
+PlantRig::PlantRig(const Scenario& sc) {
+  sitl::PlantConfig pcfg;
+  pcfg.vehicle = sc.vehicle;
+  pcfg.payload = sc.payload;
+  sitl::WindModel* air = &calm_;
+  if (sc.wind != sitl::WindProfile::kNone) {
+    sitl::WindParams wp;
+    wp.profile = sc.wind;
+    wp.seed = sc.seed;
+    paper_wind_ = std::make_unique<sitl::PaperWind>(wp);
+    air = paper_wind_.get();
+  }
+  plant_ = std::make_unique<sitl::Plant>(pcfg, *air);
+}
+
+app::FlightConfig flight_config(const Scenario& sc) {
+  app::FlightConfig fcfg;
+  fcfg.vehicle = sc.vehicle;
+  fcfg.trajectory = sc.trajectory;
+  fcfg.estimator = sc.estimator;
+  return fcfg;
+}
+
+std::uint64_t last_tick(const Scenario& sc) noexcept {
+  return static_cast<std::uint64_t>(std::llround(sc.duration_s / control::kTs_s));
+}
+
 RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserver* bus_observer) {
   hal::SimClock clock;
   hal::MemoryBus bus(clock);
@@ -13,21 +40,14 @@ RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserv
   hal::MemoryBus::Port* plant_port = bus.attach();
   hal::MemoryBus::Port* fc_port = bus.attach();
 
-  sitl::CalmAir air;
-  sitl::PlantConfig pcfg;
-  pcfg.vehicle = sc.vehicle;
-  pcfg.payload = sc.payload;
-  sitl::Plant plant(pcfg, air);
+  PlantRig rig(sc);
+  sitl::Plant& plant = rig.plant();
   sitl::PlantNode node(plant, *plant_port, /*publish_truth=*/true);
 
-  app::FlightConfig fcfg;
-  fcfg.vehicle = sc.vehicle;
-  fcfg.trajectory = sc.trajectory;
-  fcfg.estimator = sc.estimator;
-  app::FlightTask fc(fcfg, *fc_port);
+  app::FlightTask fc(flight_config(sc), *fc_port);
 
   const std::uint64_t period_us = static_cast<std::uint64_t>(std::llround(control::kTs_s * 1e6));
-  const std::uint64_t last = static_cast<std::uint64_t>(std::llround(sc.duration_s / control::kTs_s));
+  const std::uint64_t last = last_tick(sc);
   MetricsAccumulator acc;
   RunResult res;
   for (std::uint64_t k = 0;; ++k) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "firmware/app/flight_task.hpp"
@@ -15,6 +16,7 @@
 #include "hal/mem/memory_bus.hpp"
 #include "sitl/plant.hpp"
 #include "sitl/plant_node.hpp"
+#include "sitl/wind_profile.hpp"
 #include "tools/common/metrics.hpp"
 
 namespace windhover::tools {
@@ -22,11 +24,34 @@ namespace windhover::tools {
 struct Scenario {
   trajectory::Kind trajectory = trajectory::Kind::kHelicalLemniscate;
   sitl::PayloadProfile payload = sitl::PayloadProfile::kStep;
+  sitl::WindProfile wind = sitl::WindProfile::kNone;
   estimation::Mode estimator = estimation::Mode::kNominal;
-  std::uint64_t seed = 1;   ///< drives the stochastic models (none are stochastic yet)
+  std::uint64_t seed = 1;   ///< drives the stochastic models (the wind noise)
   double duration_s = 15.0;
   control::VehicleParams vehicle{};
 };
+
+/// The plant side of a scenario: the wind model and the plant that owns the dynamics. The
+/// in-process runner and the plant process (windhover-plant) build it the same way, so both
+/// fly the same physics for the same flags.
+class PlantRig {
+ public:
+  explicit PlantRig(const Scenario& scenario);
+  [[nodiscard]] sitl::Plant& plant() noexcept { return *plant_; }
+  /// The paper's wind model, or null when the scenario has no wind.
+  [[nodiscard]] const sitl::PaperWind* wind() const noexcept { return paper_wind_.get(); }
+
+ private:
+  std::unique_ptr<sitl::PaperWind> paper_wind_;
+  sitl::CalmAir calm_;
+  std::unique_ptr<sitl::Plant> plant_;
+};
+
+/// The flight task's configuration for a scenario (the firmware side; windhover-fc uses it too).
+app::FlightConfig flight_config(const Scenario& scenario);
+
+/// Number of the last sample: samples k = 0 .. last_tick(scenario), t_k = k Ts.
+std::uint64_t last_tick(const Scenario& scenario) noexcept;
 
 /// Everything known about one tick, for logs.
 struct TickRecord {

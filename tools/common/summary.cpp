@@ -1,0 +1,62 @@
+#include "tools/common/summary.hpp"
+
+#include <string>
+
+namespace windhover::tools {
+
+nlohmann::json scenario_json(const Scenario& sc) {
+  nlohmann::json j;
+  j["trajectory"] = std::string(trajectory::name(sc.trajectory));
+  j["payload"] = std::string(sitl::name(sc.payload));
+  j["wind"] = std::string(sitl::name(sc.wind));
+  j["estimator"] = std::string(estimation::name(sc.estimator));
+  j["esc"] = sc.vehicle.reversible_rotors ? "reversible" : "forward-only";
+  j["seed"] = sc.seed;
+  j["duration_s"] = sc.duration_s;
+  return j;
+}
+
+nlohmann::json metrics_json(const Metrics& m) {
+  nlohmann::json j;
+  j["samples"] = m.samples;
+  j["mse_x"] = m.mse_x;
+  j["mse_y"] = m.mse_y;
+  j["mse_z"] = m.mse_z;
+  j["mse_t"] = m.mse_t;
+  j["max_x"] = m.max_x;
+  j["max_y"] = m.max_y;
+  j["max_z"] = m.max_z;
+  j["max_t"] = m.max_t;
+  return j;
+}
+
+nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
+  nlohmann::json j = scenario_json(sc);
+  j.update(metrics_json(r.metrics));
+  j["counters"] = {
+      {"snapshots", r.fc.snapshots},         {"missed_snapshots", r.fc.missed_snapshots},
+      {"rejected_frames", r.fc.rejected_frames}, {"tilt_singular", r.fc.tilt_singular},
+      {"roll_guarded", r.fc.roll_guarded},   {"pitch_guarded", r.fc.pitch_guarded},
+      {"saturated_rotors", r.fc.saturated_rotors}, {"clipped_commands", r.fc.clipped_commands},
+      {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
+      {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
+      {"rx_overflows", r.rx_overflows}};
+  return j;
+}
+
+void print_metrics_table(std::FILE* out, const char* program, const Scenario& sc,
+                         const Metrics& m) {
+  std::fprintf(out, "%s: %s, payload %s, wind %s, estimator %s, %.2f s (%llu samples)\n", program,
+               std::string(trajectory::name(sc.trajectory)).c_str(),
+               std::string(sitl::name(sc.payload)).c_str(), std::string(sitl::name(sc.wind)).c_str(),
+               std::string(estimation::name(sc.estimator)).c_str(), sc.duration_s,
+               static_cast<unsigned long long>(m.samples));
+  std::fprintf(out, "  %-6s %12s %12s %12s %12s\n", "", "x", "y", "z", "T");
+  std::fprintf(out, "  %-6s %12.4f %12.4f %12.4f %12.4f\n", "MSE", m.mse_x, m.mse_y, m.mse_z,
+               m.mse_t);
+  std::fprintf(out, "  %-6s %12.4f %12.4f %12.4f %12.4f\n", "MAX", m.max_x, m.max_y, m.max_z,
+               m.max_t);
+  std::fprintf(out, "  (MSE_T is the mean Euclidean error (24); see docs/results.md)\n");
+}
+
+}  // namespace windhover::tools

@@ -1,0 +1,24 @@
+// The flight summary every flying program prints: a table for people, one JSON object with
+// --json. Keys are part of the interface (README, issue tracker): keep them.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+#include "tools/common/scenario.hpp"
+
+namespace windhover::tools {
+
+/// trajectory, payload, wind, estimator, esc, seed, duration_s.
+nlohmann::json scenario_json(const Scenario& scenario);
+/// samples, mse_x .. mse_t, max_x .. max_t (the paper's names).
+nlohmann::json metrics_json(const Metrics& metrics);
+/// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators".
+nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
+
+/// The human-readable table (title line, MSE and MAX rows).
+void print_metrics_table(std::FILE* out, const char* program, const Scenario& scenario,
+                         const Metrics& metrics);
+
+}  // namespace windhover::tools
