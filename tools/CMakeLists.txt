@@ -7,3 +7,8 @@ add_subdirectory(campaign)  # windhover-campaign
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qformat/CMakeLists.txt)
   add_subdirectory(qformat)  # windhover-qformat: prints the fixed-point format table
 endif()
+if(TARGET windhover_hal_socketcan)
+  add_subdirectory(canproc)   # shared pieces of the two-process programs
+  add_subdirectory(fc)        # windhover-fc: the firmware on SocketCAN
+  add_subdirectory(plant)     # windhover-plant: the plant process on SocketCAN
+endif()

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Runs one command where a CAN interface vcan0 is up, and exits with the command's status.
+#
+#   tools/uml/run-in-uml.sh [--mem SIZE] [--] CMD [ARG...]
+#
+# Where the host already has vcan0 (a kernel with CAN), CMD runs directly. Otherwise (a kernel
+# without AF_CAN, as on the development and CI machines) it boots user-mode Linux once with
+# the host file system as its root, loads can, can-raw, can-dev and vcan, brings up vcan0,
+# runs CMD in the current directory with the caller's PATH, HOME and WINDHOVER_*/GTEST_*
+# variables, and halts. UML's own exit status does not carry CMD's, so the init script writes
+# it to a file on the host file system and this script exits with it.
+#
+# WINDHOVER_VCAN=auto (default) | host (require the host's vcan0) | uml (always boot UML).
+# WINDHOVER_UML_TIMEOUT: seconds before the UML run is killed (default 900).
+# Exit codes: CMD's own; 125 when there is neither a usable vcan0 nor a working UML.
+set -euo pipefail
+
+mem=512M
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --mem) mem="$2"; shift 2 ;;
+    --) shift; break ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    *) break ;;
+  esac
+done
+if [ $# -eq 0 ]; then
+  echo "run-in-uml.sh: no command given (see --help)" >&2
+  exit 125
+fi
+
+host_has_vcan0() {
+  # ARPHRD_CAN = 280; IFF_UP = 0x1.
+  [ -r /sys/class/net/vcan0/type ] && [ "$(cat /sys/class/net/vcan0/type)" = 280 ] &&
+    [ $(( $(cat /sys/class/net/vcan0/flags) & 1 )) -eq 1 ]
+}
+
+mode="${WINDHOVER_VCAN:-auto}"
+case "$mode" in
+  auto|host|uml) ;;
+  *) echo "run-in-uml.sh: WINDHOVER_VCAN must be auto, host or uml, not '$mode'" >&2; exit 125 ;;
+esac
+if [ "$mode" != uml ] && host_has_vcan0; then
+  exec "$@"
+fi
+if [ "$mode" = host ]; then
+  echo "run-in-uml.sh: WINDHOVER_VCAN=host but the host has no vcan0 that is up" >&2
+  exit 125
+fi
+
+uml="$(command -v linux.uml || true)"
+if [ -z "$uml" ]; then
+  echo "run-in-uml.sh: the host has no vcan0 and user-mode Linux is not installed" \
+       "(Debian package user-mode-linux); cannot run CAN tests" >&2
+  exit 125
+fi
+modules="/usr/lib/uml/modules/$("$uml" --version 2>/dev/null | tail -n1 | tr -d '[:space:]')"
+if [ ! -d "$modules" ]; then
+  # --version prints the kernel release; fall back to the one module tree the package ships.
+  modules="$(find /usr/lib/uml/modules -mindepth 1 -maxdepth 1 -type d | head -n1)"
+fi
+if [ -z "$modules" ] || [ ! -d "$modules/kernel" ]; then
+  echo "run-in-uml.sh: no UML kernel modules under /usr/lib/uml/modules" >&2
+  exit 125
+fi
+
+work="$(mktemp -d /tmp/windhover-uml.XXXXXX)"
+uml_pid=""
+cleanup() {
+  if [ -n "$uml_pid" ] && kill -0 "$uml_pid" 2>/dev/null; then kill -9 "$uml_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+# The command and the environment, quoted for the shell inside.
+printf '%q ' "$@" > "$work/cmd"
+{
+  for v in PATH HOME LANG LC_ALL TERM TMPDIR; do
+    if [ -n "${!v:-}" ]; then printf 'export %s=%q\n' "$v" "${!v}"; fi
+  done
+  while IFS= read -r v; do printf 'export %s=%q\n' "$v" "${!v}"; done \
+    < <(compgen -e | grep -E '^(WINDHOVER_|GTEST_|ASAN_|UBSAN_)' || true)
+  printf 'cd %q\n' "$PWD"
+} > "$work/env"
+
+cat > "$work/init" <<EOF
+#!/bin/sh
+# PID 1 inside UML. Everything it reports goes to files on the host file system.
+export PATH=/usr/sbin:/usr/bin:/sbin:/bin
+fail() { echo "\$1" > "$work/setup-error"; echo 125 > "$work/rc"; halt -f; echo o > /proc/sysrq-trigger; }
+mount -t proc proc /proc || fail "mount /proc failed"
+mount -t sysfs sysfs /sys || fail "mount /sys failed"
+ip link set lo up
+for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko; do
+  insmod "$modules/kernel/\$m" || fail "insmod \$m failed"
+done
+ip link add dev vcan0 type vcan || fail "ip link add vcan0 failed"
+ip link set up vcan0 || fail "ip link set up vcan0 failed"
+. "$work/env"
+/bin/bash -c "\$(cat "$work/cmd")" > "$work/output" 2>&1 < /dev/null
+echo \$? > "$work/rc"
+sync
+halt -f
+echo o > /proc/sysrq-trigger
+EOF
+chmod +x "$work/init"
+
+start=$(date +%s.%N)
+# con0 on fds: UML refuses to start without a console; its messages go to console.log.
+timeout --kill-after=10 "${WINDHOVER_UML_TIMEOUT:-900}" \
+  "$uml" "mem=$mem" rootfstype=hostfs rootflags=/ rw "init=$work/init" "uml_dir=$work" \
+  con=null con0=fd:0,fd:1 < /dev/null > "$work/console.log" 2>&1 &
+uml_pid=$!
+wait "$uml_pid" || true
+uml_pid=""
+end=$(date +%s.%N)
+
+[ -f "$work/output" ] && cat "$work/output"
+if [ ! -s "$work/rc" ]; then
+  echo "run-in-uml.sh: user-mode Linux ended without reporting an exit code; its console:" >&2
+  tail -n 40 "$work/console.log" >&2
+  exit 125
+fi
+if [ -f "$work/setup-error" ]; then
+  echo "run-in-uml.sh: setting up vcan0 inside user-mode Linux failed: $(cat "$work/setup-error")" >&2
+  tail -n 20 "$work/console.log" >&2
+fi
+rc="$(cat "$work/rc")"
+printf 'run-in-uml.sh: command exited %s inside user-mode Linux (%.1f s including boot)\n' \
+  "$rc" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" >&2
+exit "$rc"
