@@ -11,4 +11,5 @@ if(TARGET windhover_hal_socketcan)
   add_subdirectory(canproc)   # shared pieces of the two-process programs
   add_subdirectory(fc)        # windhover-fc: the firmware on SocketCAN
   add_subdirectory(plant)     # windhover-plant: the plant process on SocketCAN
+  add_subdirectory(bench)     # windhover-canbench: SocketCAN throughput and round-trip latency
 endif()

@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <utility>
@@ -51,6 +52,23 @@ WaitResult poll_for(int fd, short events, std::int64_t timeout_us) noexcept {
 }
 
 }  // namespace
+
+struct SocketCanPort::RxBatch {
+  static constexpr std::size_t kFrames = 32;
+  static constexpr std::size_t kControlBytes =
+      CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t));
+  std::array<can_frame, kFrames> frames{};
+  std::array<iovec, kFrames> iov{};
+  std::array<mmsghdr, kFrames> msgs{};
+  alignas(cmsghdr) std::array<std::array<char, kControlBytes>, kFrames> control{};
+  std::size_t count = 0;  ///< frames in the batch
+  std::size_t next = 0;   ///< next one to hand out
+  bool drained = false;   ///< the last read returned less than a full batch: socket was empty
+  std::int64_t rt_to_mono_us = 0;  ///< CLOCK_MONOTONIC - CLOCK_REALTIME when it was read
+};
+
+SocketCanPort::SocketCanPort(int fd, std::string iface)
+    : fd_(fd), rx_(std::make_unique<RxBatch>()), iface_(std::move(iface)) {}
 
 std::uint64_t monotonic_now_us() noexcept {
   timespec ts{};
@@ -218,25 +236,55 @@ void SocketCanPort::account_error_frame(const CanFrame& f) noexcept {
   }
 }
 
-bool SocketCanPort::receive(ReceivedFrame& out) noexcept {
+bool SocketCanPort::read_batch() noexcept {
+  RxBatch& b = *rx_;
+  for (std::size_t i = 0; i < RxBatch::kFrames; ++i) {
+    b.iov[i] = {&b.frames[i], sizeof(can_frame)};
+    msghdr& m = b.msgs[i].msg_hdr;
+    m = msghdr{};
+    m.msg_iov = &b.iov[i];
+    m.msg_iovlen = 1;
+    m.msg_control = b.control[i].data();
+    m.msg_controllen = RxBatch::kControlBytes;
+  }
   for (;;) {
-    can_frame cf{};
-    iovec iov{&cf, sizeof(cf)};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
-    msghdr msg{};
-    msg.msg_iov = &iov;
-    msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof(control);
-    const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-    if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK) return false;
-      if (errno == EINTR) continue;
+    const int n = ::recvmmsg(fd_, b.msgs.data(), RxBatch::kFrames, MSG_DONTWAIT, nullptr);
+    if (n > 0) {
+      b.count = static_cast<std::size_t>(n);
+      b.next = 0;
+      b.drained = b.count < RxBatch::kFrames;
+      // One clock pair per batch converts every stamp in it.
+      const std::uint64_t rt = realtime_now_us();
+      const std::uint64_t mono = monotonic_now_us();
+      b.rt_to_mono_us = static_cast<std::int64_t>(mono) - static_cast<std::int64_t>(rt);
+      return true;
+    }
+    if (n == 0) return false;
+    if (errno == EINTR) continue;
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
       stats_.last_errno = errno;
       ++stats_.receive_errors;
-      return false;
     }
-    if (n != static_cast<ssize_t>(sizeof(cf)) || cf.len > CAN_MAX_DLEN) {
+    return false;
+  }
+}
+
+bool SocketCanPort::receive(ReceivedFrame& out) noexcept {
+  RxBatch& b = *rx_;
+  for (;;) {
+    if (b.next == b.count) {
+      // A short batch emptied the socket a moment ago: report "nothing" once instead of
+      // spending a system call to learn it again; wait_readable() clears this.
+      if (b.drained) {
+        b.drained = false;
+        return false;
+      }
+      if (!read_batch()) return false;
+    }
+    const std::size_t i = b.next++;
+    const can_frame& cf = b.frames[i];
+    msghdr& msg = b.msgs[i].msg_hdr;
+    if (b.msgs[i].msg_len != sizeof(can_frame) || cf.len > CAN_MAX_DLEN) {
       ++stats_.malformed;
       continue;
     }
@@ -256,12 +304,8 @@ bool SocketCanPort::receive(ReceivedFrame& out) noexcept {
         last_drop_count_ = drops;
       }
     }
-    const std::uint64_t now_rt = realtime_now_us();
-    const std::uint64_t now_mono = monotonic_now_us();
-    if (stamp_rt_us == 0) stamp_rt_us = now_rt;  // no stamp: the read time is the best left
-    // Same instant on the monotonic clock: subtract the age the frame has now.
-    const std::uint64_t age_us = now_rt > stamp_rt_us ? now_rt - stamp_rt_us : 0;
-    const std::uint64_t stamp_mono_us = now_mono > age_us ? now_mono - age_us : 0;
+    if (stamp_rt_us == 0) stamp_rt_us = realtime_now_us();  // no stamp: read time is the best left
+    const std::int64_t mono = static_cast<std::int64_t>(stamp_rt_us) + b.rt_to_mono_us;
 
     CanFrame f;
     f.error = (cf.can_id & CAN_ERR_FLAG) != 0;
@@ -284,12 +328,14 @@ bool SocketCanPort::receive(ReceivedFrame& out) noexcept {
     else ++stats_.frames_received;
     last_realtime_us_ = stamp_rt_us;
     out.frame = f;
-    out.timestamp_us = stamp_mono_us;
+    out.timestamp_us = mono > 0 ? static_cast<std::uint64_t>(mono) : 0;
     return true;
   }
 }
 
 WaitResult SocketCanPort::wait_readable(std::int64_t timeout_us) noexcept {
+  if (rx_->next < rx_->count) return WaitResult::kReadable;  // frames already taken off the socket
+  rx_->drained = false;
   return poll_for(fd_, POLLIN, timeout_us);
 }
 

@@ -8,6 +8,8 @@
 //   instant on CLOCK_MONOTONIC (the clock the HAL promises), the realtime value stays available
 //   for logs.
 // - Non-blocking: send() and receive() never block; wait_readable() polls with a timeout.
+//   receive() takes frames off the socket in batches (recvmmsg): under user-mode Linux every
+//   system call costs tens of microseconds, and a tick brings about ten frames.
 // - Error frames (CAN_RAW_ERR_FILTER) are counted by class and handed to the caller like any
 //   frame (CanFrame::error), so nothing is ignored silently; bus-off is a state: while the
 //   controller is bus-off (CAN_ERR_BUSOFF seen, no CAN_ERR_RESTARTED since) send() refuses
@@ -122,10 +124,15 @@ class SocketCanPort final : public CanPort {
   [[nodiscard]] int fd() const noexcept { return fd_; }
 
  private:
-  SocketCanPort(int fd, std::string iface) noexcept : fd_(fd), iface_(std::move(iface)) {}
+  struct RxBatch;  // recvmmsg buffers (OS types stay out of this header)
+
+  SocketCanPort(int fd, std::string iface);
   void account_error_frame(const CanFrame& frame) noexcept;
+  /// Refills the batch; false when the socket had nothing (or failed).
+  bool read_batch() noexcept;
 
   int fd_ = -1;
+  std::unique_ptr<RxBatch> rx_;
   std::string iface_;
   BusObserver* observer_ = nullptr;
   std::uint64_t last_realtime_us_ = 0;

@@ -54,7 +54,7 @@ struct SetWatcher {
   std::uint64_t last_frame_us = 0;       ///< monotonic time of the last frame from the bus
 
   void on_frame(const windhover::hal::ReceivedFrame& rf) {
-    last_frame_us = sc::monotonic_now_us();
+    last_frame_us = rf.timestamp_us;
     const std::uint32_t before = sensors.counters().snapshots;
     if (sensors.on_frame(rf.frame) == windhover::can::RxStatus::kUnknownId) {
       truth.on_frame(rf.frame);

@@ -72,7 +72,7 @@ struct BusWatch {
   std::uint64_t last_frame_us = 0;
 
   void on_frame(const windhover::hal::ReceivedFrame& rf) {
-    last_frame_us = sc::monotonic_now_us();
+    last_frame_us = rf.timestamp_us;
     dc::RawCommand cmd;
     dc::TransferInfo info;
     if (dc::decode_raw_command(rf.frame, cmd, info) == dc::Status::kOk) {

@@ -12,6 +12,8 @@
 #
 # WINDHOVER_VCAN=auto (default) | host (require the host's vcan0) | uml (always boot UML).
 # WINDHOVER_UML_TIMEOUT: seconds before the UML run is killed (default 900).
+# WINDHOVER_UML_SCHED: command prefix for host scheduling (default: "chrt -f 10" when
+#   permitted, else "nice -n -10" when permitted, else none; set it empty for none).
 # Exit codes: CMD's own; 125 when there is neither a usable vcan0 nor a working UML.
 set -euo pipefail
 
@@ -20,7 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --mem) mem="$2"; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -107,7 +109,17 @@ chmod +x "$work/init"
 
 start=$(date +%s.%N)
 # con0 on fds: UML refuses to start without a console; its messages go to console.log.
-timeout --kill-after=10 "${WINDHOVER_UML_TIMEOUT:-900}" \
+# Host scheduling of the UML processes. The real-time tests inside measure lateness, and a
+# UML that queues behind other work on the host (a compile on the same two cores) shows host
+# stalls of 100 ms, not its own timing. UML runs one guest task at a time, so SCHED_FIFO costs
+# the host at most one core while UML computes; when that is not permitted, a raised nice.
+sched="${WINDHOVER_UML_SCHED-}"
+if [ -z "${WINDHOVER_UML_SCHED+set}" ]; then
+  if chrt -f 10 true 2>/dev/null; then sched="chrt -f 10"
+  elif [ "$(nice -n -10 nice 2>/dev/null)" = "-10" ]; then sched="nice -n -10"
+  fi
+fi
+$sched timeout --kill-after=10 "${WINDHOVER_UML_TIMEOUT:-900}" \
   "$uml" "mem=$mem" rootfstype=hostfs rootflags=/ rw "init=$work/init" "uml_dir=$work" \
   con=null con0=fd:0,fd:1 < /dev/null > "$work/console.log" 2>&1 &
 uml_pid=$!
@@ -126,6 +138,6 @@ if [ -f "$work/setup-error" ]; then
   tail -n 20 "$work/console.log" >&2
 fi
 rc="$(cat "$work/rc")"
-printf 'run-in-uml.sh: command exited %s inside user-mode Linux (%.1f s including boot)\n' \
-  "$rc" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" >&2
+printf 'run-in-uml.sh: command exited %s inside user-mode Linux (%.1f s including boot; host scheduling: %s)\n' \
+  "$rc" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')" "${sched:-default}" >&2
 exit "$rc"

@@ -1,0 +1,426 @@
+// End-to-end tier: windhover-fc and windhover-plant as separate processes on vcan0, against
+// the in-process reference (windhover-sim), candump and python-can. Runs where vcan0 is up
+// (tools/uml/run-in-uml.sh boots user-mode Linux for it); without vcan0 these tests fail.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.hpp"
+#include "firmware/can/dronecan.hpp"
+#include "hal/socketcan/socketcan_port.hpp"
+#include "sitl/esc.hpp"
+#include "tools/common/candump_log.hpp"
+
+namespace windhover {
+namespace {
+
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using testing::Child;
+using testing::slurp;
+
+std::string iface() {
+  const char* e = std::getenv("WINDHOVER_VCAN_IFACE");
+  return e != nullptr ? e : "vcan0";
+}
+std::string bin(const std::string& name) { return std::string(WINDHOVER_BIN_DIR) + "/" + name; }
+
+nlohmann::json read_json(const fs::path& p) {
+  const std::string s = slurp(p);
+  try {
+    return nlohmann::json::parse(s);
+  } catch (const nlohmann::json::exception& e) {
+    ADD_FAILURE() << p << " is not one JSON object: " << e.what() << "\n" << s;
+    return nlohmann::json::object();
+  }
+}
+
+std::vector<tools::CandumpRecord> read_log(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in.good()) << "cannot read " << p;
+  tools::CandumpReader reader(in);
+  std::vector<tools::CandumpRecord> out;
+  tools::CandumpRecord r;
+  tools::CandumpError err;
+  for (;;) {
+    const auto res = reader.next(r, err);
+    if (res == tools::CandumpReader::Result::kEof) break;
+    if (res == tools::CandumpReader::Result::kError) {
+      ADD_FAILURE() << p << ": " << err.to_string();
+      continue;
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+bool is_raw_command(const hal::CanFrame& f) {
+  can::dronecan::RawCommand cmd;
+  can::dronecan::TransferInfo info;
+  return can::dronecan::decode_raw_command(f, cmd, info) == can::dronecan::Status::kOk;
+}
+
+std::vector<hal::CanFrame> raw_commands(const std::vector<tools::CandumpRecord>& log) {
+  std::vector<hal::CanFrame> out;
+  for (const auto& r : log) {
+    if (is_raw_command(r.frame)) out.push_back(r.frame);
+  }
+  return out;
+}
+
+// Receivers registered on the interface (/proc/net/can/rcvlist_*): tells when candump, which
+// prints nothing when it is ready, has bound its socket.
+std::size_t receivers_on(const std::string& name) {
+  std::size_t n = 0;
+  for (const char* list : {"/proc/net/can/rcvlist_all", "/proc/net/can/rcvlist_fil",
+                           "/proc/net/can/rcvlist_sff", "/proc/net/can/rcvlist_eff"}) {
+    std::istringstream in(slurp(list));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream words(line);
+      std::string first;
+      words >> first;
+      if (first == name) ++n;
+    }
+  }
+  return n;
+}
+
+std::vector<std::string> fc_cmd(const fs::path& dir, const std::string& mode,
+                                std::vector<std::string> extra = {}) {
+  std::vector<std::string> v = {bin("windhover-fc"), "--iface", iface(), "--mode", mode, "--json",
+                                "--start-timeout", "60", "--idle-exit", "1"};
+  if (mode == "realtime") v.insert(v.end(), {"--rt-priority", "50"});
+  (void)dir;
+  v.insert(v.end(), extra.begin(), extra.end());
+  return v;
+}
+
+std::vector<std::string> plant_cmd(const std::string& mode, std::vector<std::string> extra = {}) {
+  std::vector<std::string> v = {bin("windhover-plant"), "--iface", iface(), "--mode", mode, "--json",
+                                "--start-timeout", "60"};
+  if (mode == "realtime") v.insert(v.end(), {"--rt-priority", "60"});
+  v.insert(v.end(), extra.begin(), extra.end());
+  return v;
+}
+
+// ---- One lockstep flight of the default scenario, recorded three ways ----------------------
+
+struct LockstepRun {
+  fs::path dir;
+  int sim_rc = -1, fc_rc = -1, plant_rc = -1, candump_rc = -1;
+  fs::path candump_log;
+  double wall_s = 0.0;
+};
+
+class LockstepFlight : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    run_ = new LockstepRun;
+    LockstepRun& r = *run_;
+    r.dir = testing::test_dir("lockstep");
+    r.sim_rc = testing::run({bin("windhover-sim"), "--trace", (r.dir / "sim.log").string(), "--json"},
+                            r.dir / "sim.json", r.dir / "sim.err", seconds(120));
+
+    const std::size_t before = receivers_on(iface());
+    Child candump({"candump", "-l", iface()}, r.dir / "candump.out", r.dir / "candump.err", r.dir);
+    const auto until = std::chrono::steady_clock::now() + seconds(20);
+    while (receivers_on(iface()) <= before && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    Child fc(fc_cmd(r.dir, "lockstep", {"--log", (r.dir / "fc.log").string()}), r.dir / "fc.json",
+             r.dir / "fc.err");
+    if (!fc.wait_for_stderr("ready on", seconds(30))) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    Child plant(plant_cmd("lockstep", {"--log", (r.dir / "plant.log").string()}),
+                r.dir / "plant.json", r.dir / "plant.err");
+    r.plant_rc = plant.wait(seconds(300));
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.fc_rc = fc.wait(seconds(30));
+    candump.signal(SIGINT);
+    r.candump_rc = candump.wait(seconds(10));
+    for (const auto& e : fs::directory_iterator(r.dir)) {
+      if (e.path().filename().string().rfind("candump-", 0) == 0) r.candump_log = e.path();
+    }
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    run_ = nullptr;
+  }
+  void SetUp() override {
+    const LockstepRun& r = *run_;
+    ASSERT_EQ(r.sim_rc, 0) << slurp(r.dir / "sim.err");
+    ASSERT_EQ(r.plant_rc, 0) << slurp(r.dir / "plant.err");
+    ASSERT_EQ(r.fc_rc, 0) << slurp(r.dir / "fc.err");
+  }
+  static LockstepRun* run_;
+};
+LockstepRun* LockstepFlight::run_ = nullptr;
+
+TEST_F(LockstepFlight, RotorCommandFramesAreByteIdenticalToTheInProcessRun) {
+  const LockstepRun& r = *run_;
+  const auto sim = read_log(r.dir / "sim.log");
+  const auto plant = read_log(r.dir / "plant.log");
+  const nlohmann::json pj = read_json(r.dir / "plant.json");
+  const nlohmann::json sj = read_json(r.dir / "sim.json");
+  std::cout << "lockstep flight over " << iface() << ": " << r.wall_s << " s wall, "
+            << plant.size() << " frames\n";
+
+  const auto sim_cmds = raw_commands(sim);
+  const auto bus_cmds = raw_commands(plant);
+  ASSERT_EQ(sim_cmds.size(), 1500u);
+  // The fc also answers the last snapshot, which the in-process run never asks for; the
+  // plant waits for that answer (lockstep.final_answers) but no integration follows it.
+  ASSERT_EQ(pj["lockstep"]["final_answers"], 1);
+  ASSERT_EQ(bus_cmds.size(), sim_cmds.size() + 1);
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < sim_cmds.size(); ++i) {
+    const auto a = tools::format_candump_frame(sim_cmds[i]);
+    const auto b = tools::format_candump_frame(bus_cmds[i]);
+    ASSERT_TRUE(a && b);
+    if (*a != *b && differing++ < 5) ADD_FAILURE() << "command " << i << ": " << *b << " vs " << *a;
+  }
+  EXPECT_EQ(differing, 0u);
+
+  // Not only the commands: with the fc up before the plant (no repeated first snapshot),
+  // every frame of the in-process trace is on the bus with the same bytes, in the same order.
+  // One exception to the order: the fc sends NodeStatus right after a RawCommand, and the
+  // plant, woken by that command, may publish its next snapshot first. So the heartbeats are
+  // compared as their own sequence.
+  ASSERT_EQ(pj["lockstep"]["preflight_publishes"], 1);
+  const auto split = [](const std::vector<tools::CandumpRecord>& log) {
+    std::pair<std::vector<hal::CanFrame>, std::vector<hal::CanFrame>> out;
+    for (const auto& rec : log) {
+      can::dronecan::NodeStatus ns;
+      can::dronecan::TransferInfo info;
+      const bool heartbeat =
+          can::dronecan::decode_node_status(rec.frame, ns, info) == can::dronecan::Status::kOk;
+      (heartbeat ? out.second : out.first).push_back(rec.frame);
+    }
+    return out;
+  };
+  const auto [sim_frames, sim_heartbeats] = split(sim);
+  const auto [bus_frames, bus_heartbeats] = split(plant);
+  ASSERT_EQ(bus_frames.size(), sim_frames.size() + 1);  // + the final answer
+  for (std::size_t i = 0; i < sim_frames.size(); ++i) {
+    ASSERT_EQ(bus_frames[i], sim_frames[i]) << "frame " << i << " of " << sim_frames.size();
+  }
+  ASSERT_EQ(sim_heartbeats.size(), 15u);  // NodeStatus at t = 0, 1, ..., 14 s
+  ASSERT_EQ(bus_heartbeats.size(), 16u);  // + t = 15 s, sent with the final answer
+  for (std::size_t i = 0; i < sim_heartbeats.size(); ++i) {
+    EXPECT_EQ(bus_heartbeats[i], sim_heartbeats[i]) << "NodeStatus " << i;
+  }
+  EXPECT_EQ(pj["lockstep"]["command_timeouts"], 0);
+  // Same physics, same firmware config: the plant's metrics equal windhover-sim's to the bit.
+  for (const char* k : {"samples", "mse_x", "mse_y", "mse_z", "mse_t", "max_x", "max_y", "max_z", "max_t"}) {
+    EXPECT_EQ(pj[k], sj[k]) << k;
+  }
+  EXPECT_EQ(pj["counters"]["esc_commands"], sj["counters"]["esc_commands"]);
+  EXPECT_EQ(pj["trajectory"], sj["trajectory"]);
+}
+
+TEST_F(LockstepFlight, CandumpTheProcessLogsAndPythonCanAgreeFrameForFrame) {
+  const LockstepRun& r = *run_;
+  ASSERT_EQ(r.candump_rc, 0) << slurp(r.dir / "candump.err");
+  ASSERT_FALSE(r.candump_log.empty()) << "candump -l wrote no candump-*.log in " << r.dir;
+  const auto cd = read_log(r.candump_log);
+  const auto fc = read_log(r.dir / "fc.log");
+  const auto plant = read_log(r.dir / "plant.log");
+  ASSERT_GT(cd.size(), 16000u);  // 1501 ticks x (8 sensor + 2 truth + 1 command) + heartbeats
+  ASSERT_EQ(fc.size(), cd.size());
+  ASSERT_EQ(plant.size(), cd.size());
+  for (std::size_t i = 0; i < cd.size(); ++i) {
+    // Each frame was stamped once by the kernel; all three sockets report that stamp.
+    ASSERT_EQ(fc[i].timestamp_us, cd[i].timestamp_us) << "fc frame " << i;
+    ASSERT_EQ(fc[i].frame, cd[i].frame) << "fc frame " << i;
+    ASSERT_EQ(plant[i].timestamp_us, cd[i].timestamp_us) << "plant frame " << i;
+    ASSERT_EQ(plant[i].frame, cd[i].frame) << "plant frame " << i;
+    ASSERT_EQ(cd[i].iface, iface());
+  }
+  // Even the text is the same: the writer formats as candump -l does.
+  EXPECT_EQ(slurp(r.dir / "fc.log"), slurp(r.candump_log));
+  EXPECT_EQ(slurp(r.dir / "plant.log"), slurp(r.candump_log));
+  const nlohmann::json fj = read_json(r.dir / "fc.json");
+  EXPECT_EQ(fj["log_lines"], cd.size());
+  EXPECT_EQ(fj["steps"], 1501);
+  EXPECT_EQ(fj["exit"], "idle");
+  EXPECT_EQ(fj["flight"]["rejected_frames"], 0);
+  EXPECT_EQ(fj["port"]["kernel_drops"], 0);
+
+  // python-can reads all three logs to the same frames, and to the frames our reader sees.
+  const fs::path canon = r.dir / "python_can.txt";
+  const int rc = testing::run({"/usr/bin/python3", std::string(WINDHOVER_SOURCE_DIR) + "/tests/vcan/check_logs.py",
+                               canon.string(), r.candump_log.string(), (r.dir / "fc.log").string(),
+                               (r.dir / "plant.log").string()},
+                              r.dir / "py.out", r.dir / "py.err", seconds(120));
+  ASSERT_EQ(rc, 0) << slurp(r.dir / "py.out") << slurp(r.dir / "py.err");
+  std::cout << slurp(r.dir / "py.out");
+  std::istringstream py(slurp(canon));
+  std::string line;
+  std::size_t i = 0;
+  for (; std::getline(py, line); ++i) {
+    ASSERT_LT(i, cd.size());
+    const hal::CanFrame& f = cd[i].frame;
+    std::ostringstream ours;
+    ours << cd[i].timestamp_us << ' ' << f.id << ' ' << int(f.extended) << ' ' << int(f.remote) << ' '
+         << int(f.error) << ' ' << int(f.len);
+    std::string data = tools::format_candump_frame(f).value_or("");
+    data = data.substr(data.find('#') + 1);
+    if (!data.empty()) ours << ' ' << data;
+    ASSERT_EQ(line, ours.str()) << "frame " << i;
+  }
+  EXPECT_EQ(i, cd.size());
+}
+
+// ---- Start order, kills, real time ---------------------------------------------------------
+
+TEST(TwoProcess, PlantStartedFirstWaitsForTheFcAndTheCommandsStillMatch) {
+  const fs::path dir = testing::test_dir("start-order");
+  ASSERT_EQ(testing::run({bin("windhover-sim"), "--duration", "2", "--trace", (dir / "sim.log").string()},
+                         dir / "sim.out", dir / "sim.err", seconds(60)),
+            0);
+  Child plant(plant_cmd("lockstep", {"--duration", "2", "--log", (dir / "plant.log").string()}),
+              dir / "plant.json", dir / "plant.err");
+  std::this_thread::sleep_for(milliseconds(700));  // the plant repeats its first snapshot meanwhile
+  ASSERT_TRUE(plant.running());
+  Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const nlohmann::json pj = read_json(dir / "plant.json");
+  EXPECT_GT(pj["lockstep"]["preflight_publishes"].get<int>(), 1);
+  const auto sim_cmds = raw_commands(read_log(dir / "sim.log"));
+  const auto bus_cmds = raw_commands(read_log(dir / "plant.log"));
+  ASSERT_EQ(sim_cmds.size(), 200u);
+  ASSERT_EQ(bus_cmds.size(), 201u);
+  for (std::size_t i = 0; i < sim_cmds.size(); ++i) ASSERT_EQ(bus_cmds[i], sim_cmds[i]) << i;
+}
+
+TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulatedTime) {
+  const fs::path dir = testing::test_dir("kill-lockstep");
+  Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  Child plant(plant_cmd("lockstep", {"--duration", "6", "--step-timeout-ms", "300"}),
+              dir / "plant.json", dir / "plant.err");
+  std::this_thread::sleep_for(milliseconds(800));
+  ASSERT_TRUE(plant.running()) << "the flight ended before the fc was killed";
+  fc.signal(SIGKILL);
+  EXPECT_EQ(fc.wait(seconds(10)), 128 + SIGKILL);
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  const nlohmann::json j = read_json(dir / "plant.json");
+  std::cout << "lockstep kill: " << j["esc"].dump() << " " << j["lockstep"].dump() << "\n";
+  EXPECT_EQ(j["outcome"], "flown");
+  EXPECT_EQ(j["ticks"], 601);  // the plant flew on to the end without the fc
+  const auto commands = j["counters"]["esc_commands"].get<std::uint64_t>();
+  EXPECT_GT(commands, 10u);
+  EXPECT_LT(commands, 590u);
+  EXPECT_EQ(j["lockstep"]["command_timeouts"], 1);
+  EXPECT_EQ(j["esc"]["timeouts"], 1);
+  EXPECT_TRUE(j["esc"]["timed_out_at_end"].get<bool>());
+  // Simulated time: the last command came in tick n-1 (stamped t_{n-1}); the ESCs stop at the
+  // first tick whose age reaches 200 ms, i.e. exactly 20 ticks later.
+  EXPECT_EQ(j["esc"]["stop_after_last_command_us"], sitl::kEscTimeout_us);
+  EXPECT_EQ(j["esc"]["stopped_at_tick"].get<std::uint64_t>(), commands - 1 + 20);
+  for (const auto& w : j["esc"]["final_rotor_speeds_radps"]) EXPECT_EQ(w.get<double>(), 0.0);
+}
+
+TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
+  const fs::path dir = testing::test_dir("kill-realtime");
+  Child fc(fc_cmd(dir, "realtime"), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  Child plant(plant_cmd("realtime", {"--duration", "3"}), dir / "plant.json", dir / "plant.err");
+  std::this_thread::sleep_for(milliseconds(1500));
+  ASSERT_TRUE(plant.running());
+  const std::uint64_t kill_us = hal::socketcan::monotonic_now_us();
+  fc.signal(SIGKILL);
+  EXPECT_EQ(fc.wait(seconds(10)), 128 + SIGKILL);
+  ASSERT_EQ(plant.wait(seconds(60)), 0) << plant.err();
+  const nlohmann::json j = read_json(dir / "plant.json");
+  const auto& esc = j["esc"];
+  const auto last_cmd = esc["last_command_us"].get<std::uint64_t>();
+  const auto stopped = esc["motors_stopped_us"].get<std::uint64_t>();
+  const auto after_cmd = esc["stop_after_last_command_us"].get<std::uint64_t>();
+  const auto window_late = j["realtime"]["command_window"]["worst_lateness_us"].get<std::uint64_t>();
+  std::cout << "realtime kill: motors stopped " << after_cmd << " us after the last command, "
+            << static_cast<std::int64_t>(stopped - kill_us) << " us after SIGKILL (ESC timeout "
+            << sitl::kEscTimeout_us << " us, tick 10000 us, worst window lateness " << window_late
+            << " us)\n";
+  EXPECT_EQ(j["outcome"], "flown");
+  EXPECT_EQ(j["ticks"], 301);
+  EXPECT_EQ(esc["clock"], "monotonic");
+  EXPECT_EQ(esc["timeouts"], 1);
+  EXPECT_TRUE(esc["timed_out_at_end"].get<bool>());
+  EXPECT_GT(j["counters"]["esc_commands"].get<int>(), 50);  // it flew before the kill
+  EXPECT_LE(last_cmd, kill_us);
+  EXPECT_GT(stopped, kill_us);
+  // The ESCs check once per 10 ms tick: they stop at the first tick whose command age is
+  // >= 200 ms, so within one tick (plus that tick's own lateness) past the timeout.
+  EXPECT_GE(after_cmd, sitl::kEscTimeout_us);
+  EXPECT_LE(after_cmd, sitl::kEscTimeout_us + 10'000 + window_late);
+  EXPECT_LE(stopped - kill_us, after_cmd);
+  for (const auto& w : esc["final_rotor_speeds_radps"]) EXPECT_EQ(w.get<double>(), 0.0);
+}
+
+TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
+  const fs::path dir = testing::test_dir("realtime");
+  Child fc(fc_cmd(dir, "realtime"), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  Child plant(plant_cmd("realtime"), dir / "plant.json", dir / "plant.err");
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const nlohmann::json p = read_json(dir / "plant.json");
+  const nlohmann::json f = read_json(dir / "fc.json");
+  const auto& frt = f["realtime"];
+  const auto& prt = p["realtime"];
+  std::cout << "realtime 15 s flight on " << iface() << ":\n"
+            << "  fc: " << frt["late_ticks"] << " late ticks (> " << frt["late_threshold_us"]
+            << " us) of " << frt["ticks"] << ", worst lateness " << frt["worst_lateness_us"]
+            << " us, median " << frt["median_lateness_us"] << " us, p99 " << frt["p99_lateness_us"]
+            << " us, overruns " << frt["overruns"] << "\n"
+            << "  plant: publish " << prt["publish"].dump() << "\n"
+            << "  plant: command window " << prt["command_window"].dump() << ", stale ticks "
+            << prt["stale_ticks"] << "\n"
+            << "  tracking: mse_t " << p["mse_t"] << " max_t " << p["max_t"] << "\n";
+  ::testing::Test::RecordProperty("fc_late_ticks", frt["late_ticks"].get<int>());
+  ::testing::Test::RecordProperty("fc_worst_lateness_us", frt["worst_lateness_us"].get<int>());
+  ::testing::Test::RecordProperty("plant_late_ticks", prt["publish"]["late_ticks"].get<int>());
+  ::testing::Test::RecordProperty("plant_worst_lateness_us", prt["publish"]["worst_lateness_us"].get<int>());
+  EXPECT_EQ(p["outcome"], "flown");
+  EXPECT_EQ(p["ticks"], 1501);
+  EXPECT_EQ(p["duration_s"], 15.0);
+  EXPECT_GE(f["steps"].get<int>(), 1500);
+  EXPECT_EQ(f["flight"]["rejected_frames"], 0);
+  EXPECT_EQ(p["esc"]["timeouts"], 0);  // the fc never went silent for 200 ms
+  // Late commands are applied a tick late; most ticks must still get theirs in time.
+  EXPECT_LT(prt["stale_ticks"].get<double>(), 0.2 * 1500);
+  // The vehicle flew the scenario rather than diverging (the lockstep run: max_t 9.21 m).
+  EXPECT_TRUE(std::isfinite(p["max_t"].get<double>()));
+  EXPECT_LT(p["max_t"].get<double>(), 20.0);
+}
+
+TEST(TwoProcess, ProgramsRefuseAMissingInterfaceWithAClearError) {
+  const fs::path dir = testing::test_dir("missing-iface");
+  for (const char* prog : {"windhover-fc", "windhover-plant"}) {
+    const int rc = testing::run({bin(prog), "--iface", "whnope0"}, dir / "out", dir / "err", seconds(30));
+    EXPECT_EQ(rc, 2) << prog;
+    const std::string err = slurp(dir / "err");
+    EXPECT_NE(err.find(std::string(prog) + ": CAN interface 'whnope0' does not exist"), std::string::npos)
+        << err;
+  }
+}
+
+}  // namespace
+}  // namespace windhover
