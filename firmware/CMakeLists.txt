@@ -4,5 +4,6 @@ add_subdirectory(math)        # windhover_math: guarded ops, saturating conversi
 add_subdirectory(can)         # windhover_can: the one CAN frame codec (firmware and plant)
 add_subdirectory(control)     # windhover_control: PID, position/attitude controllers, mixer
 add_subdirectory(trajectory)  # windhover_trajectory: reference trajectories (25)-(30)
-add_subdirectory(estimation)  # windhover_estimation: estimator slot (nominal, oracle)
+add_subdirectory(nn)          # windhover_nn: fixed-size MLP, Levenberg-Marquardt trainers
+add_subdirectory(estimation)  # windhover_estimation: estimator slot, the three neural estimators
 add_subdirectory(app)         # windhover_flight: the flight task wiring algorithms to ports

@@ -27,6 +27,7 @@ struct FlightConfig {
   control::CascadeGains gains{};
   trajectory::Kind trajectory = trajectory::Kind::kHelicalLemniscate;
   estimation::Mode estimator = estimation::Mode::kNominal;
+  estimation::BankConfig estimators{};  ///< the neural estimators (neuro mode)
   double yaw_ref_rad = 0.0;          ///< the paper flies with yaw 0
   std::uint8_t node_id = 10;         ///< DroneCAN node ID of the flight controller
   std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
@@ -48,6 +49,7 @@ struct FlightTelemetry {
   control::RotorSpeeds omega_radps{};
   std::array<std::int16_t, 4> esc_cmd{};
   estimation::Estimates estimates{};
+  bool learned = false;  ///< the estimators were given the data of the last period
 };
 
 struct FlightCounters {
@@ -73,6 +75,8 @@ class FlightTask {
   [[nodiscard]] const FlightTelemetry& telemetry() const noexcept { return tel_; }
   [[nodiscard]] const FlightCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] const can::SensorReceiver& sensor_receiver() const noexcept { return sensors_; }
+  [[nodiscard]] const estimation::EstimatorSlot& estimator() const noexcept { return estimator_; }
+  [[nodiscard]] estimation::EstimatorSlot& estimator() noexcept { return estimator_; }
 
  private:
   void drain_port() noexcept;
@@ -92,6 +96,10 @@ class FlightTask {
   can::dronecan::TransferId status_tid_{};
   std::array<double, 2> prev_roll_pitch_rad_{};
   bool primed_ = false;
+  /// What the estimators learn from: the period that started at the last command.
+  bool commanded_last_tick_ = false;
+  double last_u1_sent_rad2ps2_ = 0.0;  ///< (9) of the quantised speeds actually sent
+  double last_mass_est_kg_ = 0.0;
   std::uint64_t tick_ = 0;
   FlightTelemetry tel_{};
   FlightCounters cnt_{};

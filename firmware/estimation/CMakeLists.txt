@@ -1,3 +1,6 @@
-add_library(windhover_estimation STATIC estimator_slot.cpp)
+# windhover_estimation: the estimator slot (nominal, neuro, oracle), the three adaptive neural
+# estimators and their parameter models. Eigen fixed sizes only.
+add_library(windhover_estimation STATIC estimator_slot.cpp estimator_bank.cpp parameter_models.cpp)
 target_include_directories(windhover_estimation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_estimation PRIVATE windhover_firmware_flags windhover_warnings)
+target_link_libraries(windhover_estimation PUBLIC windhover_nn windhover_math
+  PRIVATE windhover_firmware_flags windhover_warnings)

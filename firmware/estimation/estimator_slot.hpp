@@ -1,13 +1,16 @@
 // The estimator slot: where the controller gets m_est, distX_est, distY_est from.
 //
-// Modes: nominal (the model mass, no disturbance: the paper's "PID" columns) and oracle (the
-// true values from the SITL harness: the floor the neural estimators are measured against).
-// The neural estimators (issue 4) plug in here as a third mode.
+// Modes: nominal (the model mass, no disturbance: the paper's "PID" columns), neuro (the three
+// adaptive neural estimators: the paper's "Neuro" columns) and oracle (the true values from the
+// SITL harness: the floor the neural estimators are measured against).
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string_view>
+
+#include "firmware/estimation/estimator_bank.hpp"
+#include "firmware/estimation/parameter_models.hpp"
 
 namespace windhover::estimation {
 
@@ -32,8 +35,8 @@ struct Truth {
 
 class EstimatorSlot {
  public:
-  EstimatorSlot(Mode mode, double nominal_mass_kg) noexcept
-      : mode_(mode), nominal_{nominal_mass_kg, 0.0, 0.0} {}
+  EstimatorSlot(Mode mode, const BankConfig& bank) noexcept
+      : mode_(mode), nominal_{bank.nominal_mass_kg, 0.0, 0.0}, bank_(bank) {}
 
   /// Oracle input; ignored in nominal mode.
   void set_truth(const Truth& truth) noexcept {
@@ -41,10 +44,16 @@ class EstimatorSlot {
     have_truth_ = true;
   }
 
-  /// The estimates for this control sample. An oracle without truth (frames missing) falls
-  /// back to nominal and counts it.
-  Estimates current() noexcept {
+  /// The estimates for this control sample. period: the data of the period that just ended,
+  /// null when there is none (first sample, or the last tick sent no command); the neural
+  /// estimators learn from it and hold their estimates without it. An oracle without truth
+  /// (frames missing) falls back to nominal and counts it.
+  Estimates current(const PeriodData* period) noexcept {
     if (mode_ == Mode::kNominal) return nominal_;
+    if (mode_ == Mode::kNeuro) {
+      const BankEstimates b = period != nullptr ? bank_.step(*period) : bank_.hold();
+      return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2};
+    }
     if (!have_truth_) {
       ++oracle_fallbacks_;
       return nominal_;
@@ -54,10 +63,14 @@ class EstimatorSlot {
 
   [[nodiscard]] Mode mode() const noexcept { return mode_; }
   [[nodiscard]] std::uint32_t oracle_fallbacks() const noexcept { return oracle_fallbacks_; }
+  /// The neural estimators (used in neuro mode only).
+  [[nodiscard]] const EstimatorBank& bank() const noexcept { return bank_; }
+  [[nodiscard]] EstimatorBank& bank() noexcept { return bank_; }
 
  private:
   Mode mode_;
   Estimates nominal_;
+  EstimatorBank bank_;
   Truth truth_{};
   bool have_truth_ = false;
   std::uint32_t oracle_fallbacks_ = 0;

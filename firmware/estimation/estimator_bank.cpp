@@ -1,0 +1,129 @@
+#include "firmware/estimation/estimator_bank.hpp"
+
+#include <cmath>
+
+namespace windhover::estimation {
+
+namespace {
+constexpr double kHalfPi = 1.5707963267948966;
+constexpr double kAccRange_mps2 = 30.0;
+}  // namespace
+
+EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg) {
+  last_.mass_kg = cfg.nominal_mass_kg;
+  limits_.thrust_coeff = cfg.thrust_coeff;
+  limits_.gravity_mps2 = cfg.gravity_mps2;
+  limits_.mass_min_kg = cfg.mass_min_kg;
+  limits_.mass_max_kg = cfg.mass_max_kg;
+  limits_.dist_max_mps2 = cfg.dist_max_mps2;
+
+  const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
+  const nn::Range angle{-kHalfPi, kHalfPi};
+
+  NeuralEstimatorConfig<kNetInputs> m;
+  m.input_range = {acc, acc, nn::Range{0.0, 1.0}, nn::Range{0.0, 1.0}};
+  m.target_range = {0.0, cfg.mass_max_kg};
+  m.nominal = cfg.nominal_mass_kg;
+  m.lo = cfg.mass_min_kg;
+  m.hi = cfg.mass_max_kg;
+  m.max_step = cfg.mass_step_kg;
+  m.collect_ticks = cfg.collect_ticks;
+  m.lm = cfg.lm;
+  m.seed = cfg.seed;
+  mass_.configure(m);
+
+  NeuralEstimatorConfig<kNetInputs> d;
+  d.input_range = {acc, acc, angle, angle};
+  d.target_range = {-cfg.dist_max_mps2, cfg.dist_max_mps2};
+  d.nominal = 0.0;
+  d.lo = -cfg.dist_max_mps2;
+  d.hi = cfg.dist_max_mps2;
+  d.max_step = cfg.dist_step_mps2;
+  d.collect_ticks = cfg.collect_ticks;
+  d.lm = cfg.lm;
+  d.seed = cfg.seed + 1;
+  dist_x_.configure(d);
+  d.seed = cfg.seed + 2;
+  dist_y_.configure(d);
+}
+
+bool EstimatorBank::load_weights(const EstimatorNet::Params& m, const EstimatorNet::Params& x,
+                                 const EstimatorNet::Params& y) noexcept {
+  if (!m.allFinite() || !x.allFinite() || !y.allFinite()) return false;
+  return mass_.load_weights(m) && dist_x_.load_weights(x) && dist_y_.load_weights(y);
+}
+
+BankEstimates EstimatorBank::hold() noexcept {
+  ++cnt_.held_ticks;
+  return last_;
+}
+
+BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
+  const double cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
+  if (!have_history_) {
+    acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
+    cc_ = {cc, cc};
+    acc_x_ = {p.acc_mps2[0], p.acc_mps2[0]};
+    acc_y_ = {p.acc_mps2[1], p.acc_mps2[1]};
+    have_history_ = true;
+  } else {
+    acc_z_ = {p.acc_mps2[2], acc_z_[0]};
+    cc_ = {cc, cc_[0]};
+    acc_x_ = {p.acc_mps2[0], acc_x_[0]};
+    acc_y_ = {p.acc_mps2[1], acc_y_[0]};
+  }
+
+  // Simulate first (the estimates for this tick) ...
+  BankEstimates e;
+  e.mass_kg = mass_.estimate({acc_z_[0], acc_z_[1], cc_[0], cc_[1]}, tick_);
+  e.dist_x_mps2 = dist_x_.estimate({acc_x_[0], acc_x_[1], p.pitch_start_rad, p.roll_start_rad}, tick_);
+  e.dist_y_mps2 = dist_y_.estimate({acc_y_[0], acc_y_[1], p.pitch_start_rad, p.roll_start_rad}, tick_);
+  e.mass_ready = mass_.ready();
+  e.dist_x_ready = dist_x_.ready();
+  e.dist_y_ready = dist_y_.ready();
+
+  // ... then teach the element of the period that just ended (Pseudocode 1).
+  mass_.learn(mass_target(p, limits_), mass_trainer_);
+  dist_x_.learn(dist_x_target(p, limits_), dist_trainer_);
+  dist_y_.learn(dist_y_target(p, limits_), dist_trainer_);
+
+  schedule_batch();
+  ++tick_;
+  last_ = e;
+  return e;
+}
+
+void EstimatorBank::schedule_batch() noexcept {
+  if (batch_owner_ < 0) {
+    if (mass_.awaiting_batch()) {
+      mass_.start_batch(batch_);
+      batch_owner_ = 0;
+    } else if (dist_x_.awaiting_batch()) {
+      dist_x_.start_batch(batch_);
+      batch_owner_ = 1;
+    } else if (dist_y_.awaiting_batch()) {
+      dist_y_.start_batch(batch_);
+      batch_owner_ = 2;
+    }
+  }
+  if (batch_owner_ < 0) return;
+  cnt_.batch_units += static_cast<std::uint32_t>(cfg_.batch_units_per_tick);
+  if (!batch_.work(cfg_.batch_units_per_tick)) return;
+  const bool ok = batch_.stats().last != nn::LmOutcome::kNonFinite &&
+                  batch_.stats().last != nn::LmOutcome::kMuLimit;
+  if (batch_owner_ == 0) mass_.finish_batch(ok);
+  if (batch_owner_ == 1) dist_x_.finish_batch(ok);
+  if (batch_owner_ == 2) dist_y_.finish_batch(ok);
+  batch_owner_ = -1;
+  batch_.reset();
+}
+
+BankCounters EstimatorBank::snapshot_counters() const noexcept {
+  BankCounters c = cnt_;
+  c.mass = mass_.counters();
+  c.dist_x = dist_x_.counters();
+  c.dist_y = dist_y_.counters();
+  return c;
+}
+
+}  // namespace windhover::estimation

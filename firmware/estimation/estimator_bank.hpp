@@ -1,0 +1,109 @@
+// The three adaptive neural estimators of the paper (mass; wind disturbance on X; on Y) with
+// their parameter models, tapped delay lines, and the one workspace they share for training.
+//
+// Network inputs (section 3.3; two taps of the acceleration, one of each angle for X and Y,
+// so all three networks have 4 inputs and P = 20 (4 + 2) + 1 = 121 parameters):
+//   mass: Zdd(i-1), Zdd(i-2), c(i-1), c(i-2)      c = cos(theta) cos(phi)
+//   X:    Xdd(i-1), Xdd(i-2), theta(i-1), phi(i-1)
+//   Y:    Ydd(i-1), Ydd(i-2), theta(i-1), phi(i-1)
+// where Xdd(i-1) is the mean acceleration over [t_{i-1}, t_i] and the angles are at t_{i-1}.
+//
+// The offline trainings share one batch workspace (the 121 x 121 normal matrix and its LDLT
+// factor): mass first, then X, then Y, each as soon as its data set is complete, with at most
+// batch_units_per_tick units of work per control tick (docs/estimators.md has the bound).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/estimation/neural_estimator.hpp"
+#include "firmware/estimation/parameter_models.hpp"
+
+namespace windhover::estimation {
+
+inline constexpr int kHiddenUnits = 20;   ///< the paper's hidden layer
+inline constexpr int kNetInputs = 4;
+inline constexpr int kMassWindow = 4;     ///< online window of the mass estimator [samples]
+inline constexpr int kDistWindow = 8;     ///< online window of the wind estimators [samples]
+inline constexpr int kOfflineSamples = 200;  ///< 2 s at Ts = 10 ms
+inline constexpr int kBatchRowsPerUnit = 50;
+
+using MassEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kMassWindow, kOfflineSamples>;
+using DistEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kDistWindow, kOfflineSamples>;
+using EstimatorNet = MassEstimator::Net;
+static_assert(EstimatorNet::kParams == 121, "P = Hidden (In + 2) + 1");
+
+struct BankConfig {
+  double nominal_mass_kg = 0.52;
+  double thrust_coeff = 3.13e-5;
+  double gravity_mps2 = 9.81;
+  double mass_min_kg = 0.26;     ///< estimate bounds: half the vehicle ...
+  double mass_max_kg = 2.08;     ///< ... to four times it (payload capacity)
+  double mass_step_kg = 0.52;    ///< rate limit per tick
+  double dist_max_mps2 = 40.0;   ///< |dist| bound
+  double dist_step_mps2 = 10.0;  ///< rate limit per tick
+  int collect_ticks = 200;
+  int batch_units_per_tick = 4;
+  nn::LmConfig lm{};
+  std::uint64_t seed = 1;
+};
+
+struct BankCounters {
+  EstimatorCounters mass{};
+  EstimatorCounters dist_x{};
+  EstimatorCounters dist_y{};
+  std::uint32_t batch_units = 0;  ///< offline work units done
+  std::uint32_t held_ticks = 0;   ///< ticks without period data (estimates held)
+};
+
+/// What the estimators give the controller for one tick.
+struct BankEstimates {
+  double mass_kg = 0.0;
+  double dist_x_mps2 = 0.0;
+  double dist_y_mps2 = 0.0;
+  bool mass_ready = false;
+  bool dist_x_ready = false;
+  bool dist_y_ready = false;
+};
+
+class EstimatorBank {
+ public:
+  explicit EstimatorBank(const BankConfig& cfg = BankConfig{}) noexcept;
+
+  /// One tick with the data of the period that just ended: simulate the networks (the
+  /// estimates for this tick), then compute the targets and teach them. period.mass_est_kg
+  /// must be the mass estimate the controller used for that period.
+  BankEstimates step(const PeriodData& period) noexcept;
+  /// A tick without period data (a missed snapshot): the estimates are held.
+  BankEstimates hold() noexcept;
+
+  [[nodiscard]] const BankCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] BankCounters snapshot_counters() const noexcept;
+  [[nodiscard]] const MassEstimator& mass() const noexcept { return mass_; }
+  [[nodiscard]] const DistEstimator& dist_x() const noexcept { return dist_x_; }
+  [[nodiscard]] const DistEstimator& dist_y() const noexcept { return dist_y_; }
+  /// Weights from a host tool (pretrained); false if any is not finite.
+  bool load_weights(const EstimatorNet::Params& mass, const EstimatorNet::Params& dist_x,
+                    const EstimatorNet::Params& dist_y) noexcept;
+
+ private:
+  void schedule_batch() noexcept;
+
+  BankConfig cfg_;
+  ModelLimits limits_{};
+  MassEstimator mass_{};
+  DistEstimator dist_x_{};
+  DistEstimator dist_y_{};
+  nn::WindowTrainer<EstimatorNet, kMassWindow> mass_trainer_{};
+  nn::WindowTrainer<EstimatorNet, kDistWindow> dist_trainer_{};
+  nn::BatchTrainer<EstimatorNet, kBatchRowsPerUnit> batch_{};
+  int batch_owner_ = -1;  ///< 0 mass, 1 X, 2 Y, -1 idle
+  // Tapped delay lines: index 0 is the newest (i-1), 1 is (i-2).
+  std::array<double, 2> acc_z_{}, cc_{}, acc_x_{}, acc_y_{};
+  bool have_history_ = false;
+  std::uint32_t tick_ = 0;
+  BankEstimates last_{};
+  BankCounters cnt_{};
+};
+
+}  // namespace windhover::estimation

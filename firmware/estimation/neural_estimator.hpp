@@ -1,0 +1,219 @@
+// One adaptive neural estimator (section 3.3, Figure 5, Pseudocode 1): an MLP that maps the
+// delayed vehicle outputs to a parameter, trained on the parameter model's targets.
+//
+// Schedule (Pseudocode 1): collect samples for the first collect_ticks (2 s), train on them
+// offline (batch LM, the work cut into bounded units by the estimator bank), then learn online
+// at every tick on a short window of the newest samples. Until the network is ready the
+// estimate is the nominal value. At each tick the network is simulated first and then taught
+// the new element, as in the pseudocode.
+//
+// Protection around the learning component: the estimate is rate-limited and bounded to the
+// physically possible range; a non-finite output or weight, an LM step that finds no descent
+// up to mu_max, or a window error above diverge_rms for diverge_ticks in a row resets the
+// network (it collects and trains again) and the estimate falls back to nominal meanwhile.
+// Everything is counted.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "firmware/estimation/parameter_models.hpp"
+#include "firmware/math/guarded.hpp"
+#include "firmware/nn/lm.hpp"
+#include "firmware/nn/mlp.hpp"
+#include "firmware/nn/sample.hpp"
+
+namespace windhover::estimation {
+
+template <int In>
+struct NeuralEstimatorConfig {
+  std::array<nn::Range, static_cast<std::size_t>(In)> input_range{};
+  nn::Range target_range{};
+  double nominal = 0.0;          ///< the value used while the network is not ready
+  double lo = 0.0;               ///< estimate bounds (physically possible values)
+  double hi = 0.0;
+  double max_step = 0.0;         ///< rate limit [unit per tick]
+  int collect_ticks = 200;       ///< offline data window: 2 s
+  int min_samples = 20;          ///< fewer valid samples than this: keep collecting
+  nn::LmConfig lm{};
+  double diverge_rms = 0.5;      ///< window RMS error [normalised units] counted as divergence
+  int diverge_ticks = 50;        ///< ... for this many ticks in a row
+  std::uint64_t seed = 1;
+};
+
+struct EstimatorCounters {
+  std::uint32_t samples = 0;          ///< valid targets learnt from
+  std::uint32_t singular = 0;         ///< targets dropped: singular model (section 3.3)
+  std::uint32_t implausible = 0;      ///< targets dropped: outside the physical range
+  std::uint32_t non_finite_targets = 0;
+  std::uint32_t offline_trainings = 0;
+  std::uint32_t online_steps = 0;     ///< online LM iterations
+  std::uint32_t online_improved = 0;  ///< ... that took a step
+  std::uint32_t clamped = 0;          ///< estimates bounded
+  std::uint32_t rate_limited = 0;     ///< estimates rate-limited
+  std::uint32_t nominal_ticks = 0;    ///< ticks the controller got the nominal value
+  std::uint32_t resets_non_finite = 0;
+  std::uint32_t resets_divergence = 0;
+  std::uint32_t resets_mu_limit = 0;
+};
+
+enum class EstimatorPhase : std::uint8_t { kCollect, kAwaitBatch, kBatch, kOnline };
+
+template <int In, int Hidden, int Window, int Dataset>
+class NeuralEstimator {
+ public:
+  using Net = nn::Mlp<double, In, Hidden>;
+  using SampleT = nn::Sample<double, In>;
+  using Input = std::array<double, static_cast<std::size_t>(In)>;
+  static constexpr int kWindow = Window;
+  static constexpr int kDataset = Dataset;
+  static_assert(Window >= 1 && Dataset >= 1, "the estimator needs a window and a data set");
+
+  void configure(const NeuralEstimatorConfig<In>& cfg) noexcept {
+    cfg_ = cfg;
+    resets_ = 0;
+    cnt_ = EstimatorCounters{};
+    restart();
+  }
+
+  /// Starts from weights produced offline (by a host tool from a recorded flight): the
+  /// network is ready at once and learns online from the first tick. False (and nothing
+  /// changed) if the weights are not finite.
+  bool load_weights(const typename Net::Params& w) noexcept {
+    if (!w.allFinite()) return false;
+    net_.params() = w;
+    phase_ = EstimatorPhase::kOnline;
+    return true;
+  }
+
+  /// The estimate for this tick from the network's inputs in physical units (the tapped
+  /// delay line): the network's prediction once it is ready, else the nominal value.
+  double estimate(const Input& x_phys, std::uint32_t tick) noexcept {
+    tick_ = tick;
+    for (int i = 0; i < In; ++i) x_(i) = cfg_.input_range[static_cast<std::size_t>(i)].to_unit(x_phys[static_cast<std::size_t>(i)]);
+    if (phase_ != EstimatorPhase::kOnline) {
+      ++cnt_.nominal_ticks;
+      last_ = cfg_.nominal;
+      return last_;
+    }
+    const double raw = cfg_.target_range.from_unit(net_.forward(x_));
+    if (!std::isfinite(raw) || !net_.finite()) {
+      ++cnt_.resets_non_finite;
+      reset();
+      ++cnt_.nominal_ticks;
+      last_ = cfg_.nominal;
+      return last_;
+    }
+    const math::Guarded<double> limited = math::rate_limit(raw, last_, cfg_.max_step);
+    const math::Guarded<double> bounded = math::clamp(limited.value, cfg_.lo, cfg_.hi);
+    cnt_.rate_limited += limited.intervened ? 1u : 0u;
+    cnt_.clamped += bounded.intervened ? 1u : 0u;
+    last_ = bounded.value;
+    return last_;
+  }
+
+  /// Teaches the element {target, inputs of the last estimate()} (Pseudocode 1): stored for
+  /// the offline training while collecting, one online LM iteration once the network runs.
+  template <typename WindowTrainer>
+  void learn(const Target& t, WindowTrainer& trainer) noexcept {
+    switch (t.status) {
+      case TargetStatus::kValid: break;
+      case TargetStatus::kSingular: ++cnt_.singular; return;
+      case TargetStatus::kImplausible: ++cnt_.implausible; return;
+      case TargetStatus::kNonFinite: ++cnt_.non_finite_targets; return;
+    }
+    ++cnt_.samples;
+    const SampleT s{x_, cfg_.target_range.to_unit(t.value)};
+    push_window(s);
+    if (phase_ == EstimatorPhase::kCollect) {
+      if (n_data_ < Dataset) data_[static_cast<std::size_t>(n_data_++)] = s;
+      if (static_cast<int>(tick_ - collect_start_) + 1 >= cfg_.collect_ticks &&
+          n_data_ >= cfg_.min_samples) {
+        phase_ = EstimatorPhase::kAwaitBatch;
+      }
+      return;
+    }
+    if (phase_ != EstimatorPhase::kOnline) return;
+    ++cnt_.online_steps;
+    const auto r = trainer.iterate(net_, window_.data(), n_window_, cfg_.lm);
+    switch (r.outcome) {
+      case nn::LmOutcome::kImproved: ++cnt_.online_improved; break;
+      case nn::LmOutcome::kNoImprovement: break;
+      case nn::LmOutcome::kMuLimit: ++cnt_.resets_mu_limit; reset(); return;
+      case nn::LmOutcome::kNonFinite: ++cnt_.resets_non_finite; reset(); return;
+    }
+    const double rms = std::sqrt(r.sse_after / static_cast<double>(n_window_));
+    diverging_ticks_ = rms > cfg_.diverge_rms ? diverging_ticks_ + 1 : 0;
+    if (diverging_ticks_ >= cfg_.diverge_ticks) {
+      ++cnt_.resets_divergence;
+      reset();
+    }
+  }
+
+  [[nodiscard]] bool awaiting_batch() const noexcept { return phase_ == EstimatorPhase::kAwaitBatch; }
+
+  /// Hands the offline data set to the (shared) batch trainer.
+  template <typename BatchTrainer>
+  void start_batch(BatchTrainer& batch) noexcept {
+    batch.start(net_, data_.data(), n_data_, cfg_.lm);
+    phase_ = EstimatorPhase::kBatch;
+  }
+
+  /// The batch trainer has finished with this estimator's network.
+  void finish_batch(bool ok) noexcept {
+    ++cnt_.offline_trainings;
+    if (!ok || !net_.finite()) {
+      ++cnt_.resets_non_finite;
+      reset();
+      return;
+    }
+    phase_ = EstimatorPhase::kOnline;
+  }
+
+  [[nodiscard]] EstimatorPhase phase() const noexcept { return phase_; }
+  [[nodiscard]] bool ready() const noexcept { return phase_ == EstimatorPhase::kOnline; }
+  [[nodiscard]] const EstimatorCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] const Net& net() const noexcept { return net_; }
+  [[nodiscard]] double last() const noexcept { return last_; }
+
+ private:
+  void restart() noexcept {
+    net_.initialize(cfg_.seed + 0x100u * resets_);
+    n_data_ = 0;
+    n_window_ = 0;
+    diverging_ticks_ = 0;
+    collect_start_ = tick_;
+    phase_ = EstimatorPhase::kCollect;
+    last_ = cfg_.nominal;
+  }
+  void reset() noexcept {
+    ++resets_;
+    restart();
+  }
+  void push_window(const SampleT& s) noexcept {
+    if (n_window_ < Window) {
+      window_[static_cast<std::size_t>(n_window_++)] = s;
+      return;
+    }
+    for (int i = 1; i < Window; ++i) window_[static_cast<std::size_t>(i - 1)] = window_[static_cast<std::size_t>(i)];
+    window_[static_cast<std::size_t>(Window - 1)] = s;
+  }
+
+  NeuralEstimatorConfig<In> cfg_{};
+  Net net_{};
+  typename Net::Input x_ = Net::Input::Zero();
+  std::array<SampleT, static_cast<std::size_t>(Dataset)> data_{};
+  int n_data_ = 0;
+  std::array<SampleT, static_cast<std::size_t>(Window)> window_{};
+  int n_window_ = 0;
+  int diverging_ticks_ = 0;
+  std::uint32_t tick_ = 0;
+  std::uint32_t collect_start_ = 0;
+  std::uint32_t resets_ = 0;
+  EstimatorPhase phase_ = EstimatorPhase::kCollect;
+  double last_ = 0.0;
+  EstimatorCounters cnt_{};
+};
+
+}  // namespace windhover::estimation
