@@ -5,7 +5,7 @@ target_link_libraries(windhover_candump PUBLIC windhover_hal_api PRIVATE windhov
 
 # Lockstep scenario runner, metrics, CSV and trace logs: shared by windhover-sim, the
 # campaign and the functional tests.
-add_library(windhover_runner STATIC metrics.cpp scenario.cpp scenario_cli.cpp summary.cpp
+add_library(windhover_runner STATIC metrics.cpp scenario.cpp scenario_cli.cpp summary.cpp campaign.cpp
   csv_log.cpp)
 target_include_directories(windhover_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_runner

@@ -77,6 +77,11 @@ RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserv
   res.bus_frames = bus.frames_sent();
   res.rx_overflows = plant_port->rx_overflows() + fc_port->rx_overflows();
   res.ticks = last + 1;
+  res.estimators = fc.estimator().bank().snapshot_counters();
+  for (const estimation::EstimatorCounters* c :
+       {&res.estimators.mass, &res.estimators.dist_x, &res.estimators.dist_y}) {
+    res.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
+  }
   return res;
 }
 

@@ -77,6 +77,8 @@ struct RunResult {
   std::uint64_t bus_frames = 0;
   std::uint64_t rx_overflows = 0;
   std::uint64_t ticks = 0;
+  estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
+  std::uint64_t estimator_resets = 0;     ///< networks reset by the protection layer
 };
 
 /// Runs the scenario. observer gets every tick; bus_observer every frame on the bus.

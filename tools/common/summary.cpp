@@ -30,6 +30,29 @@ nlohmann::json metrics_json(const Metrics& m) {
   return j;
 }
 
+nlohmann::json estimators_json(const estimation::BankCounters& b) {
+  auto one = [](const estimation::EstimatorCounters& c) {
+    return nlohmann::json{{"samples", c.samples},
+                          {"dropped_singular", c.singular},
+                          {"dropped_implausible", c.implausible},
+                          {"dropped_non_finite", c.non_finite_targets},
+                          {"offline_trainings", c.offline_trainings},
+                          {"online_steps", c.online_steps},
+                          {"online_improved", c.online_improved},
+                          {"clamped", c.clamped},
+                          {"rate_limited", c.rate_limited},
+                          {"nominal_ticks", c.nominal_ticks},
+                          {"resets_non_finite", c.resets_non_finite},
+                          {"resets_divergence", c.resets_divergence},
+                          {"resets_mu_limit", c.resets_mu_limit}};
+  };
+  return nlohmann::json{{"mass", one(b.mass)},
+                        {"dist_x", one(b.dist_x)},
+                        {"dist_y", one(b.dist_y)},
+                        {"batch_units", b.batch_units},
+                        {"held_ticks", b.held_ticks}};
+}
+
 nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
   nlohmann::json j = scenario_json(sc);
   j.update(metrics_json(r.metrics));
@@ -41,6 +64,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
       {"rx_overflows", r.rx_overflows}};
+  if (sc.estimator == estimation::Mode::kNeuro) j["estimators"] = estimators_json(r.estimators);
   return j;
 }
 

@@ -14,7 +14,9 @@ namespace windhover::tools {
 nlohmann::json scenario_json(const Scenario& scenario);
 /// samples, mse_x .. mse_t, max_x .. max_t (the paper's names).
 nlohmann::json metrics_json(const Metrics& metrics);
-/// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators".
+/// The neural estimators' counters (samples, drops, online steps, protection events).
+nlohmann::json estimators_json(const estimation::BankCounters& counters);
+/// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
 
 /// The human-readable table (title line, MSE and MAX rows).
