@@ -17,19 +17,15 @@ namespace {
 
 void print_markdown(const wt::Experiment& e, const std::vector<wt::CampaignRow>& rows,
                     std::size_t seeds, const std::string& esc, double duration_s) {
-  const bool stochastic = e.wind != windhover::sitl::WindProfile::kNone;
   for (int table = 0; table < 2; ++table) {
     const char* what = table == 0 ? "MSE" : "MAX";
     const char* paper_table = table == 0 ? e.mse_table : e.max_table;
     std::printf("\n### %s, %s of the tracking error", e.name.c_str(), what);
     if (paper_table != nullptr) std::printf(" (paper: %s)", paper_table);
     std::printf("\n\n%s ESCs, %.0f s; ", esc.c_str(), duration_s);
-    if (stochastic) {
-      std::printf("mean ± sample standard deviation over %zu seeds", seeds);
-    } else {
-      std::printf("deterministic (one flight per cell)");
-    }
-    std::printf("; the paper's value in brackets.\n\n");
+    std::printf("mean ± sample standard deviation over the seeds (%zu; one flight where the seed "
+                "changes nothing: no wind and no network); the paper's value in brackets.\n\n",
+                seeds);
     std::printf("| trajectory | estimator | %s_x | %s_y | %s_z | %s_T |\n", what, what, what, what);
     std::printf("|---|---|---:|---:|---:|---:|\n");
     for (const wt::CampaignRow& r : rows) {
@@ -38,7 +34,7 @@ void print_markdown(const wt::Experiment& e, const std::vector<wt::CampaignRow>&
       for (std::size_t c = 0; c < 4; ++c) {
         const std::size_t i = static_cast<std::size_t>(table) * 4 + c;
         std::printf(" %.4f", r.stats.mean[i]);
-        if (stochastic) std::printf(" ± %.4f", r.stats.sd[i]);
+        if (r.stats.runs > 1) std::printf(" ± %.4f", r.stats.sd[i]);
         if (r.paper) std::printf(" (%.4f)", (*r.paper)[i]);
         std::printf(" |");
       }
@@ -53,9 +49,7 @@ nlohmann::json to_json(const wt::Experiment& e, const std::vector<wt::CampaignRo
   j["name"] = e.name;
   j["payload"] = std::string(windhover::sitl::name(e.payload));
   j["wind"] = std::string(windhover::sitl::name(e.wind));
-  j["seeds"] = e.wind == windhover::sitl::WindProfile::kNone
-                   ? std::vector<std::uint64_t>{seeds.front()}
-                   : seeds;
+  j["seeds"] = seeds;
   j["rows"] = nlohmann::json::array();
   for (const wt::CampaignRow& r : rows) {
     nlohmann::json row;
@@ -104,7 +98,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
       ->capture_default_str();
-  app.add_option("--seeds", seeds, "seeds 1..N for the stochastic (wind) experiments")
+  app.add_option("--seeds", seeds, "seeds 1..N: the wind noise and the networks' initial weights")
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   app.add_option("--duration", duration_s, "flight time [s]")

@@ -56,8 +56,9 @@ class CommandWatch final : public RunObserver {
 }  // namespace
 
 std::vector<CampaignRow> run_campaign(const Experiment& e, const CampaignConfig& cfg) {
-  std::vector<std::uint64_t> seeds = cfg.seeds;
-  if (e.wind == sitl::WindProfile::kNone && seeds.size() > 1) seeds.resize(1);
+  // Without wind only the neural networks' initial weights depend on the seed: nominal and
+  // oracle flights are deterministic and flown once.
+  const bool stochastic_plant = e.wind != sitl::WindProfile::kNone;
   std::vector<CampaignRow> rows;
   for (estimation::Mode est : cfg.estimators) {
     for (trajectory::Kind k : trajectory::kAllKinds) {
@@ -68,6 +69,8 @@ std::vector<CampaignRow> run_campaign(const Experiment& e, const CampaignConfig&
       std::vector<Cells> per_seed;
       row.stats.min.fill(INFINITY);
       row.stats.max.fill(-INFINITY);
+      std::vector<std::uint64_t> seeds = cfg.seeds;
+      if (!stochastic_plant && est != estimation::Mode::kNeuro && seeds.size() > 1) seeds.resize(1);
       for (std::uint64_t seed : seeds) {
         Scenario sc;
         sc.trajectory = k;

@@ -61,8 +61,9 @@ struct CampaignConfig {
 /// The paper's row for (experiment, estimator, trajectory), or nothing.
 std::optional<Cells> paper_cells(const Experiment& e, estimation::Mode est, trajectory::Kind k);
 
-/// Flies every trajectory x estimator x seed of the experiment. A deterministic experiment
-/// (no wind) is flown with the first seed only: every seed gives the same flight.
+/// Flies every trajectory x estimator x seed of the experiment. The seed drives the wind noise
+/// and the networks' initial weights, so without wind nominal and oracle rows are flown once
+/// (every seed gives the same flight).
 std::vector<CampaignRow> run_campaign(const Experiment& e, const CampaignConfig& cfg);
 
 }  // namespace windhover::tools

@@ -26,6 +26,7 @@ app::FlightConfig flight_config(const Scenario& sc) {
   fcfg.vehicle = sc.vehicle;
   fcfg.trajectory = sc.trajectory;
   fcfg.estimator = sc.estimator;
+  fcfg.estimators.seed = sc.seed;  // the networks' initial weights
   return fcfg;
 }
 

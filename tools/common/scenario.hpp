@@ -26,7 +26,7 @@ struct Scenario {
   sitl::PayloadProfile payload = sitl::PayloadProfile::kStep;
   sitl::WindProfile wind = sitl::WindProfile::kNone;
   estimation::Mode estimator = estimation::Mode::kNominal;
-  std::uint64_t seed = 1;   ///< drives the stochastic models (the wind noise)
+  std::uint64_t seed = 1;   ///< the wind noise and the neural networks' initial weights
   double duration_s = 15.0;
   control::VehicleParams vehicle{};
 };
