@@ -1,0 +1,5 @@
+# The fixed-size MLP and its Levenberg-Marquardt trainers (firmware/nn).
+windhover_test(windhover_nn_tests
+  SOURCES test_mlp.cpp test_lm.cpp
+  LIBS windhover_nn
+  LABELS unit)

@@ -1,0 +1,143 @@
+// Levenberg-Marquardt trainers: the N x N and P x P forms give the same step, the batch
+// trainer fits a function within bounded work units, and mu adapts as trainlm's does.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "firmware/nn/lm.hpp"
+#include "firmware/nn/mlp.hpp"
+
+namespace {
+
+using windhover::nn::BatchTrainer;
+using windhover::nn::LmConfig;
+using windhover::nn::LmOutcome;
+using windhover::nn::Sample;
+using windhover::nn::WindowTrainer;
+
+using Tiny = windhover::nn::Mlp<double, 1, 3>;   // P = 3 * 3 + 1 = 10
+using Small = windhover::nn::Mlp<double, 1, 8>;  // P = 25
+
+std::vector<Sample<double, 1>> sine_samples(int n) {
+  std::vector<Sample<double, 1>> s(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double x = -1.0 + 2.0 * i / (n - 1);
+    s[static_cast<std::size_t>(i)].x << x;
+    s[static_cast<std::size_t>(i)].target = 0.8 * std::sin(2.5 * x);
+  }
+  return s;
+}
+
+TEST(WindowTrainer, SampleFormAndNormalFormGiveTheSameStep) {
+  static_assert(WindowTrainer<Tiny, 4>::kSampleForm, "4 < P: N x N form");
+  static_assert(!WindowTrainer<Tiny, 16>::kSampleForm, "16 >= P: P x P form");
+  const auto samples = sine_samples(4);
+  Tiny a, b;
+  a.initialize(3);
+  b = a;
+  WindowTrainer<Tiny, 4> small;
+  WindowTrainer<Tiny, 16> big;  // the 4 samples padded with zero rows
+  LmConfig cfg;
+  const auto ra = small.iterate(a, samples.data(), 4, cfg);
+  const auto rb = big.iterate(b, samples.data(), 4, cfg);
+  ASSERT_EQ(ra.outcome, LmOutcome::kImproved);
+  ASSERT_EQ(rb.outcome, LmOutcome::kImproved);
+  EXPECT_EQ(ra.trials, rb.trials);
+  for (int p = 0; p < Tiny::kParams; ++p) EXPECT_NEAR(a.params()(p), b.params()(p), 1e-9) << p;
+  EXPECT_LT(ra.sse_after, ra.sse_before);
+}
+
+TEST(WindowTrainer, FitsTheWindowInAFewIterations) {
+  const auto samples = sine_samples(6);
+  Tiny net;
+  net.initialize(11);
+  WindowTrainer<Tiny, 6> t;
+  double first = 0, last = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto r = t.iterate(net, samples.data(), 6, LmConfig{});
+    if (k == 0) first = r.sse_before;
+    last = r.sse_after;
+  }
+  EXPECT_LT(last, 1e-3 * first);
+}
+
+TEST(WindowTrainer, NonFiniteTargetLeavesWeightsUnchanged) {
+  auto samples = sine_samples(4);
+  samples[2].target = std::nan("");
+  Tiny net;
+  net.initialize(5);
+  const Tiny::Params before = net.params();
+  WindowTrainer<Tiny, 4> t;
+  const auto r = t.iterate(net, samples.data(), 4, LmConfig{});
+  EXPECT_EQ(r.outcome, LmOutcome::kNonFinite);
+  EXPECT_EQ(net.params(), before);
+}
+
+TEST(WindowTrainer, GivesUpWithinTheTrialBoundAndRestoresWeights) {
+  // A zero-residual window: no step can lower the error, every trial is rejected.
+  auto samples = sine_samples(4);
+  Tiny net;
+  net.initialize(5);
+  for (auto& s : samples) s.target = net.forward(s.x);
+  const Tiny::Params before = net.params();
+  WindowTrainer<Tiny, 4> t;
+  LmConfig cfg;
+  cfg.max_trials = 3;
+  const auto r = t.iterate(net, samples.data(), 4, cfg);
+  EXPECT_EQ(r.outcome, LmOutcome::kNoImprovement);
+  EXPECT_EQ(r.trials, 3);
+  EXPECT_EQ(net.params(), before);
+}
+
+TEST(WindowTrainer, ReportsMuLimit) {
+  auto samples = sine_samples(4);
+  Tiny net;
+  net.initialize(5);
+  for (auto& s : samples) s.target = net.forward(s.x);
+  WindowTrainer<Tiny, 4> t;
+  LmConfig cfg;
+  cfg.max_trials = 100;
+  cfg.mu_max = 1.0;  // 1e-3 * 10^4 > 1: the fourth increase passes the limit
+  const auto r = t.iterate(net, samples.data(), 4, cfg);
+  EXPECT_EQ(r.outcome, LmOutcome::kMuLimit);
+  EXPECT_EQ(r.trials, 4);
+}
+
+TEST(BatchTrainer, FitsInBoundedUnitsAndLowersTheError) {
+  const auto samples = sine_samples(60);
+  Small net;
+  net.initialize(9);
+  BatchTrainer<Small, 16> batch;  // 60 rows: 4 accumulate units + 1 solve + 4 trial units
+  LmConfig cfg;
+  cfg.max_epochs = 40;
+  batch.start(net, samples.data(), 60, cfg);
+  int ticks = 0;
+  while (!batch.work(2)) {
+    ++ticks;
+    ASSERT_LT(ticks, 10000) << "batch training did not finish";
+  }
+  EXPECT_GT(batch.stats().epochs, 5);
+  EXPECT_LT(batch.stats().sse_final, 0.01 * batch.stats().sse_initial);
+  EXPECT_DOUBLE_EQ(windhover::nn::sum_squared_error(net, samples.data(), 60),
+                   batch.stats().sse_final);
+  EXPECT_LT(batch.stats().sse_final, 0.05) << "initial " << batch.stats().sse_initial;
+}
+
+TEST(BatchTrainer, OneUnitPerCallAdvancesOnePhaseStep) {
+  const auto samples = sine_samples(32);
+  Tiny net;
+  net.initialize(9);
+  BatchTrainer<Tiny, 16> batch;
+  batch.start(net, samples.data(), 32, LmConfig{});
+  using Phase = BatchTrainer<Tiny, 16>::Phase;
+  EXPECT_EQ(batch.phase(), Phase::kAccumulate);
+  batch.work(1);  // rows 0..15
+  EXPECT_EQ(batch.phase(), Phase::kAccumulate);
+  batch.work(1);  // rows 16..31: J'J complete
+  EXPECT_EQ(batch.phase(), Phase::kSolve);
+  batch.work(1);
+  EXPECT_EQ(batch.phase(), Phase::kTrial);
+}
+
+}  // namespace
