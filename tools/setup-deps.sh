@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   can-utils python3-can user-mode-linux kmod iproute2
+  python3-matplotlib
 )
 
 missing=()

@@ -12,3 +12,9 @@ target_link_libraries(windhover_runner
   PUBLIC windhover_flight windhover_sitl windhover_hal_mem windhover_candump CLI11::CLI11
          nlohmann_json::nlohmann_json
   PRIVATE windhover_warnings)
+
+# Estimator weights file (windhover-train, windhover-sim --weights / --save-weights).
+add_library(windhover_weights STATIC weights_file.cpp)
+target_include_directories(windhover_weights PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_weights PUBLIC windhover_estimation nlohmann_json::nlohmann_json
+  PRIVATE windhover_warnings)

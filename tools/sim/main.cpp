@@ -12,6 +12,8 @@
 #include "tools/common/scenario_cli.hpp"
 #include "tools/common/summary.hpp"
 #include "tools/common/trace_writer.hpp"
+#include "tools/common/weights_file.hpp"
+#include "tools/train/lockstep_flight.hpp"
 
 namespace wt = windhover::tools;
 
@@ -22,13 +24,35 @@ int main(int argc, char** argv) {
   std::string csv_path;
   std::string trace_path;
   bool json = false;
+  std::string weights_path;
+  std::string save_weights_path;
 
   wt::add_scenario_flags(app, flags);
   app.add_option("--csv", csv_path, "write per-tick states, references, commands to FILE");
   app.add_option("--trace", trace_path, "write the bus traffic as a candump log to FILE");
   app.add_flag("--json", json, "print one JSON summary object on stdout");
+  app.add_option("--weights", weights_path,
+                 "start the neuro estimators from the networks in FILE (windhover-train or "
+                 "--save-weights output): ready at the first tick, no 2 s collection");
+  app.add_option("--save-weights", save_weights_path,
+                 "write the neuro estimators' networks at the end of the flight to FILE");
   CLI11_PARSE(app, argc, argv);
   const wt::Scenario sc = wt::to_scenario(flags);
+
+  // Weights are checked before anything is written or flown: a bad file means no flight.
+  const bool with_weights = !weights_path.empty() || !save_weights_path.empty();
+  if (with_weights && sc.estimator != windhover::estimation::Mode::kNeuro) {
+    std::fprintf(stderr, "windhover-sim: --weights and --save-weights need --estimator neuro\n");
+    return 2;
+  }
+  wt::EstimatorWeights start_weights;
+  if (!weights_path.empty()) {
+    std::string error;
+    if (!wt::read_weights_file(weights_path, start_weights, error)) {
+      std::fprintf(stderr, "windhover-sim: --weights %s\n", error.c_str());
+      return 2;
+    }
+  }
 
   std::unique_ptr<wt::CsvLog> csv;
   if (!csv_path.empty()) {
@@ -47,7 +71,43 @@ int main(int argc, char** argv) {
     }
   }
 
-  const wt::RunResult r = wt::run_scenario(sc, csv.get(), trace.get());
+  wt::RunResult r;
+  if (!with_weights) {
+    r = wt::run_scenario(sc, csv.get(), trace.get());
+  } else {
+    // run_scenario keeps its flight task to itself; LockstepFlight flies the same ticks and
+    // lets the estimator bank be loaded before the first and read after the last.
+    const auto flight = std::make_unique<wt::LockstepFlight>(sc);
+    windhover::estimation::EstimatorBank& bank = flight->task().estimator().bank();
+    std::string error;
+    if (!weights_path.empty() && !wt::apply_weights(start_weights, bank, error)) {
+      std::fprintf(stderr, "windhover-sim: --weights %s: %s\n", weights_path.c_str(), error.c_str());
+      return 2;
+    }
+    r = flight->run(csv.get(), trace.get());
+    if (!save_weights_path.empty()) {
+      const bool ready[3] = {bank.mass().ready(), bank.dist_x().ready(), bank.dist_y().ready()};
+      const char* names[3] = {"mass", "dist_x", "dist_y"};
+      for (int i = 0; i < 3; ++i) {
+        if (!ready[i]) {
+          // A network still collecting or in its offline training holds untrained weights.
+          std::fprintf(stderr,
+                       "windhover-sim: --save-weights %s: the %s network is not trained at the "
+                       "end of the flight (still collecting or in its offline training, or reset); not written\n",
+                       save_weights_path.c_str(), names[i]);
+          return 2;
+        }
+      }
+      wt::EstimatorWeights end_weights = wt::weights_of(bank);
+      end_weights.provenance = {{"tool", "windhover-sim"},
+                                {"scenario", wt::scenario_json(sc)},
+                                {"started_from", weights_path}};
+      if (!wt::write_weights_file(save_weights_path, end_weights, error)) {
+        std::fprintf(stderr, "windhover-sim: --save-weights %s\n", error.c_str());
+        return 2;
+      }
+    }
+  }
   if ((csv && !csv->close()) || (trace && !trace->close())) {
     std::fprintf(stderr, "windhover-sim: error writing output files\n");
     return 2;

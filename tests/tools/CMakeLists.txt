@@ -1,0 +1,25 @@
+# Tests of the host tools: the weights file, the recorded-flight reader and training set
+# (windhover-train), the lockstep flight behind windhover-sim --weights, and the plots.
+windhover_test(windhover_tools_tests
+  SOURCES test_weights_file.cpp test_recorded_flight.cpp test_training_set.cpp
+  LIBS windhover_train
+  LABELS tools unit)
+windhover_test(windhover_tools_flight_tests
+  SOURCES test_lockstep_flight.cpp test_warm_start.cpp
+  LIBS windhover_train
+  LABELS tools functional)
+
+# The command-line contracts of windhover-train and windhover-sim --weights/--save-weights.
+add_test(NAME tools_weights_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/weights_cli_test.sh
+          $<TARGET_FILE:windhover-sim> $<TARGET_FILE:windhover-train>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(tools_weights_cli PROPERTIES LABELS "tools")
+
+# tools/plot: the figures script on a short flight, and its refusal of a malformed CSV.
+# Skipped (exit 77) when Debian's python3-matplotlib is missing (tools/setup-deps.sh installs it).
+add_test(NAME tools_plot_estimates
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
+          $<TARGET_FILE:windhover-sim> ${PROJECT_SOURCE_DIR}/tools/plot/plot_estimates.py
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(tools_plot_estimates PROPERTIES LABELS "tools" SKIP_RETURN_CODE 77)

@@ -1,0 +1,151 @@
+// windhover-train: trains the three estimator networks (mass, wind X, wind Y) offline on
+// recorded flights and writes a weights file that `windhover-sim --weights` starts from.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tools/common/weights_file.hpp"
+#include "tools/train/recorded_flight.hpp"
+#include "tools/train/training_set.hpp"
+
+namespace wt = windhover::tools;
+using nlohmann::json;
+
+namespace {
+
+json drop_json(const wt::DropCounts& d) {
+  return {{"singular", d.singular}, {"implausible", d.implausible}, {"non_finite", d.non_finite}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "windhover-train: train the neural estimators (payload mass, wind disturbance X and Y) "
+      "offline on recorded flights and write a weights file for `windhover-sim --weights`.\n"
+      "Each FLIGHT.csv is the per-tick log of `windhover-sim --csv`. For every control period "
+      "the tool rebuilds what the firmware's estimator bank sees (mean acceleration "
+      "(v[k+1]-v[k])/Ts, attitude at both ends, u1 of the RawCommand values sent, the mass "
+      "estimate the controller used), builds the networks' inputs as the bank does, computes "
+      "the targets with the firmware's parameter models, and trains each network with the "
+      "firmware's batch Levenberg-Marquardt on all valid samples. The default vehicle "
+      "parameters (control/vehicle.hpp) are assumed."};
+  std::vector<std::string> csv_paths;
+  std::string out_path;
+  int epochs = 200;
+  std::uint64_t seed = 1;
+  bool json_out = false;
+  double from_s = 0.0;
+  double to_s = 1e9;
+  app.add_option("flights", csv_paths, "recorded flights (windhover-sim --csv output)")
+      ->required()
+      ->type_name("FLIGHT.csv");
+  app.add_option("-o,--out", out_path, "weights file to write")->required()->type_name("FILE");
+  app.add_option("--epochs", epochs, "maximum accepted LM steps per network (the firmware uses 15)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "seed of the networks' initial weights (Nguyen-Widrow)")
+      ->capture_default_str();
+  app.add_option("--from", from_s, "use only the periods from this time on [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--to", to_s, "... and up to this time [s] (default: the end)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--json", json_out, "print one JSON summary object on stdout");
+  CLI11_PARSE(app, argc, argv);
+
+  const windhover::estimation::BankConfig bank = wt::default_bank_config();
+  wt::TrainingSet set;
+  for (const std::string& path : csv_paths) {
+    wt::RecordedFlight flight;
+    std::string error;
+    if (!wt::read_flight_csv(path, flight, error)) {
+      std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
+      return 2;
+    }
+    // A window keeps the rows within [from, to]: the periods that start and end inside it.
+    std::erase_if(flight.rows, [&](const wt::FlightRow& r) { return r.t_s < from_s - 1e-9 || r.t_s > to_s + 1e-9; });
+    wt::add_flight(flight, bank, set);
+  }
+
+  // The vehicle refuses to train on fewer samples than this; so does the host.
+  const int min_samples = windhover::estimation::NeuralEstimatorConfig<wt::EstimatorNet::kInputs>{}.min_samples;
+  struct Job {
+    const char* name;
+    const wt::NetData* data;
+    windhover::tools::NetParams* out;
+    double half_range;  ///< normalised error -> physical units
+    const char* unit;
+  };
+  wt::EstimatorWeights weights;
+  const wt::BankNormalisation norm = wt::bank_normalisation(bank);
+  const Job jobs[3] = {
+      {"mass", &set.mass, &weights.mass, 0.5 * (norm.mass.target.hi - norm.mass.target.lo), "kg"},
+      {"dist_x", &set.dist_x, &weights.dist_x, 0.5 * (norm.dist.target.hi - norm.dist.target.lo), "mps2"},
+      {"dist_y", &set.dist_y, &weights.dist_y, 0.5 * (norm.dist.target.hi - norm.dist.target.lo), "mps2"}};
+
+  windhover::nn::LmConfig lm = bank.lm;
+  lm.max_epochs = epochs;
+  json nets = json::object();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Job& j = jobs[i];
+    if (j.data->samples.size() < static_cast<std::size_t>(min_samples)) {
+      std::fprintf(stderr,
+                   "windhover-train: %zu valid %s samples in %zu periods (%zu dropped), "
+                   "at least %d are needed\n",
+                   j.data->samples.size(), j.name, set.periods, j.data->dropped.total(), min_samples);
+      return 2;
+    }
+    wt::EstimatorNet net;
+    // The same seed offsets as the vehicle's bank: mass seed, X seed + 1, Y seed + 2.
+    const wt::TrainResult r = wt::train_network(net, j.data->samples, seed + i, lm);
+    if (!r.finite || r.outcome == windhover::nn::LmOutcome::kNonFinite) {
+      std::fprintf(stderr, "windhover-train: training of %s diverged (non-finite weights)\n", j.name);
+      return 2;
+    }
+    *j.out = net.params();
+    const double n = static_cast<double>(r.samples);
+    nets[j.name] = {{"samples", r.samples},
+                    {"dropped", drop_json(j.data->dropped)},
+                    {"epochs", r.epochs},
+                    {"outcome", wt::outcome_name(r.outcome)},
+                    {"sse_initial", r.sse_initial},
+                    {"sse_final", r.sse_final},
+                    {std::string("rms_final_") + j.unit, std::sqrt(r.sse_final / n) * j.half_range}};
+  }
+
+  json summary = {{"flights", csv_paths},
+                  {"out", out_path},
+                  {"periods", set.periods},
+                  {"skipped_periods", set.skipped_periods},
+                  {"from_s", from_s},
+                  {"to_s", to_s},
+                  {"epochs_max", epochs},
+                  {"seed", seed},
+                  {"networks", nets}};
+  weights.provenance = {{"tool", "windhover-train"}, {"training", summary}};
+  std::string error;
+  if (!wt::write_weights_file(out_path, weights, error)) {
+    std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
+    return 2;
+  }
+  if (json_out) {
+    std::printf("%s\n", summary.dump().c_str());
+  } else {
+    std::printf("windhover-train: %zu periods from %zu flight(s) (%zu rows skipped) -> %s\n",
+                set.periods, csv_paths.size(), set.skipped_periods, out_path.c_str());
+    for (const Job& j : jobs) {
+      const json& s = nets[j.name];
+      std::printf("  %-6s %5zu samples, %4zu dropped, %3d epochs (%s), SSE %.4g -> %.4g, RMS %.4g %s\n",
+                  j.name, s["samples"].get<std::size_t>(), j.data->dropped.total(),
+                  s["epochs"].get<int>(), s["outcome"].get<std::string>().c_str(),
+                  s["sse_initial"].get<double>(), s["sse_final"].get<double>(),
+                  s[std::string("rms_final_") + j.unit].get<double>(), j.unit);
+    }
+  }
+  return 0;
+}

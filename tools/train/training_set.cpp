@@ -1,0 +1,177 @@
+#include "tools/train/training_set.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include "firmware/can/esc_scaling.hpp"
+#include "firmware/control/mixer.hpp"
+
+namespace windhover::tools {
+
+namespace {
+
+// The firmware's input ranges (estimator_bank.cpp): accelerations within +-30 m/s^2, the
+// tilt product c = cos(theta) cos(phi) within [0, 1], angles within +-pi/2.
+constexpr double kAccRange_mps2 = 30.0;
+constexpr double kHalfPi = 1.5707963267948966;
+
+// Rows are one control period apart when their times differ by Ts; the CSV prints t with two
+// decimals, so allow for that rounding.
+constexpr double kPeriodTolerance_s = 1e-6;
+
+estimation::ModelLimits model_limits(const estimation::BankConfig& cfg) {
+  // As EstimatorBank's constructor fills them (min_specific_force keeps its default).
+  estimation::ModelLimits lim;
+  lim.thrust_coeff = cfg.thrust_coeff;
+  lim.gravity_mps2 = cfg.gravity_mps2;
+  lim.mass_min_kg = cfg.mass_min_kg;
+  lim.mass_max_kg = cfg.mass_max_kg;
+  lim.dist_max_mps2 = cfg.dist_max_mps2;
+  return lim;
+}
+
+EstimatorNet::Input normalise(const std::array<nn::Range, EstimatorNet::kInputs>& range,
+                              const std::array<double, EstimatorNet::kInputs>& phys) {
+  EstimatorNet::Input x;
+  for (std::size_t i = 0; i < phys.size(); ++i) x(static_cast<int>(i)) = range[i].to_unit(phys[i]);
+  return x;
+}
+
+void add_target(const estimation::Target& t, const EstimatorNet::Input& x, const nn::Range& range,
+                NetData& d) {
+  switch (t.status) {
+    case estimation::TargetStatus::kValid:
+      d.samples.push_back(NetSample{x, range.to_unit(t.value)});
+      return;
+    case estimation::TargetStatus::kSingular: ++d.dropped.singular; return;
+    case estimation::TargetStatus::kImplausible: ++d.dropped.implausible; return;
+    case estimation::TargetStatus::kNonFinite: ++d.dropped.non_finite; return;
+  }
+}
+
+}  // namespace
+
+estimation::BankConfig default_bank_config() {
+  const control::VehicleParams v{};
+  estimation::BankConfig b{};
+  b.nominal_mass_kg = v.mass_kg;
+  b.thrust_coeff = v.thrust_coeff_Ns2;
+  b.gravity_mps2 = control::kGravity_mps2;
+  return b;
+}
+
+BankNormalisation bank_normalisation(const estimation::BankConfig& cfg) {
+  const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
+  const nn::Range angle{-kHalfPi, kHalfPi};
+  BankNormalisation n;
+  n.mass.input = {acc, acc, nn::Range{0.0, 1.0}, nn::Range{0.0, 1.0}};
+  n.mass.target = {0.0, cfg.mass_max_kg};
+  n.dist.input = {acc, acc, angle, angle};
+  n.dist.target = {-cfg.dist_max_mps2, cfg.dist_max_mps2};
+  return n;
+}
+
+InputBuilder::InputBuilder(const estimation::BankConfig& cfg) : norm_(bank_normalisation(cfg)) {}
+
+InputBuilder::Inputs InputBuilder::push(const estimation::PeriodData& p) {
+  const double cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
+  if (!have_history_) {
+    acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
+    cc_ = {cc, cc};
+    acc_x_ = {p.acc_mps2[0], p.acc_mps2[0]};
+    acc_y_ = {p.acc_mps2[1], p.acc_mps2[1]};
+    have_history_ = true;
+  } else {
+    acc_z_ = {p.acc_mps2[2], acc_z_[0]};
+    cc_ = {cc, cc_[0]};
+    acc_x_ = {p.acc_mps2[0], acc_x_[0]};
+    acc_y_ = {p.acc_mps2[1], acc_y_[0]};
+  }
+  Inputs in;
+  in.mass = normalise(norm_.mass.input, {acc_z_[0], acc_z_[1], cc_[0], cc_[1]});
+  in.dist_x = normalise(norm_.dist.input, {acc_x_[0], acc_x_[1], p.pitch_start_rad, p.roll_start_rad});
+  in.dist_y = normalise(norm_.dist.input, {acc_y_[0], acc_y_[1], p.pitch_start_rad, p.roll_start_rad});
+  return in;
+}
+
+FlightPeriods periods_of(const RecordedFlight& f, const control::VehicleParams& vehicle) {
+  FlightPeriods out;
+  bool gap = true;
+  for (std::size_t k = 0; k + 1 < f.rows.size(); ++k) {
+    const FlightRow& a = f.rows[k];
+    const FlightRow& b = f.rows[k + 1];
+    if (!a.commanded || std::fabs((b.t_s - a.t_s) - control::kTs_s) > kPeriodTolerance_s) {
+      ++out.skipped;
+      // Without a command the vehicle's bank holds its delay lines (it is not fed); a time gap
+      // means the rows are not one flight, so the lines restart.
+      if (a.commanded) gap = true;
+      continue;
+    }
+    RecordedPeriod p;
+    p.row = k;
+    for (std::size_t i = 0; i < 3; ++i) p.data.acc_mps2[i] = (b.vel_mps[i] - a.vel_mps[i]) / control::kTs_s;
+    p.data.roll_start_rad = a.roll_rad;
+    p.data.pitch_start_rad = a.pitch_rad;
+    p.data.roll_end_rad = b.roll_rad;
+    p.data.pitch_end_rad = b.pitch_rad;
+    control::RotorSpeeds sent{};
+    for (std::size_t i = 0; i < 4; ++i) sent[i] = can::cmd_to_rotor_speed(a.esc_cmd[i], vehicle.omega_max_radps);
+    p.data.u1_rad2ps2 = control::control_from_rotor_speeds(sent)[0];
+    p.data.mass_est_kg = a.mass_est_kg;
+    out.periods.push_back(p);
+    out.new_segment.push_back(gap);
+    gap = false;
+  }
+  // The last row never starts a period: it is the end of the last one.
+  return out;
+}
+
+void add_flight(const RecordedFlight& flight, const estimation::BankConfig& cfg, TrainingSet& set) {
+  const FlightPeriods fp = periods_of(flight);
+  const estimation::ModelLimits lim = model_limits(cfg);
+  InputBuilder inputs(cfg);
+  const BankNormalisation& norm = inputs.normalisation();
+  for (std::size_t i = 0; i < fp.periods.size(); ++i) {
+    if (fp.new_segment[i]) inputs.reset();
+    const estimation::PeriodData& p = fp.periods[i].data;
+    const InputBuilder::Inputs in = inputs.push(p);
+    add_target(estimation::mass_target(p, lim), in.mass, norm.mass.target, set.mass);
+    add_target(estimation::dist_x_target(p, lim), in.dist_x, norm.dist.target, set.dist_x);
+    add_target(estimation::dist_y_target(p, lim), in.dist_y, norm.dist.target, set.dist_y);
+  }
+  set.periods += fp.periods.size();
+  set.skipped_periods += fp.skipped;
+}
+
+TrainResult train_network(EstimatorNet& net, const std::vector<NetSample>& data, std::uint64_t seed,
+                          const nn::LmConfig& lm) {
+  // Rows per work unit only sets how the J'J accumulation is chunked; on the host the whole
+  // training runs at once, so any size gives the same step.
+  using Trainer = nn::BatchTrainer<EstimatorNet, 50>;
+  // The trainer holds two 121 x 121 matrices: on the heap, not the stack.
+  const auto trainer = std::make_unique<Trainer>();
+  net.initialize(seed);
+  TrainResult r;
+  r.samples = data.size();
+  trainer->start(net, data.data(), static_cast<int>(data.size()), lm);
+  while (!trainer->work(1000)) {
+  }
+  r.epochs = trainer->stats().epochs;
+  r.sse_initial = trainer->stats().sse_initial;
+  r.sse_final = trainer->stats().sse_final;
+  r.outcome = trainer->stats().last;
+  r.finite = net.finite();
+  return r;
+}
+
+const char* outcome_name(nn::LmOutcome o) {
+  switch (o) {
+    case nn::LmOutcome::kImproved: return "improved";
+    case nn::LmOutcome::kNoImprovement: return "no_improvement";
+    case nn::LmOutcome::kMuLimit: return "mu_limit";
+    case nn::LmOutcome::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+}  // namespace windhover::tools
