@@ -1,10 +1,13 @@
 #include "child_process.hpp"
 
+#include <gtest/gtest.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -80,11 +83,54 @@ std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-std::filesystem::path test_dir(const std::string& name) {
+namespace {
+
+struct ScratchDir {
+  std::filesystem::path path;
+  bool suite_wide;
+};
+
+std::vector<ScratchDir>& scratch_dirs() {
+  static std::vector<ScratchDir> dirs;
+  return dirs;
+}
+
+void release(bool suite_wide, bool passed) {
+  auto& dirs = scratch_dirs();
+  for (auto it = dirs.begin(); it != dirs.end();) {
+    if (it->suite_wide != suite_wide) {
+      ++it;
+      continue;
+    }
+    if (passed) {
+      std::error_code ec;
+      std::filesystem::remove_all(it->path, ec);
+    } else {
+      std::printf("kept for inspection: %s\n", it->path.c_str());
+    }
+    it = dirs.erase(it);
+  }
+}
+
+class ScratchCleaner final : public ::testing::EmptyTestEventListener {
+  void OnTestEnd(const ::testing::TestInfo& info) override { release(false, info.result()->Passed()); }
+  void OnTestSuiteEnd(const ::testing::TestSuite& suite) override { release(true, suite.Passed()); }
+};
+
+// Registered before main() runs the tests (gtest takes ownership of the listener).
+const bool g_cleaner_installed = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new ScratchCleaner);
+  return true;
+}();
+
+}  // namespace
+
+std::filesystem::path test_dir(const std::string& name, bool suite_wide) {
   const auto base = std::filesystem::temp_directory_path() /
                     ("windhover-vcan-" + std::to_string(getpid()) + "-" + name);
   std::filesystem::remove_all(base);
   std::filesystem::create_directories(base);
+  scratch_dirs().push_back({base, suite_wide});
   return base;
 }
 

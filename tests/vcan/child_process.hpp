@@ -39,8 +39,9 @@ class Child {
 
 std::string slurp(const std::filesystem::path& p);
 
-/// A fresh directory under the temp dir, named after the running test.
-std::filesystem::path test_dir(const std::string& name);
+/// A fresh directory under the temp dir. It is removed when the test (suite_wide: the test
+/// suite) passes, and kept, with its path printed, for inspection when it fails.
+std::filesystem::path test_dir(const std::string& name, bool suite_wide = false);
 
 /// Runs argv to completion (timeout), returns exit status (128 + signal), output in files.
 int run(const std::vector<std::string>& argv, const std::filesystem::path& out,

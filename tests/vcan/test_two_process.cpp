@@ -132,7 +132,7 @@ class LockstepFlight : public ::testing::Test {
   static void SetUpTestSuite() {
     run_ = new LockstepRun;
     LockstepRun& r = *run_;
-    r.dir = testing::test_dir("lockstep");
+    r.dir = testing::test_dir("lockstep", /*suite_wide=*/true);
     r.sim_rc = testing::run({bin("windhover-sim"), "--trace", (r.dir / "sim.log").string(), "--json"},
                             r.dir / "sim.json", r.dir / "sim.err", seconds(120));
 
@@ -309,6 +309,35 @@ TEST(TwoProcess, PlantStartedFirstWaitsForTheFcAndTheCommandsStillMatch) {
   for (std::size_t i = 0; i < sim_cmds.size(); ++i) ASSERT_EQ(bus_cmds[i], sim_cmds[i]) << i;
 }
 
+// The same with the heaviest firmware path (the neural estimators training online) and the
+// stochastic wind: the scenario flags reach both processes and the result is still exact.
+TEST(TwoProcess, NeuroEstimatorsInAWindStepGiveTheSameCommandsAsInProcess) {
+  const fs::path dir = testing::test_dir("neuro");
+  const std::vector<std::string> flags = {"--estimator", "neuro", "--wind", "step", "--seed", "7",
+                                          "--duration", "5"};
+  std::vector<std::string> sim = {bin("windhover-sim"), "--trace", (dir / "sim.log").string(), "--json"};
+  sim.insert(sim.end(), flags.begin(), flags.end());
+  ASSERT_EQ(testing::run(sim, dir / "sim.json", dir / "sim.err", seconds(60)), 0) << slurp(dir / "sim.err");
+  Child fc(fc_cmd(dir, "lockstep", flags), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  std::vector<std::string> extra = flags;
+  extra.insert(extra.end(), {"--log", (dir / "plant.log").string()});
+  Child plant(plant_cmd("lockstep", extra), dir / "plant.json", dir / "plant.err");
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const auto sim_cmds = raw_commands(read_log(dir / "sim.log"));
+  const auto bus_cmds = raw_commands(read_log(dir / "plant.log"));
+  ASSERT_EQ(sim_cmds.size(), 500u);
+  ASSERT_EQ(bus_cmds.size(), 501u);
+  for (std::size_t i = 0; i < sim_cmds.size(); ++i) ASSERT_EQ(bus_cmds[i], sim_cmds[i]) << "command " << i;
+  const nlohmann::json pj = read_json(dir / "plant.json");
+  const nlohmann::json sj = read_json(dir / "sim.json");
+  EXPECT_EQ(pj["estimator"], "neuro");
+  EXPECT_EQ(pj["wind"], "step");
+  EXPECT_EQ(pj["mse_t"], sj["mse_t"]);
+  EXPECT_EQ(pj["max_t"], sj["max_t"]);
+}
+
 TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulatedTime) {
   const fs::path dir = testing::test_dir("kill-lockstep");
   Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
@@ -409,6 +438,72 @@ TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
   // The vehicle flew the scenario rather than diverging (the lockstep run: max_t 9.21 m).
   EXPECT_TRUE(std::isfinite(p["max_t"].get<double>()));
   EXPECT_LT(p["max_t"].get<double>(), 20.0);
+}
+
+// An error frame is the controller speaking: on one interface both processes share it, so a
+// bus-off stops both from transmitting until the restart, and both say so as it happens.
+TEST(TwoProcess, BusOffDuringAFlightIsReportedAndTheFlightRecoversAfterTheRestart) {
+  const fs::path dir = testing::test_dir("bus-off");
+  hal::socketcan::Options o;
+  o.iface = iface();
+  o.filters = {{0x7FF, 0x7FF, false}};  // the injector only writes
+  auto opened = hal::socketcan::SocketCanPort::open(o);
+  ASSERT_NE(opened.port, nullptr) << opened.error;
+  Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  Child plant(plant_cmd("lockstep", {"--duration", "6", "--step-timeout-ms", "300"}),
+              dir / "plant.json", dir / "plant.err");
+  std::this_thread::sleep_for(milliseconds(500));
+  hal::CanFrame err;
+  err.error = true;
+  err.len = 8;
+  err.id = hal::socketcan::kErrBusOff;
+  ASSERT_EQ(opened.port->send(err), hal::SendStatus::kOk);
+  // Nobody can send now: the plant's wait for a command times out and it says so.
+  ASSERT_TRUE(plant.wait_for_stderr("flight controller lost", seconds(30))) << plant.err();
+  err.id = hal::socketcan::kErrRestarted;
+  ASSERT_EQ(opened.port->send(err), hal::SendStatus::kOk);
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const nlohmann::json p = read_json(dir / "plant.json");
+  const nlohmann::json f = read_json(dir / "fc.json");
+  for (const nlohmann::json* j : {&p, &f}) {
+    EXPECT_EQ((*j)["port"]["bus_off_events"], 1) << (*j)["program"];
+    EXPECT_EQ((*j)["port"]["restarts"], 1) << (*j)["program"];
+    EXPECT_EQ((*j)["port"]["error_frames"], 2) << (*j)["program"];
+    EXPECT_FALSE((*j)["port"]["bus_off"].get<bool>()) << (*j)["program"];
+  }
+  for (const std::string& e : {plant.err(), fc.err()}) {
+    EXPECT_NE(e.find("vcan0 is bus-off"), std::string::npos) << e;
+    EXPECT_NE(e.find("restarted after bus-off"), std::string::npos) << e;
+  }
+  EXPECT_GT(p["counters"]["send_failures"].get<int>(), 0);  // snapshots refused while bus-off
+  EXPECT_GT(p["port"]["send_refused_bus_off"].get<int>(), 0);
+  EXPECT_EQ(p["lockstep"]["command_timeouts"], 1);
+  EXPECT_EQ(p["lockstep"]["fc_returns"], 1);  // commands came back after the restart
+  EXPECT_EQ(p["outcome"], "flown");
+  EXPECT_EQ(p["ticks"], 601);
+  EXPECT_GT(f["steps"].get<int>(), 100);
+}
+
+TEST(TwoProcess, EachProgramGivesUpOnAMissingPeerWithAClearError) {
+  const fs::path dir = testing::test_dir("no-peer");
+  EXPECT_EQ(testing::run({bin("windhover-fc"), "--iface", iface(), "--start-timeout", "0.3"},
+                         dir / "fc.out", dir / "fc.err", seconds(30)),
+            1);
+  EXPECT_NE(slurp(dir / "fc.err").find("no sensor snapshot on " + iface() + " within 0.3 s"),
+            std::string::npos)
+      << slurp(dir / "fc.err");
+  for (const char* mode : {"lockstep", "realtime"}) {
+    EXPECT_EQ(testing::run({bin("windhover-plant"), "--iface", iface(), "--mode", mode,
+                            "--start-timeout", "0.3", "--json"},
+                           dir / "plant.out", dir / "plant.err", seconds(30)),
+              1)
+        << mode;
+    EXPECT_NE(slurp(dir / "plant.err").find("no flight controller answered"), std::string::npos)
+        << slurp(dir / "plant.err");
+    EXPECT_EQ(read_json(dir / "plant.out")["outcome"], "no_flight_controller") << mode;
+  }
 }
 
 TEST(TwoProcess, ProgramsRefuseAMissingInterfaceWithAClearError) {

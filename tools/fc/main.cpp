@@ -52,9 +52,12 @@ struct SetWatcher {
   std::uint64_t truth_sets_used = 0;
   std::uint64_t sensor_complete_us = 0;  ///< kernel receive time of the last closing frame
   std::uint64_t last_frame_us = 0;       ///< monotonic time of the last frame from the bus
+  const sc::SocketCanPort* port = nullptr;
+  wt::BusErrorReporter* errors = nullptr;  ///< told about error frames as they come
 
   void on_frame(const windhover::hal::ReceivedFrame& rf) {
     last_frame_us = rf.timestamp_us;
+    if (rf.frame.error && errors != nullptr) errors->check(port->stats());
     const std::uint32_t before = sensors.counters().snapshots;
     if (sensors.on_frame(rf.frame) == windhover::can::RxStatus::kUnknownId) {
       truth.on_frame(rf.frame);
@@ -268,6 +271,9 @@ int main(int argc, char** argv) {
   wt::QueuedPort q(port);
   FlightTask fc(cfg, q);
   SetWatcher watcher;
+  wt::BusErrorReporter errors(kProgram, s.proc.iface);
+  watcher.port = &port;
+  watcher.errors = &errors;
   std::fprintf(stderr, "%s: ready on %s (%s mode), waiting for the plant's sensor frames\n",
                kProgram, s.proc.iface.c_str(), s.proc.mode.c_str());
   std::fflush(stderr);

@@ -70,9 +70,12 @@ struct BusWatch {
   std::uint8_t last_health = 0;
   std::uint8_t last_node = 0;
   std::uint64_t last_frame_us = 0;
+  const sc::SocketCanPort* port = nullptr;
+  wt::BusErrorReporter* errors = nullptr;  ///< told about error frames as they come
 
   void on_frame(const windhover::hal::ReceivedFrame& rf) {
     last_frame_us = rf.timestamp_us;
+    if (rf.frame.error && errors != nullptr) errors->check(port->stats());
     dc::RawCommand cmd;
     dc::TransferInfo info;
     if (dc::decode_raw_command(rf.frame, cmd, info) == dc::Status::kOk) {
@@ -163,6 +166,7 @@ struct LockstepStats {
   std::uint64_t ticks_without_command = 0;
   std::uint64_t preflight_publishes = 0;  ///< tick-0 snapshots sent before the fc answered
   std::uint64_t final_answers = 0;        ///< commands answering the last snapshot (not applied)
+  std::uint64_t fc_returns = 0;           ///< times commands came back after the fc was lost
 };
 
 Outcome run_lockstep(const Settings& s, Flight& f, wt::QueuedPort& q, BusWatch& w,
@@ -209,7 +213,12 @@ Outcome run_lockstep(const Settings& s, Flight& f, wt::QueuedPort& q, BusWatch& 
     } else {
       got = wait_for_command(q, w, have, 0, fail);  // drain only; resume lockstep if it is back
       if (fail != Outcome::kFlown) return fail;
-      if (got) fc_lost = false;
+      if (got) {
+        fc_lost = false;
+        ++st.fc_returns;
+        std::fprintf(stderr, "%s: rotor commands again at tick %llu: back in lockstep\n", kProgram,
+                     static_cast<unsigned long long>(k));
+      }
     }
     if (!got) ++st.ticks_without_command;
     // Commands are stamped with the simulated time of the tick that received them.
@@ -367,6 +376,9 @@ int main(int argc, char** argv) {
   windhover::sitl::PlantNode node(rig.plant(), q, /*publish_truth=*/true);
   Flight flight(scenario, rig.plant(), node);
   BusWatch watch;
+  wt::BusErrorReporter errors(kProgram, s.proc.iface);
+  watch.port = &port;
+  watch.errors = &errors;
 
   nlohmann::json j = wt::scenario_json(scenario);
   j["program"] = kProgram;
@@ -388,7 +400,8 @@ int main(int argc, char** argv) {
                      {"step_timeout_ms", s.step_timeout_ms},
                      {"ticks_without_command", st.ticks_without_command},
                      {"preflight_publishes", st.preflight_publishes},
-                     {"final_answers", st.final_answers}};
+                     {"final_answers", st.final_answers},
+                     {"fc_returns", st.fc_returns}};
   }
   if (outcome == Outcome::kFlown) linger(q, watch, ms_to_us(s.linger_ms));
   const bool log_ok = !log || log->close();
