@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every test: install what is missing, build, run the whole CTest suite, then the math suite
+# Every test: install what is missing, build, run the whole CTest suite (the vcan tests boot
+# user-mode Linux once when the kernel has no CAN: tools/uml/run-in-uml.sh), then the math suite
 # again under AddressSanitizer and UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."

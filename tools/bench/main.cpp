@@ -151,6 +151,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // What one system call costs here: clock_gettime is answered in user space (vDSO) on a
+  // normal kernel but is a full system call under user-mode Linux, which explains the
+  // difference between the two.
+  constexpr int kClockReads = 20000;
+  const std::uint64_t c0 = sc::monotonic_now_us();
+  for (int i = 0; i < kClockReads; ++i) (void)sc::monotonic_now_us();
+  const double clock_read_us = static_cast<double>(sc::monotonic_now_us() - c0) / kClockReads;
+
   // Round trips.
   std::vector<double> rtt_us;
   rtt_us.reserve(rounds);
@@ -215,6 +223,7 @@ int main(int argc, char** argv) {
   nlohmann::json j;
   j["program"] = kProgram;
   j["iface"] = iface;
+  j["clock_gettime_us"] = clock_read_us;
   j["latency"] = {{"rounds", rtt_us.size()},
                   {"lost", lost},
                   {"rtt_min_us", quantile(rtt_us, 0.0)},
@@ -233,7 +242,7 @@ int main(int argc, char** argv) {
   if (json) {
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("%s on %s\n", kProgram, iface.c_str());
+    std::printf("%s on %s (clock_gettime: %.2f us per call)\n", kProgram, iface.c_str(), clock_read_us);
     std::printf("  round trip (%zu rounds, %llu lost): min %.0f us, median %.0f us, p99 %.0f us, max %.0f us\n",
                 rtt_us.size(), static_cast<unsigned long long>(lost), quantile(rtt_us, 0.0),
                 quantile(rtt_us, 0.5), quantile(rtt_us, 0.99), quantile(rtt_us, 1.0));

@@ -385,6 +385,7 @@ int main(int argc, char** argv) {
   j["iface"] = s.proc.iface;
   j["mode"] = s.proc.mode;
   Outcome outcome;
+  const std::uint64_t started_us = sc::monotonic_now_us();
   if (realtime) {
     RealtimeStats st(s.late_us);
     outcome = run_realtime(s, flight, q, watch, st);
@@ -403,6 +404,8 @@ int main(int argc, char** argv) {
                      {"final_answers", st.final_answers},
                      {"fc_returns", st.fc_returns}};
   }
+  // Wall time of the flight itself (pre-flight wait included), before lingering for the log.
+  const double wall_s = static_cast<double>(sc::monotonic_now_us() - started_us) / 1e6;
   if (outcome == Outcome::kFlown) linger(q, watch, ms_to_us(s.linger_ms));
   const bool log_ok = !log || log->close();
 
@@ -410,6 +413,7 @@ int main(int argc, char** argv) {
   j.update(wt::metrics_json(m));
   j["outcome"] = to_string(outcome);
   j["ticks"] = flight.ticks;
+  j["wall_s"] = wall_s;
   const auto& pc = node.counters();
   j["counters"] = {{"snapshots_sent", pc.snapshots_sent},
                    {"sensor_clipped_fields", pc.clipped_fields},
@@ -439,8 +443,9 @@ int main(int argc, char** argv) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     wt::print_metrics_table(stdout, kProgram, scenario, m);
-    std::printf("  %s mode on %s: %s; %llu commands applied, ESC timeouts %llu, bus errors %llu\n",
-                s.proc.mode.c_str(), s.proc.iface.c_str(), to_string(outcome),
+    std::printf("  %s mode on %s: %s in %.2f s wall; %llu commands applied, ESC timeouts %llu, "
+                "bus errors %llu\n",
+                s.proc.mode.c_str(), s.proc.iface.c_str(), to_string(outcome), wall_s,
                 static_cast<unsigned long long>(pc.commands),
                 static_cast<unsigned long long>(node.escs().timeouts()),
                 static_cast<unsigned long long>(port.stats().error_frames));

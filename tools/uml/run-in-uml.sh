@@ -99,7 +99,7 @@ done
 ip link add dev vcan0 type vcan || fail "ip link add vcan0 failed"
 ip link set up vcan0 || fail "ip link set up vcan0 failed"
 . "$work/env"
-/bin/bash -c "\$(cat "$work/cmd")" > "$work/output" 2>&1 < /dev/null
+/bin/bash -c "\$(cat "$work/cmd")" > "$work/stdout" 2> "$work/stderr" < /dev/null
 echo \$? > "$work/rc"
 sync
 halt -f
@@ -127,7 +127,9 @@ wait "$uml_pid" || true
 uml_pid=""
 end=$(date +%s.%N)
 
-[ -f "$work/output" ] && cat "$work/output"
+# The command's stdout and stderr come back on ours, kept apart (a --json caller parses stdout).
+[ -f "$work/stdout" ] && cat "$work/stdout"
+[ -f "$work/stderr" ] && cat "$work/stderr" >&2
 if [ ! -s "$work/rc" ]; then
   echo "run-in-uml.sh: user-mode Linux ended without reporting an exit code; its console:" >&2
   tail -n 40 "$work/console.log" >&2
