@@ -192,6 +192,14 @@ SendStatus SocketCanPort::send(const CanFrame& frame) noexcept {
     ++stats_.send_refused_bus_off;
     return SendStatus::kBusError;
   }
+  // A length over 8 or an ID wider than its kind is a caller's bug: refuse it rather than send
+  // a silently altered frame.
+  const std::uint32_t id_limit = frame.error ? CAN_ERR_MASK : frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK;
+  if (frame.len > CAN_MAX_DLEN || frame.id > id_limit) {
+    ++stats_.send_errors;
+    stats_.last_errno = EINVAL;
+    return SendStatus::kBusError;
+  }
   can_frame cf{};
   if (frame.error) {
     cf.can_id = (frame.id & CAN_ERR_MASK) | CAN_ERR_FLAG;
@@ -201,7 +209,7 @@ SendStatus SocketCanPort::send(const CanFrame& frame) noexcept {
     cf.can_id = frame.id & CAN_SFF_MASK;
   }
   if (frame.remote) cf.can_id |= CAN_RTR_FLAG;
-  cf.len = frame.len > CAN_MAX_DLEN ? static_cast<std::uint8_t>(CAN_MAX_DLEN) : frame.len;
+  cf.len = frame.len;
   std::memcpy(cf.data, frame.data.data(), sizeof(cf.data));
   const ssize_t n = ::write(fd_, &cf, sizeof(cf));
   if (n == static_cast<ssize_t>(sizeof(cf))) {

@@ -65,7 +65,8 @@ struct Options {
 struct PortStats {
   std::uint64_t frames_sent = 0;
   std::uint64_t send_queue_full = 0;   ///< EAGAIN / ENOBUFS: frame dropped
-  std::uint64_t send_errors = 0;       ///< any other write failure (interface down, ...)
+  std::uint64_t send_errors = 0;       ///< other write failures (interface down, ...) and
+                                       ///< frames refused as invalid (len > 8, ID out of range)
   std::uint64_t send_refused_bus_off = 0;
   std::uint64_t frames_received = 0;   ///< data/remote frames handed to receive()
   std::uint64_t own_frames_seen = 0;   ///< own transmissions seen by the observer

@@ -19,6 +19,7 @@ Child::Child(const std::vector<std::string>& argv, const std::filesystem::path& 
              const std::filesystem::path& err, const std::filesystem::path& cwd)
     : out_(out), err_(err) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_ = fork();
@@ -126,7 +127,7 @@ const bool g_cleaner_installed = [] {
 }  // namespace
 
 std::filesystem::path test_dir(const std::string& name, bool suite_wide) {
-  const auto base = std::filesystem::temp_directory_path() /
+  auto base = std::filesystem::temp_directory_path() /
                     ("windhover-vcan-" + std::to_string(getpid()) + "-" + name);
   std::filesystem::remove_all(base);
   std::filesystem::create_directories(base);

@@ -80,6 +80,21 @@ TEST(SocketCanPort, OverlongInterfaceNameIsRefused) {
   EXPECT_NE(r.error.find("bad CAN interface name"), std::string::npos) << r.error;
 }
 
+TEST(SocketCanPort, InvalidFramesAreRefusedNotAltered) {
+  auto tx = open_or_fail({});
+  auto rx = open_or_fail({});
+  ASSERT_TRUE(tx && rx);
+  hal::CanFrame too_long = std_frame(0x123, 0);
+  too_long.len = 9;
+  hal::CanFrame wide_id = std_frame(0x800, 0);  // 12 bits in an 11-bit frame
+  EXPECT_EQ(tx->send(too_long), hal::SendStatus::kBusError);
+  EXPECT_EQ(tx->send(wide_id), hal::SendStatus::kBusError);
+  EXPECT_EQ(tx->stats().send_errors, 2u);
+  EXPECT_EQ(tx->stats().frames_sent, 0u);
+  hal::ReceivedFrame rf;
+  EXPECT_FALSE(receive_within(*rx, rf, 50'000));  // nothing reached the bus
+}
+
 TEST(SocketCanPort, FlightControllerFiltersPassOnlyItsFramesWithKernelTimestamps) {
   auto tx = open_or_fail({});
   sc::Options o;
