@@ -26,7 +26,7 @@ struct Scenario {
   sitl::PayloadProfile payload = sitl::PayloadProfile::kStep;
   sitl::WindProfile wind = sitl::WindProfile::kNone;
   estimation::Mode estimator = estimation::Mode::kNominal;
-  std::uint64_t seed = 1;   ///< drives the stochastic models (the wind noise)
+  std::uint64_t seed = 1;   ///< the wind noise and the neural networks' initial weights
   double duration_s = 15.0;
   control::VehicleParams vehicle{};
 };
@@ -77,6 +77,8 @@ struct RunResult {
   std::uint64_t bus_frames = 0;
   std::uint64_t rx_overflows = 0;
   std::uint64_t ticks = 0;
+  estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
+  std::uint64_t estimator_resets = 0;     ///< networks reset by the protection layer
 };
 
 /// Runs the scenario. observer gets every tick; bus_observer every frame on the bus.
