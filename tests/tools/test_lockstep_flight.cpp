@@ -72,6 +72,17 @@ TEST(LockstepFlight, WithoutHooksItFliesExactlyWhatRunScenarioFlies) {
   EXPECT_EQ(a.result.fc.snapshots, b.result.fc.snapshots);
   EXPECT_EQ(a.result.fc.saturated_rotors, b.result.fc.saturated_rotors);
   EXPECT_EQ(a.result.plant.commands, b.result.plant.commands);
+  EXPECT_EQ(a.result.estimator_resets, b.result.estimator_resets);
+  const estimation::BankCounters& ea = a.result.estimators;
+  const estimation::BankCounters& eb = b.result.estimators;
+  EXPECT_EQ(ea.batch_units, eb.batch_units);
+  EXPECT_EQ(ea.held_ticks, eb.held_ticks);
+  EXPECT_GT(ea.mass.online_steps, 0u);  // the comparison covers online learning
+  EXPECT_EQ(ea.mass.online_steps, eb.mass.online_steps);
+  EXPECT_EQ(ea.mass.online_improved, eb.mass.online_improved);
+  EXPECT_EQ(ea.dist_x.online_improved, eb.dist_x.online_improved);
+  EXPECT_EQ(ea.dist_y.online_improved, eb.dist_y.online_improved);
+  EXPECT_EQ(ea.mass.samples, eb.mass.samples);
 }
 
 TEST(LockstepFlight, FliesOnceAndTheTaskStaysReadable) {

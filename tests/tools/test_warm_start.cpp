@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <ostream>
 
 #include "tests/tools/temp_path.hpp"
 #include "tools/common/csv_log.hpp"
@@ -42,6 +43,9 @@ struct Case {
   sitl::PayloadProfile payload;
   sitl::WindProfile wind;
 };
+
+// Names the case in test listings instead of a byte dump.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class WarmStart : public ::testing::TestWithParam<Case> {};
 

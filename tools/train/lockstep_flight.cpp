@@ -51,6 +51,11 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
   result_.bus_frames = bus_.frames_sent();
   result_.rx_overflows = plant_port_->rx_overflows() + fc_port_->rx_overflows();
   result_.ticks = last + 1;
+  result_.estimators = fc_.estimator().bank().snapshot_counters();
+  for (const estimation::EstimatorCounters* c :
+       {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
+    result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
+  }
   return result_;
 }
 
