@@ -31,6 +31,11 @@ check_png() {
 check_png "$dir/mass.png"
 check_png "$dir/wind.png"
 
+# stats: one JSON object with the means docs/figures.md quotes.
+"$py" "$plot" stats "$dir/flight.csv" --from 4.5 >"$dir/stats.json" || fail "stats failed"
+"$py" -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ticks"] == 50 and d["mass_true_mean_kg"] > 1.5, d' \
+  "$dir/stats.json" || fail "stats output: $(cat "$dir/stats.json")"
+
 # expect_refused NAME PATTERN CSV: exit 2, PATTERN on stderr, no image.
 expect_refused() {
   local name="$1" pattern="$2" csv="$3"

@@ -4,6 +4,7 @@
   plot_estimates.py mass FLIGHT.csv OUT.png [--title T]   estimated vs true mass (Figs. 14, 16)
   plot_estimates.py wind FLIGHT.csv OUT.png [--title T]   wind disturbance X and Y, and the mass
                                                           estimate, under wind (Fig. 19)
+  plot_estimates.py stats FLIGHT.csv [--from S] [--to S]  the means docs/figures.md quotes (JSON)
 
 FLIGHT.csv is the per-tick log of `windhover-sim --csv` (tools/common/csv_log.cpp). A missing
 or malformed file is refused with one line naming the file, line and cause, and exit code 2.
@@ -12,6 +13,7 @@ Run with Debian's /usr/bin/python3 and python3-matplotlib (tools/setup-deps.sh i
 
 import argparse
 import csv
+import json
 import math
 import sys
 
@@ -169,14 +171,52 @@ def plot_wind(plt, d, out, title):
     fig.savefig(out, dpi=110)
 
 
+def stats(d, t_from, t_to):
+    """The numbers docs/figures.md quotes, over the ticks with t_from <= t <= t_to: means of
+    truth and estimate, |estimate - truth| of the mass, and the time from which the mass
+    estimate stays within 1 % of the truth to the end of the window."""
+    t = d["t_s"]
+    ks = [k for k in range(len(t)) if t_from <= t[k] <= t_to and d["mass_est_kg"][k] is not None]
+    if not ks:
+        raise CsvError(f"no ticks with estimates between {t_from} s and {t_to} s")
+    mean = lambda col: sum(d[col][k] for k in ks) / len(ks)
+    err = [abs(d["mass_est_kg"][k] - d["mass_true_kg"][k]) for k in ks]
+    settle = None
+    for k, e in reversed(list(zip(ks, err))):
+        if e > 0.01 * d["mass_true_kg"][k]:
+            break
+        settle = t[k]
+    out = {"from_s": t[ks[0]], "to_s": t[ks[-1]], "ticks": len(ks),
+           "mass_true_mean_kg": mean("mass_true_kg"), "mass_est_mean_kg": mean("mass_est_kg"),
+           "mass_abs_err_mean_kg": sum(err) / len(err), "mass_abs_err_max_kg": max(err),
+           "mass_within_1pct_from_s": settle}
+    if "dist_x_true_mps2" in d:
+        for col in ("dist_x_true_mps2", "dist_x_est_mps2", "dist_y_true_mps2",
+                    "dist_y_est_mps2", "dist_z_true_mps2"):
+            out[col.replace("_mps2", "_mean_mps2")] = mean(col)
+        m_eq = equivalent_mass(d)
+        vals = [m_eq[k] for k in ks if k < len(m_eq) and not math.isnan(m_eq[k])]
+        out["mass_equivalent_mean_kg"] = sum(vals) / len(vals) if vals else None
+    return out
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("kind", choices=["mass", "wind"], help="which figure")
+    p.add_argument("kind", choices=["mass", "wind", "stats"],
+                   help="mass or wind: a figure; stats: print the numbers as JSON")
     p.add_argument("csv", help="flight CSV written by windhover-sim --csv")
-    p.add_argument("out", help="PNG file to write")
+    p.add_argument("out", nargs="?", help="PNG file to write (mass, wind)")
     p.add_argument("--title", default=None, help="figure title")
+    p.add_argument("--from", dest="t_from", type=float, default=0.0, help="stats: from t [s]")
+    p.add_argument("--to", dest="t_to", type=float, default=math.inf, help="stats: to t [s]")
     a = p.parse_args(argv)
+    if a.kind != "stats" and a.out is None:
+        p.error(f"{a.kind}: the PNG file to write is missing")
     try:
+        if a.kind == "stats":
+            d = read_flight(a.csv, WIND_COLUMNS)
+            print(json.dumps(stats(d, a.t_from, a.t_to)))
+            return 0
         d = read_flight(a.csv, MASS_COLUMNS if a.kind == "mass" else WIND_COLUMNS)
     except CsvError as e:
         print(f"plot_estimates: {e}", file=sys.stderr)

@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
                   {"periods", set.periods},
                   {"skipped_periods", set.skipped_periods},
                   {"from_s", from_s},
-                  {"to_s", to_s},
+                  {"to_s", app.count("--to") != 0 ? json(to_s) : json(nullptr)},
                   {"epochs_max", epochs},
                   {"seed", seed},
                   {"networks", nets}};
