@@ -17,9 +17,9 @@ add_test(NAME tools_weights_cli
 set_tests_properties(tools_weights_cli PROPERTIES LABELS "tools")
 
 # tools/plot: the figures script on a short flight, and its refusal of a malformed CSV.
-# Skipped (exit 77) when Debian's python3-matplotlib is missing (tools/setup-deps.sh installs it).
+# Fails when Debian's python3-matplotlib is missing (tools/setup-deps.sh installs it).
 add_test(NAME tools_plot_estimates
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh
           $<TARGET_FILE:windhover-sim> ${PROJECT_SOURCE_DIR}/tools/plot/plot_estimates.py
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(tools_plot_estimates PROPERTIES LABELS "tools" SKIP_RETURN_CODE 77)
+set_tests_properties(tools_plot_estimates PROPERTIES LABELS "tools")

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # tools/plot/plot_estimates.py on a short neuro flight: both figure kinds produce real PNG
 # images, and missing or malformed CSVs are refused with a message and exit code 2.
-# Usage: plot_test.sh WINDHOVER_SIM PLOT_ESTIMATES_PY. Exit 77 (skip) without matplotlib.
+# Usage: plot_test.sh WINDHOVER_SIM PLOT_ESTIMATES_PY. Fails without matplotlib: a figure test
+# that skips would prove nothing.
 set -uo pipefail
 sim="$1"
 plot="$2"
 py=/usr/bin/python3
 if ! "$py" -c 'import matplotlib' 2>/dev/null; then
-  echo "SKIP: $py has no matplotlib (Debian python3-matplotlib, tools/setup-deps.sh)"
-  exit 77
+  echo "FAIL: $py has no matplotlib (Debian python3-matplotlib; run tools/setup-deps.sh)"
+  exit 1
 fi
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT

@@ -14,7 +14,7 @@
 #include "tests/tools/temp_path.hpp"
 #include "tools/common/csv_log.hpp"
 #include "tools/common/weights_file.hpp"
-#include "tools/train/lockstep_flight.hpp"
+#include "tools/common/scenario.hpp"
 #include "tools/train/training_set.hpp"
 
 namespace windhover::tools {

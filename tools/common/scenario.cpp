@@ -1,8 +1,7 @@
 #include "tools/common/scenario.hpp"
 
 #include <cmath>
-
-#include "hal/mem/sim_clock.hpp"
+#include <memory>
 
 namespace windhover::tools {
 
@@ -34,56 +33,65 @@ std::uint64_t last_tick(const Scenario& sc) noexcept {
   return static_cast<std::uint64_t>(std::llround(sc.duration_s / control::kTs_s));
 }
 
-RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserver* bus_observer) {
-  hal::SimClock clock;
-  hal::MemoryBus bus(clock);
-  bus.set_observer(bus_observer);
-  hal::MemoryBus::Port* plant_port = bus.attach();
-  hal::MemoryBus::Port* fc_port = bus.attach();
+// Same construction order as run_scenario: the plant's port is attached first, then the flight
+// task's (port order decides delivery order on the bus, hence the trace).
+LockstepFlight::LockstepFlight(const Scenario& sc)
+    : sc_(sc),
+      bus_(clock_),
+      plant_port_(bus_.attach()),
+      fc_port_(bus_.attach()),
+      rig_(sc),
+      node_(rig_.plant(), *plant_port_, /*publish_truth=*/true),
+      fc_(flight_config(sc), *fc_port_) {}
 
-  PlantRig rig(sc);
-  sitl::Plant& plant = rig.plant();
-  sitl::PlantNode node(plant, *plant_port, /*publish_truth=*/true);
-
-  app::FlightTask fc(flight_config(sc), *fc_port);
-
+RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_observer) {
+  if (ran_) return result_;
+  ran_ = true;
+  bus_.set_observer(bus_observer);
+  sitl::Plant& plant = rig_.plant();
   const std::uint64_t period_us = static_cast<std::uint64_t>(std::llround(control::kTs_s * 1e6));
-  const std::uint64_t last = last_tick(sc);
+  const std::uint64_t last = last_tick(sc_);
   MetricsAccumulator acc;
-  RunResult res;
   for (std::uint64_t k = 0;; ++k) {
-    clock.set_us(k * period_us);
-    node.publish();
+    clock_.set_us(k * period_us);
+    node_.publish();
     TickRecord rec;
     rec.tick = k;
     rec.t_s = static_cast<double>(k) * control::kTs_s;
     rec.state = plant.state();
-    rec.reference_m = trajectory::reference_m(sc.trajectory, rec.t_s);
+    rec.reference_m = trajectory::reference_m(sc_.trajectory, rec.t_s);
     rec.truth = plant.truth();
     acc.add(rec.state.pos_m, rec.reference_m);
     if (k == last) {
       if (observer != nullptr) observer->on_tick(rec);
       break;
     }
-    fc.step();
-    rec.fc = &fc.telemetry();
+    fc_.step();
+    rec.fc = &fc_.telemetry();
     if (observer != nullptr) observer->on_tick(rec);
-    node.receive();
-    node.advance(clock.now_us());
+    node_.receive();
+    node_.advance(clock_.now_us());
   }
-  res.metrics = acc.result();
-  res.fc = fc.counters();
-  res.plant = node.counters();
-  res.esc_timeouts = node.escs().timeouts();
-  res.bus_frames = bus.frames_sent();
-  res.rx_overflows = plant_port->rx_overflows() + fc_port->rx_overflows();
-  res.ticks = last + 1;
-  res.estimators = fc.estimator().bank().snapshot_counters();
+  bus_.set_observer(nullptr);
+  result_.metrics = acc.result();
+  result_.fc = fc_.counters();
+  result_.plant = node_.counters();
+  result_.esc_timeouts = node_.escs().timeouts();
+  result_.bus_frames = bus_.frames_sent();
+  result_.rx_overflows = plant_port_->rx_overflows() + fc_port_->rx_overflows();
+  result_.ticks = last + 1;
+  result_.estimators = fc_.estimator().bank().snapshot_counters();
   for (const estimation::EstimatorCounters* c :
-       {&res.estimators.mass, &res.estimators.dist_x, &res.estimators.dist_y}) {
-    res.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
+       {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
+    result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
   }
-  return res;
+  return result_;
+}
+
+RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserver* bus_observer) {
+  // On the heap: the flight task carries the estimators' training workspace (~300 KiB).
+  const auto flight = std::make_unique<LockstepFlight>(sc);
+  return flight->run(observer, bus_observer);
 }
 
 }  // namespace windhover::tools

@@ -14,6 +14,7 @@
 #include "firmware/estimation/estimator_slot.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "hal/mem/memory_bus.hpp"
+#include "hal/mem/sim_clock.hpp"
 #include "sitl/plant.hpp"
 #include "sitl/plant_node.hpp"
 #include "sitl/wind_profile.hpp"
@@ -79,6 +80,37 @@ struct RunResult {
   std::uint64_t ticks = 0;
   estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
   std::uint64_t estimator_resets = 0;     ///< networks reset by the protection layer
+};
+
+/// One lockstep flight whose flight task can be reached before the run (e.g. to load
+/// estimator weights: windhover-sim --weights) and after it (--save-weights). run_scenario is
+/// this class flown once.
+class LockstepFlight {
+ public:
+  explicit LockstepFlight(const Scenario& scenario);
+  LockstepFlight(const LockstepFlight&) = delete;
+  LockstepFlight& operator=(const LockstepFlight&) = delete;
+
+  /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
+  [[nodiscard]] app::FlightTask& task() noexcept { return fc_; }
+  [[nodiscard]] const app::FlightTask& task() const noexcept { return fc_; }
+
+  /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
+  /// and the result of the first run is returned): the plant and the task have moved on.
+  RunResult run(RunObserver* observer = nullptr, hal::BusObserver* bus_observer = nullptr);
+  [[nodiscard]] bool ran() const noexcept { return ran_; }
+
+ private:
+  Scenario sc_;
+  hal::SimClock clock_;
+  hal::MemoryBus bus_;
+  hal::MemoryBus::Port* plant_port_;
+  hal::MemoryBus::Port* fc_port_;
+  PlantRig rig_;
+  sitl::PlantNode node_;
+  app::FlightTask fc_;
+  bool ran_ = false;
+  RunResult result_{};
 };
 
 /// Runs the scenario. observer gets every tick; bus_observer every frame on the bus.

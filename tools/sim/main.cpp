@@ -13,7 +13,7 @@
 #include "tools/common/summary.hpp"
 #include "tools/common/trace_writer.hpp"
 #include "tools/common/weights_file.hpp"
-#include "tools/train/lockstep_flight.hpp"
+#include "tools/common/scenario.hpp"
 
 namespace wt = windhover::tools;
 
@@ -72,11 +72,8 @@ int main(int argc, char** argv) {
   }
 
   wt::RunResult r;
-  if (!with_weights) {
-    r = wt::run_scenario(sc, csv.get(), trace.get());
-  } else {
-    // run_scenario keeps its flight task to itself; LockstepFlight flies the same ticks and
-    // lets the estimator bank be loaded before the first and read after the last.
+  {
+    // The flight's task is reachable before the first tick (load weights) and after the last.
     const auto flight = std::make_unique<wt::LockstepFlight>(sc);
     windhover::estimation::EstimatorBank& bank = flight->task().estimator().bank();
     std::string error;
