@@ -9,17 +9,18 @@ constexpr double kHalfPi = 1.5707963267948966;
 constexpr double kAccRange_mps2 = 30.0;
 }  // namespace
 
-EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg) {
-  last_.mass_kg = cfg.nominal_mass_kg;
-  limits_.thrust_coeff = cfg.thrust_coeff;
-  limits_.gravity_mps2 = cfg.gravity_mps2;
-  limits_.mass_min_kg = cfg.mass_min_kg;
-  limits_.mass_max_kg = cfg.mass_max_kg;
-  limits_.dist_max_mps2 = cfg.dist_max_mps2;
+ModelLimits model_limits(const BankConfig& cfg) noexcept {
+  ModelLimits lim;
+  lim.thrust_coeff = cfg.thrust_coeff;
+  lim.gravity_mps2 = cfg.gravity_mps2;
+  lim.mass_min_kg = cfg.mass_min_kg;
+  lim.mass_max_kg = cfg.mass_max_kg;
+  lim.dist_max_mps2 = cfg.dist_max_mps2;
+  return lim;
+}
 
+NeuralEstimatorConfig<kNetInputs> mass_estimator_config(const BankConfig& cfg) noexcept {
   const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
-  const nn::Range angle{-kHalfPi, kHalfPi};
-
   NeuralEstimatorConfig<kNetInputs> m;
   m.input_range = {acc, acc, nn::Range{0.0, 1.0}, nn::Range{0.0, 1.0}};
   m.target_range = {0.0, cfg.mass_max_kg};
@@ -30,8 +31,13 @@ EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg) {
   m.collect_ticks = cfg.collect_ticks;
   m.lm = cfg.lm;
   m.seed = cfg.seed;
-  mass_.configure(m);
+  return m;
+}
 
+NeuralEstimatorConfig<kNetInputs> dist_estimator_config(const BankConfig& cfg,
+                                                        std::uint64_t seed) noexcept {
+  const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
+  const nn::Range angle{-kHalfPi, kHalfPi};
   NeuralEstimatorConfig<kNetInputs> d;
   d.input_range = {acc, acc, angle, angle};
   d.target_range = {-cfg.dist_max_mps2, cfg.dist_max_mps2};
@@ -41,10 +47,36 @@ EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg) {
   d.max_step = cfg.dist_step_mps2;
   d.collect_ticks = cfg.collect_ticks;
   d.lm = cfg.lm;
-  d.seed = cfg.seed + 1;
-  dist_x_.configure(d);
-  d.seed = cfg.seed + 2;
-  dist_y_.configure(d);
+  d.seed = seed;
+  return d;
+}
+
+InputTaps::Inputs InputTaps::push(const PeriodData& p) noexcept {
+  const double cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
+  if (!have_history_) {
+    acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
+    cc_ = {cc, cc};
+    acc_x_ = {p.acc_mps2[0], p.acc_mps2[0]};
+    acc_y_ = {p.acc_mps2[1], p.acc_mps2[1]};
+    have_history_ = true;
+  } else {
+    acc_z_ = {p.acc_mps2[2], acc_z_[0]};
+    cc_ = {cc, cc_[0]};
+    acc_x_ = {p.acc_mps2[0], acc_x_[0]};
+    acc_y_ = {p.acc_mps2[1], acc_y_[0]};
+  }
+  Inputs in;
+  in.mass = {acc_z_[0], acc_z_[1], cc_[0], cc_[1]};
+  in.dist_x = {acc_x_[0], acc_x_[1], p.pitch_start_rad, p.roll_start_rad};
+  in.dist_y = {acc_y_[0], acc_y_[1], p.pitch_start_rad, p.roll_start_rad};
+  return in;
+}
+
+EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg), limits_(model_limits(cfg)) {
+  last_.mass_kg = cfg.nominal_mass_kg;
+  mass_.configure(mass_estimator_config(cfg));
+  dist_x_.configure(dist_estimator_config(cfg, cfg.seed + 1));
+  dist_y_.configure(dist_estimator_config(cfg, cfg.seed + 2));
 }
 
 bool EstimatorBank::load_weights(const EstimatorNet::Params& m, const EstimatorNet::Params& x,
@@ -59,25 +91,13 @@ BankEstimates EstimatorBank::hold() noexcept {
 }
 
 BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
-  const double cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
-  if (!have_history_) {
-    acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
-    cc_ = {cc, cc};
-    acc_x_ = {p.acc_mps2[0], p.acc_mps2[0]};
-    acc_y_ = {p.acc_mps2[1], p.acc_mps2[1]};
-    have_history_ = true;
-  } else {
-    acc_z_ = {p.acc_mps2[2], acc_z_[0]};
-    cc_ = {cc, cc_[0]};
-    acc_x_ = {p.acc_mps2[0], acc_x_[0]};
-    acc_y_ = {p.acc_mps2[1], acc_y_[0]};
-  }
+  const InputTaps::Inputs in = taps_.push(p);
 
   // Simulate first (the estimates for this tick) ...
   BankEstimates e;
-  e.mass_kg = mass_.estimate({acc_z_[0], acc_z_[1], cc_[0], cc_[1]}, tick_);
-  e.dist_x_mps2 = dist_x_.estimate({acc_x_[0], acc_x_[1], p.pitch_start_rad, p.roll_start_rad}, tick_);
-  e.dist_y_mps2 = dist_y_.estimate({acc_y_[0], acc_y_[1], p.pitch_start_rad, p.roll_start_rad}, tick_);
+  e.mass_kg = mass_.estimate(in.mass, tick_);
+  e.dist_x_mps2 = dist_x_.estimate(in.dist_x, tick_);
+  e.dist_y_mps2 = dist_y_.estimate(in.dist_y, tick_);
   e.mass_ready = mass_.ready();
   e.dist_x_ready = dist_x_.ready();
   e.dist_y_ready = dist_y_.ready();

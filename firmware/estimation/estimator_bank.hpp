@@ -56,6 +56,32 @@ struct BankCounters {
   std::uint32_t held_ticks = 0;   ///< ticks without period data (estimates held)
 };
 
+/// The tapped delay lines that make the three networks' inputs (physical units; the layout in
+/// this file's header). Public so that host tools (windhover-train) build exactly these inputs.
+class InputTaps {
+ public:
+  struct Inputs {
+    std::array<double, kNetInputs> mass{};
+    std::array<double, kNetInputs> dist_x{};
+    std::array<double, kNetInputs> dist_y{};
+  };
+  /// Takes the period that just ended; the first period also fills the older taps.
+  Inputs push(const PeriodData& period) noexcept;
+  void reset() noexcept { have_history_ = false; }
+
+ private:
+  // Index 0 is the newest (i-1), 1 is (i-2).
+  std::array<double, 2> acc_z_{}, cc_{}, acc_x_{}, acc_y_{};
+  bool have_history_ = false;
+};
+
+/// The estimators' configurations (input and target ranges, bounds, schedule) and the parameter
+/// models' limits for a bank configuration: what the bank uses, for host tools too.
+NeuralEstimatorConfig<kNetInputs> mass_estimator_config(const BankConfig& cfg) noexcept;
+NeuralEstimatorConfig<kNetInputs> dist_estimator_config(const BankConfig& cfg,
+                                                        std::uint64_t seed) noexcept;
+ModelLimits model_limits(const BankConfig& cfg) noexcept;
+
 /// What the estimators give the controller for one tick.
 struct BankEstimates {
   double mass_kg = 0.0;
@@ -98,9 +124,7 @@ class EstimatorBank {
   nn::WindowTrainer<EstimatorNet, kDistWindow> dist_trainer_{};
   nn::BatchTrainer<EstimatorNet, kBatchRowsPerUnit> batch_{};
   int batch_owner_ = -1;  ///< 0 mass, 1 X, 2 Y, -1 idle
-  // Tapped delay lines: index 0 is the newest (i-1), 1 is (i-2).
-  std::array<double, 2> acc_z_{}, cc_{}, acc_x_{}, acc_y_{};
-  bool have_history_ = false;
+  InputTaps taps_{};
   std::uint32_t tick_ = 0;
   BankEstimates last_{};
   BankCounters cnt_{};

@@ -10,25 +10,9 @@ namespace windhover::tools {
 
 namespace {
 
-// The firmware's input ranges (estimator_bank.cpp): accelerations within +-30 m/s^2, the
-// tilt product c = cos(theta) cos(phi) within [0, 1], angles within +-pi/2.
-constexpr double kAccRange_mps2 = 30.0;
-constexpr double kHalfPi = 1.5707963267948966;
-
 // Rows are one control period apart when their times differ by Ts; the CSV prints t with two
 // decimals, so allow for that rounding.
 constexpr double kPeriodTolerance_s = 1e-6;
-
-estimation::ModelLimits model_limits(const estimation::BankConfig& cfg) {
-  // As EstimatorBank's constructor fills them (min_specific_force keeps its default).
-  estimation::ModelLimits lim;
-  lim.thrust_coeff = cfg.thrust_coeff;
-  lim.gravity_mps2 = cfg.gravity_mps2;
-  lim.mass_min_kg = cfg.mass_min_kg;
-  lim.mass_max_kg = cfg.mass_max_kg;
-  lim.dist_max_mps2 = cfg.dist_max_mps2;
-  return lim;
-}
 
 EstimatorNet::Input normalise(const std::array<nn::Range, EstimatorNet::kInputs>& range,
                               const std::array<double, EstimatorNet::kInputs>& phys) {
@@ -61,36 +45,25 @@ estimation::BankConfig default_bank_config() {
 }
 
 BankNormalisation bank_normalisation(const estimation::BankConfig& cfg) {
-  const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
-  const nn::Range angle{-kHalfPi, kHalfPi};
+  // The firmware's own configuration: the same ranges by construction.
+  const auto m = estimation::mass_estimator_config(cfg);
+  const auto d = estimation::dist_estimator_config(cfg, cfg.seed);
   BankNormalisation n;
-  n.mass.input = {acc, acc, nn::Range{0.0, 1.0}, nn::Range{0.0, 1.0}};
-  n.mass.target = {0.0, cfg.mass_max_kg};
-  n.dist.input = {acc, acc, angle, angle};
-  n.dist.target = {-cfg.dist_max_mps2, cfg.dist_max_mps2};
+  n.mass.input = m.input_range;
+  n.mass.target = m.target_range;
+  n.dist.input = d.input_range;
+  n.dist.target = d.target_range;
   return n;
 }
 
 InputBuilder::InputBuilder(const estimation::BankConfig& cfg) : norm_(bank_normalisation(cfg)) {}
 
 InputBuilder::Inputs InputBuilder::push(const estimation::PeriodData& p) {
-  const double cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
-  if (!have_history_) {
-    acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
-    cc_ = {cc, cc};
-    acc_x_ = {p.acc_mps2[0], p.acc_mps2[0]};
-    acc_y_ = {p.acc_mps2[1], p.acc_mps2[1]};
-    have_history_ = true;
-  } else {
-    acc_z_ = {p.acc_mps2[2], acc_z_[0]};
-    cc_ = {cc, cc_[0]};
-    acc_x_ = {p.acc_mps2[0], acc_x_[0]};
-    acc_y_ = {p.acc_mps2[1], acc_y_[0]};
-  }
+  const estimation::InputTaps::Inputs phys = taps_.push(p);
   Inputs in;
-  in.mass = normalise(norm_.mass.input, {acc_z_[0], acc_z_[1], cc_[0], cc_[1]});
-  in.dist_x = normalise(norm_.dist.input, {acc_x_[0], acc_x_[1], p.pitch_start_rad, p.roll_start_rad});
-  in.dist_y = normalise(norm_.dist.input, {acc_y_[0], acc_y_[1], p.pitch_start_rad, p.roll_start_rad});
+  in.mass = normalise(norm_.mass.input, phys.mass);
+  in.dist_x = normalise(norm_.dist.input, phys.dist_x);
+  in.dist_y = normalise(norm_.dist.input, phys.dist_y);
   return in;
 }
 
@@ -128,7 +101,7 @@ FlightPeriods periods_of(const RecordedFlight& f, const control::VehicleParams& 
 
 void add_flight(const RecordedFlight& flight, const estimation::BankConfig& cfg, TrainingSet& set) {
   const FlightPeriods fp = periods_of(flight);
-  const estimation::ModelLimits lim = model_limits(cfg);
+  const estimation::ModelLimits lim = estimation::model_limits(cfg);
   InputBuilder inputs(cfg);
   const BankNormalisation& norm = inputs.normalisation();
   for (std::size_t i = 0; i < fp.periods.size(); ++i) {

@@ -31,13 +31,9 @@ using NetSample = nn::Sample<double, EstimatorNet::kInputs>;
 /// it (nominal mass and thrust coefficient from the vehicle, g from control/vehicle.hpp).
 estimation::BankConfig default_bank_config();
 
-/// The firmware's input/target normalisation of the three networks.
-///
-/// EstimatorBank keeps these ranges private (estimator_bank.cpp builds them in its
-/// constructor from a file-local acceleration range), so they are restated here from its
-/// public contract; tests/tools/test_training_set.cpp checks them against a live
-/// EstimatorBank, so any drift fails a test. kInputLayoutVersion (weights_file.hpp) names
-/// this layout.
+/// The firmware's input/target normalisation of the three networks, taken from the firmware's
+/// own estimator configurations (estimation::mass_estimator_config, dist_estimator_config).
+/// kInputLayoutVersion (weights_file.hpp) names this layout.
 struct NetNormalisation {
   std::array<nn::Range, EstimatorNet::kInputs> input{};
   nn::Range target{};
@@ -48,8 +44,8 @@ struct BankNormalisation {
 };
 BankNormalisation bank_normalisation(const estimation::BankConfig& cfg);
 
-/// The tapped delay lines of EstimatorBank::step: feed the periods in flight order; a missed
-/// period is simply not fed (the bank holds its lines then too).
+/// The firmware's tapped delay lines (estimation::InputTaps) plus the normalisation: feed the
+/// periods in flight order; a missed period is simply not fed (the bank holds its lines then too).
 class InputBuilder {
  public:
   explicit InputBuilder(const estimation::BankConfig& cfg);
@@ -59,13 +55,12 @@ class InputBuilder {
     EstimatorNet::Input dist_y;
   };
   Inputs push(const estimation::PeriodData& p);
-  void reset() { have_history_ = false; }
+  void reset() { taps_.reset(); }
   [[nodiscard]] const BankNormalisation& normalisation() const { return norm_; }
 
  private:
   BankNormalisation norm_;
-  std::array<double, 2> acc_z_{}, cc_{}, acc_x_{}, acc_y_{};
-  bool have_history_ = false;
+  estimation::InputTaps taps_{};
 };
 
 /// One control period rebuilt from rows k and k+1.
