@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # tools/plot/plot_estimates.py on a short neuro flight: both figure kinds produce real PNG
 # images, and missing or malformed CSVs are refused with a message and exit code 2.
-# Usage: plot_test.sh WINDHOVER_SIM PLOT_ESTIMATES_PY. Exit 77 (skip) without matplotlib.
+# Usage: plot_test.sh WINDHOVER_SIM PLOT_ESTIMATES_PY. Fails without matplotlib: a figure test
+# that skips would prove nothing.
 set -uo pipefail
 sim="$1"
 plot="$2"
 py=/usr/bin/python3
 if ! "$py" -c 'import matplotlib' 2>/dev/null; then
-  echo "SKIP: $py has no matplotlib (Debian python3-matplotlib, tools/setup-deps.sh)"
-  exit 77
+  echo "FAIL: $py has no matplotlib (Debian python3-matplotlib; run tools/setup-deps.sh)"
+  exit 1
 fi
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT
@@ -30,6 +31,11 @@ check_png() {
 "$py" "$plot" wind "$dir/flight.csv" "$dir/wind.png" || fail "wind plot failed"
 check_png "$dir/mass.png"
 check_png "$dir/wind.png"
+
+# stats: one JSON object with the means docs/figures.md quotes.
+"$py" "$plot" stats "$dir/flight.csv" --from 4.5 >"$dir/stats.json" || fail "stats failed"
+"$py" -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ticks"] == 50 and d["mass_true_mean_kg"] > 1.5, d' \
+  "$dir/stats.json" || fail "stats output: $(cat "$dir/stats.json")"
 
 # expect_refused NAME PATTERN CSV: exit 2, PATTERN on stderr, no image.
 expect_refused() {
