@@ -6,6 +6,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -22,6 +23,7 @@
 #include "firmware/can/dronecan.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "sitl/esc.hpp"
+#include "tools/canproc/bus_setup.hpp"
 #include "tools/common/candump_log.hpp"
 
 namespace windhover {
@@ -117,6 +119,35 @@ std::vector<std::string> plant_cmd(const std::string& mode, std::vector<std::str
   v.insert(v.end(), extra.begin(), extra.end());
   return v;
 }
+
+// Watches the bus from the test: "mid-flight" is a number of rotor commands seen, not a time,
+// because a lockstep flight's speed depends on the machine.
+class CommandCounter {
+ public:
+  CommandCounter() {
+    hal::socketcan::Options o;
+    o.iface = iface();
+    o.filters = tools::plant_filters(false);
+    auto r = hal::socketcan::SocketCanPort::open(o);
+    EXPECT_NE(r.port, nullptr) << r.error;
+    port_ = std::move(r.port);
+  }
+  /// Waits until n RawCommands have been seen in all; false on timeout.
+  bool wait_for(std::uint64_t n, milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    hal::ReceivedFrame rf;
+    while (port_ && seen_ < n) {
+      while (port_->receive(rf)) seen_ += is_raw_command(rf.frame) ? 1u : 0u;
+      if (seen_ >= n || std::chrono::steady_clock::now() >= until) break;
+      port_->wait_readable(10'000);
+    }
+    return seen_ >= n;
+  }
+
+ private:
+  std::unique_ptr<hal::socketcan::SocketCanPort> port_;
+  std::uint64_t seen_ = 0;
+};
 
 // ---- One lockstep flight of the default scenario, recorded three ways ----------------------
 
@@ -338,14 +369,55 @@ TEST(TwoProcess, NeuroEstimatorsInAWindStepGiveTheSameCommandsAsInProcess) {
   EXPECT_EQ(pj["max_t"], sj["max_t"]);
 }
 
+// Pre-trained weights reach the firmware process as they reach the in-process run.
+TEST(TwoProcess, FcStartsFromPretrainedWeightsLikeTheInProcessRun) {
+  const fs::path dir = testing::test_dir("weights");
+  const std::string w = (dir / "w.json").string();
+  const std::vector<std::string> flags = {"--estimator", "neuro", "--duration", "3"};
+  const auto sim = [&](std::vector<std::string> extra, const std::string& name) {
+    std::vector<std::string> v = {bin("windhover-sim"), "--estimator", "neuro"};
+    if (std::find(extra.begin(), extra.end(), "--duration") == extra.end()) {
+      v.insert(v.end(), {"--duration", "3"});
+    }
+    v.insert(v.end(), extra.begin(), extra.end());
+    return testing::run(v, dir / (name + ".out"), dir / (name + ".err"), seconds(60));
+  };
+  // A 6 s flight: the networks collect for 2 s, then train, before they can be saved.
+  ASSERT_EQ(sim({"--save-weights", w, "--duration", "6"}, "train"), 0) << slurp(dir / "train.err");
+  ASSERT_EQ(sim({"--weights", w, "--trace", (dir / "sim.log").string()}, "sim"), 0) << slurp(dir / "sim.err");
+  std::vector<std::string> fc_extra = flags;
+  fc_extra.insert(fc_extra.end(), {"--weights", w});
+  Child fc(fc_cmd(dir, "lockstep", fc_extra), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  std::vector<std::string> plant_extra = flags;
+  plant_extra.insert(plant_extra.end(), {"--log", (dir / "plant.log").string()});
+  Child plant(plant_cmd("lockstep", plant_extra), dir / "plant.json", dir / "plant.err");
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const auto sim_cmds = raw_commands(read_log(dir / "sim.log"));
+  const auto bus_cmds = raw_commands(read_log(dir / "plant.log"));
+  ASSERT_EQ(sim_cmds.size(), 300u);
+  ASSERT_EQ(bus_cmds.size(), 301u);
+  for (std::size_t i = 0; i < sim_cmds.size(); ++i) ASSERT_EQ(bus_cmds[i], sim_cmds[i]) << "command " << i;
+  // And the weights make a difference, so the comparison could fail: a cold start differs.
+  ASSERT_EQ(sim({"--trace", (dir / "cold.log").string()}, "cold"), 0);
+  EXPECT_NE(raw_commands(read_log(dir / "cold.log")), sim_cmds);
+  // A bad weights file is refused before the bus is touched.
+  std::ofstream(dir / "bad.json") << "{ not json";
+  std::vector<std::string> bad = {bin("windhover-fc"), "--iface", iface(), "--estimator", "neuro",
+                                  "--weights", (dir / "bad.json").string()};
+  EXPECT_EQ(testing::run(bad, dir / "bad.out", dir / "bad.err", seconds(30)), 2);
+  EXPECT_NE(slurp(dir / "bad.err").find("windhover-fc: --weights"), std::string::npos) << slurp(dir / "bad.err");
+}
+
 TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulatedTime) {
   const fs::path dir = testing::test_dir("kill-lockstep");
+  CommandCounter counter;
   Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
   ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
   Child plant(plant_cmd("lockstep", {"--duration", "6", "--step-timeout-ms", "300"}),
               dir / "plant.json", dir / "plant.err");
-  std::this_thread::sleep_for(milliseconds(800));
-  ASSERT_TRUE(plant.running()) << "the flight ended before the fc was killed";
+  ASSERT_TRUE(counter.wait_for(100, seconds(60))) << plant.err();  // a second of flight
   fc.signal(SIGKILL);
   EXPECT_EQ(fc.wait(seconds(10)), 128 + SIGKILL);
   ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
@@ -354,7 +426,7 @@ TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulat
   EXPECT_EQ(j["outcome"], "flown");
   EXPECT_EQ(j["ticks"], 601);  // the plant flew on to the end without the fc
   const auto commands = j["counters"]["esc_commands"].get<std::uint64_t>();
-  EXPECT_GT(commands, 10u);
+  EXPECT_GE(commands, 100u);
   EXPECT_LT(commands, 590u);
   EXPECT_EQ(j["lockstep"]["command_timeouts"], 1);
   EXPECT_EQ(j["esc"]["timeouts"], 1);
@@ -368,10 +440,11 @@ TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulat
 
 TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
   const fs::path dir = testing::test_dir("kill-realtime");
+  CommandCounter counter;
   Child fc(fc_cmd(dir, "realtime"), dir / "fc.json", dir / "fc.err");
   ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
   Child plant(plant_cmd("realtime", {"--duration", "3"}), dir / "plant.json", dir / "plant.err");
-  std::this_thread::sleep_for(milliseconds(1500));
+  ASSERT_TRUE(counter.wait_for(150, seconds(30))) << plant.err();  // 1.5 s into the 3 s flight
   ASSERT_TRUE(plant.running());
   const std::uint64_t kill_us = hal::socketcan::monotonic_now_us();
   fc.signal(SIGKILL);
@@ -392,7 +465,8 @@ TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
   EXPECT_EQ(esc["clock"], "monotonic");
   EXPECT_EQ(esc["timeouts"], 1);
   EXPECT_TRUE(esc["timed_out_at_end"].get<bool>());
-  EXPECT_GT(j["counters"]["esc_commands"].get<int>(), 50);  // it flew before the kill
+  EXPECT_GE(j["counters"]["esc_commands"].get<int>(), 150);  // it flew before the kill
+  EXPECT_LT(j["counters"]["esc_commands"].get<int>(), 250);
   EXPECT_LE(last_cmd, kill_us);
   EXPECT_GT(stopped, kill_us);
   // The ESCs check once per 10 ms tick: they stop at the first tick whose command age is
@@ -451,9 +525,10 @@ TEST(TwoProcess, BusOffDuringAFlightIsReportedAndTheFlightRecoversAfterTheRestar
   ASSERT_NE(opened.port, nullptr) << opened.error;
   Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
   ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  CommandCounter counter;
   Child plant(plant_cmd("lockstep", {"--duration", "6", "--step-timeout-ms", "300"}),
               dir / "plant.json", dir / "plant.err");
-  std::this_thread::sleep_for(milliseconds(500));
+  ASSERT_TRUE(counter.wait_for(100, seconds(60))) << plant.err();
   hal::CanFrame err;
   err.error = true;
   err.len = 8;

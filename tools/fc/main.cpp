@@ -27,6 +27,7 @@
 #include "tools/common/scenario.hpp"
 #include "tools/common/scenario_cli.hpp"
 #include "tools/common/trace_writer.hpp"
+#include "tools/common/weights_file.hpp"
 
 namespace wt = windhover::tools;
 namespace sc = windhover::hal::socketcan;
@@ -88,6 +89,7 @@ struct Settings {
   std::uint64_t phase_us = 2000;
   std::uint64_t late_us = 1000;
   int rt_priority = 0;
+  std::string weights_path;  // pre-trained estimator networks (windhover-train, --save-weights)
 };
 
 enum class ExitReason { kIdle, kSignal, kNoPlant, kPortError };
@@ -225,9 +227,25 @@ int main(int argc, char** argv) {
                  "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
+  app.add_option("--weights", s.weights_path,
+                 "start the neuro estimators from this weights file (windhover-train or "
+                 "windhover-sim --save-weights): ready at the first tick");
   CLI11_PARSE(app, argc, argv);
 
   const wt::Scenario scenario = wt::to_scenario(sflags);
+  // A bad weights file means no flight: checked before the bus is touched.
+  wt::EstimatorWeights weights;
+  if (!s.weights_path.empty()) {
+    std::string error;
+    if (scenario.estimator != windhover::estimation::Mode::kNeuro) {
+      std::fprintf(stderr, "%s: --weights needs --estimator neuro\n", kProgram);
+      return kExitSetup;
+    }
+    if (!wt::read_weights_file(s.weights_path, weights, error)) {
+      std::fprintf(stderr, "%s: --weights %s\n", kProgram, error.c_str());
+      return kExitSetup;
+    }
+  }
   const windhover::app::FlightConfig cfg = wt::flight_config(scenario);
   const bool logging = !s.proc.log_path.empty();
 
@@ -270,6 +288,13 @@ int main(int argc, char** argv) {
 
   wt::QueuedPort q(port);
   FlightTask fc(cfg, q);
+  if (!s.weights_path.empty()) {
+    std::string error;
+    if (!wt::apply_weights(weights, fc.estimator().bank(), error)) {
+      std::fprintf(stderr, "%s: --weights %s: %s\n", kProgram, s.weights_path.c_str(), error.c_str());
+      return kExitSetup;
+    }
+  }
   SetWatcher watcher;
   wt::BusErrorReporter errors(kProgram, s.proc.iface);
   watcher.port = &port;
