@@ -168,7 +168,10 @@ class LockstepFlight : public ::testing::Test {
                             r.dir / "sim.json", r.dir / "sim.err", seconds(120));
 
     const std::size_t before = receivers_on(iface());
-    Child candump({"candump", "-l", iface()}, r.dir / "candump.out", r.dir / "candump.err", r.dir);
+    // -r: a receive buffer for a whole burst; candump reads one frame per system call and
+    // otherwise falls behind the flight inside UML (run-in-uml.sh raises rmem_max for it).
+    Child candump({"candump", "-l", "-r", "8388608", iface()}, r.dir / "candump.out",
+                  r.dir / "candump.err", r.dir);
     const auto until = std::chrono::steady_clock::now() + seconds(20);
     while (receivers_on(iface()) <= before && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(milliseconds(5));
@@ -272,8 +275,17 @@ TEST_F(LockstepFlight, CandumpTheProcessLogsAndPythonCanAgreeFrameForFrame) {
   const auto fc = read_log(r.dir / "fc.log");
   const auto plant = read_log(r.dir / "plant.log");
   ASSERT_GT(cd.size(), 16000u);  // 1501 ticks x (8 sensor + 2 truth + 1 command) + heartbeats
-  ASSERT_EQ(fc.size(), cd.size());
-  ASSERT_EQ(plant.size(), cd.size());
+  const auto first_difference = [&](const std::vector<tools::CandumpRecord>& other) {
+    std::size_t i = 0;
+    while (i < cd.size() && i < other.size() && other[i].timestamp_us == cd[i].timestamp_us &&
+           other[i].frame == cd[i].frame) {
+      ++i;
+    }
+    return i;
+  };
+  ASSERT_EQ(fc.size(), cd.size()) << "first difference at frame " << first_difference(fc)
+                                  << slurp(r.dir / "candump.err");
+  ASSERT_EQ(plant.size(), cd.size()) << "first difference at frame " << first_difference(plant);
   for (std::size_t i = 0; i < cd.size(); ++i) {
     // Each frame was stamped once by the kernel; all three sockets report that stamp.
     ASSERT_EQ(fc[i].timestamp_us, cd[i].timestamp_us) << "fc frame " << i;

@@ -98,6 +98,9 @@ for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko driver
 done
 ip link add dev vcan0 type vcan || fail "ip link add vcan0 failed"
 ip link set up vcan0 || fail "ip link set up vcan0 failed"
+# Lets a logger ask for a large receive buffer (candump -r): a syscall costs tens of
+# microseconds in here, and a reader that falls behind a fast lockstep flight loses frames.
+echo 16777216 > /proc/sys/net/core/rmem_max
 . "$work/env"
 /bin/bash -c "\$(cat "$work/cmd")" > "$work/stdout" 2> "$work/stderr" < /dev/null
 echo \$? > "$work/rc"
