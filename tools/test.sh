@@ -9,7 +9,11 @@ jobs="$(nproc)"
 
 cmake --preset default >/dev/null
 cmake --build --preset default -j "$jobs"
+rm -f build/tests/vcan/vcan-report.txt
 ctest --preset default -j "$jobs"
+# CTest hides a passing test's output: show what the vcan tests measured (real-time lateness,
+# ESC stop after the fc was killed, benchmark).
+if [ -f build/tests/vcan/vcan-report.txt ]; then cat build/tests/vcan/vcan-report.txt; fi
 
 if [ -f tests/math/CMakeLists.txt ] && grep -q windhover_math_tests tests/math/CMakeLists.txt; then
   cmake --preset asan >/dev/null

@@ -18,7 +18,8 @@ add_test(NAME vcan_suite
           --gtest_color=no)
 # RUN_SERIAL: the real-time flight measures lateness; other tests on the same two cores
 # would be measured with it.
-set_tests_properties(vcan_suite PROPERTIES LABELS "vcan;e2e" TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(vcan_suite PROPERTIES LABELS "vcan;e2e" TIMEOUT 600 RUN_SERIAL TRUE
+  ENVIRONMENT "WINDHOVER_VCAN_REPORT=${CMAKE_CURRENT_BINARY_DIR}/vcan-report.txt")
 
 # The programs' command lines, on the host (no CAN needed): help, bad flags, no CAN.
 windhover_test(windhover_process_cli_tests

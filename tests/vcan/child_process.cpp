@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -77,6 +78,15 @@ bool Child::wait_for_stderr(const std::string& text, std::chrono::milliseconds t
   }
 }
 
+Report::~Report() {
+  const std::string line = text_.str();
+  std::fputs(line.c_str(), stdout);
+  std::fflush(stdout);
+  if (const char* p = std::getenv("WINDHOVER_VCAN_REPORT"); p != nullptr) {
+    std::ofstream(p, std::ios::app) << line;
+  }
+}
+
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream f(p, std::ios::binary);
   std::ostringstream ss;
@@ -113,7 +123,18 @@ void release(bool suite_wide, bool passed) {
   }
 }
 
+const char* report_path() { return std::getenv("WINDHOVER_VCAN_REPORT"); }
+
 class ScratchCleaner final : public ::testing::EmptyTestEventListener {
+  void OnTestProgramStart(const ::testing::UnitTest&) override {
+    const char* p = report_path();
+    if (p == nullptr) return;
+    std::ofstream f(p, std::ios::trunc);
+    f << "vcan measurements, one run, "
+      << (std::getenv("WINDHOVER_UNDER_UML") != nullptr ? "inside user-mode Linux (tools/uml/run-in-uml.sh)"
+                                                        : "directly on the host's CAN interface")
+      << ":\n";
+  }
   void OnTestEnd(const ::testing::TestInfo& info) override { release(false, info.result()->Passed()); }
   void OnTestSuiteEnd(const ::testing::TestSuite& suite) override { release(true, suite.Passed()); }
 };

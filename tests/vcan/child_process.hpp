@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,24 @@ class Child {
 };
 
 std::string slurp(const std::filesystem::path& p);
+
+/// A measurement line for people: printed, and appended to $WINDHOVER_VCAN_REPORT when set
+/// (CTest sets it; tools/test.sh prints the file, since CTest hides a passing test's output).
+class Report {
+ public:
+  Report() = default;
+  Report(const Report&) = delete;
+  Report& operator=(const Report&) = delete;
+  ~Report();
+  template <typename T>
+  Report& operator<<(const T& v) {
+    text_ << v;
+    return *this;
+  }
+
+ private:
+  std::ostringstream text_;
+};
 
 /// A fresh directory under the temp dir. It is removed when the test (suite_wide: the test
 /// suite) passes, and kept, with its path printed, for inspection when it fails.

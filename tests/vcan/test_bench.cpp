@@ -20,7 +20,7 @@ TEST(CanBench, MeasuresRoundTripsAndThroughputOnTheBus) {
                               dir / "out", dir / "err", std::chrono::seconds(120));
   ASSERT_EQ(rc, 0) << testing::slurp(dir / "err");
   const auto j = nlohmann::json::parse(testing::slurp(dir / "out"));
-  std::cout << "canbench (short run): " << j.dump() << "\n";
+  testing::Report() << "canbench (short run): " << j.dump() << "\n";
   const auto& lat = j["latency"];
   EXPECT_EQ(lat["rounds"], 2000);
   EXPECT_EQ(lat["lost"], 0);

@@ -211,7 +211,7 @@ TEST_F(LockstepFlight, RotorCommandFramesAreByteIdenticalToTheInProcessRun) {
   const auto plant = read_log(r.dir / "plant.log");
   const nlohmann::json pj = read_json(r.dir / "plant.json");
   const nlohmann::json sj = read_json(r.dir / "sim.json");
-  std::cout << "lockstep flight over " << iface() << ": " << r.wall_s << " s wall, "
+  testing::Report() << "lockstep flight over " << iface() << ": " << r.wall_s << " s wall, "
             << plant.size() << " frames\n";
 
   const auto sim_cmds = raw_commands(sim);
@@ -311,7 +311,7 @@ TEST_F(LockstepFlight, CandumpTheProcessLogsAndPythonCanAgreeFrameForFrame) {
                                (r.dir / "plant.log").string()},
                               r.dir / "py.out", r.dir / "py.err", seconds(120));
   ASSERT_EQ(rc, 0) << slurp(r.dir / "py.out") << slurp(r.dir / "py.err");
-  std::cout << slurp(r.dir / "py.out");
+  testing::Report() << slurp(r.dir / "py.out");
   std::istringstream py(slurp(canon));
   std::string line;
   std::size_t i = 0;
@@ -434,7 +434,7 @@ TEST(TwoProcess, KillingTheFcInLockstepStopsTheMotorsAfterTheEscTimeoutInSimulat
   EXPECT_EQ(fc.wait(seconds(10)), 128 + SIGKILL);
   ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
   const nlohmann::json j = read_json(dir / "plant.json");
-  std::cout << "lockstep kill: " << j["esc"].dump() << " " << j["lockstep"].dump() << "\n";
+  testing::Report() << "lockstep kill: " << j["esc"].dump() << " " << j["lockstep"].dump() << "\n";
   EXPECT_EQ(j["outcome"], "flown");
   EXPECT_EQ(j["ticks"], 601);  // the plant flew on to the end without the fc
   const auto commands = j["counters"]["esc_commands"].get<std::uint64_t>();
@@ -468,7 +468,7 @@ TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
   const auto stopped = esc["motors_stopped_us"].get<std::uint64_t>();
   const auto after_cmd = esc["stop_after_last_command_us"].get<std::uint64_t>();
   const auto window_late = j["realtime"]["command_window"]["worst_lateness_us"].get<std::uint64_t>();
-  std::cout << "realtime kill: motors stopped " << after_cmd << " us after the last command, "
+  testing::Report() << "realtime kill: motors stopped " << after_cmd << " us after the last command, "
             << static_cast<std::int64_t>(stopped - kill_us) << " us after SIGKILL (ESC timeout "
             << sitl::kEscTimeout_us << " us, tick 10000 us, worst window lateness " << window_late
             << " us)\n";
@@ -500,7 +500,7 @@ TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
   const nlohmann::json f = read_json(dir / "fc.json");
   const auto& frt = f["realtime"];
   const auto& prt = p["realtime"];
-  std::cout << "realtime 15 s flight on " << iface() << ":\n"
+  testing::Report() << "realtime 15 s flight on " << iface() << ":\n"
             << "  fc: " << frt["late_ticks"] << " late ticks (> " << frt["late_threshold_us"]
             << " us) of " << frt["ticks"] << ", worst lateness " << frt["worst_lateness_us"]
             << " us, median " << frt["median_lateness_us"] << " us, p99 " << frt["p99_lateness_us"]

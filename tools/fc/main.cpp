@@ -197,8 +197,8 @@ ExitReason run_realtime(const Settings& s, FlightTask& fc, wt::QueuedPort& q, Se
 int main(int argc, char** argv) {
   CLI::App app{"windhover-fc: the flight firmware (FlightTask) on a SocketCAN interface. Start it, "
                "then windhover-plant with the same scenario flags. It uses --trajectory, "
-               "--estimator and --esc; the other scenario flags are accepted so one flag set can "
-               "be given to both processes."};
+               "--estimator, --esc and --seed (the networks' initial weights); the other scenario "
+               "flags are accepted so one flag set can be given to both processes."};
   wt::ScenarioFlags sflags;
   Settings s;
   wt::add_scenario_flags(app, sflags);

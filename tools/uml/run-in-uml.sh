@@ -82,6 +82,7 @@ printf '%q ' "$@" > "$work/cmd"
   done
   while IFS= read -r v; do printf 'export %s=%q\n' "$v" "${!v}"; done \
     < <(compgen -e | grep -E '^(WINDHOVER_|GTEST_|ASAN_|UBSAN_)' || true)
+  printf 'export WINDHOVER_UNDER_UML=1\n'
   printf 'cd %q\n' "$PWD"
 } > "$work/env"
 
