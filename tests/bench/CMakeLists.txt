@@ -1,0 +1,5 @@
+# Benchmarks (not CTest tests): run by hand, numbers quoted in docs/ with the command.
+find_package(benchmark REQUIRED)
+add_executable(windhover_estimator_bench bench_estimators.cpp)
+target_link_libraries(windhover_estimator_bench PRIVATE windhover_estimation benchmark::benchmark
+  windhover_warnings)
