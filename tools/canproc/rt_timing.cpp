@@ -1,9 +1,12 @@
 #include "tools/canproc/rt_timing.hpp"
 
+#include <sched.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 
 namespace windhover::tools {
@@ -11,6 +14,21 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_stop_signal(int) { g_stop = 1; }
 }  // namespace
+
+void prepare_realtime(const char* program, int rt_priority) noexcept {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::fprintf(stderr, "%s: warning: mlockall failed (%s); running unlocked\n", program,
+                 std::strerror(errno));
+  }
+  if (rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = rt_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      std::fprintf(stderr, "%s: warning: SCHED_FIFO %d refused (%s); normal scheduling\n",
+                   program, rt_priority, std::strerror(errno));
+    }
+  }
+}
 
 void install_stop_handlers() noexcept {
   struct sigaction sa;

@@ -41,6 +41,11 @@ class LatenessStats {
   std::uint64_t worst_us_ = 0;
 };
 
+/// Real-time set-up of a process: lock its memory (a page fault in the loop would be a late
+/// tick) and, with rt_priority > 0, run it SCHED_FIFO. Failures are warnings on stderr,
+/// prefixed with program: the process runs on, unlocked or normally scheduled.
+void prepare_realtime(const char* program, int rt_priority) noexcept;
+
 /// SIGINT and SIGTERM set a flag (and interrupt sleeps and polls) instead of killing the
 /// process, so it can print its summary and close its log.
 void install_stop_handlers() noexcept;

@@ -6,8 +6,6 @@
 //   the truth pair), so the fc follows the plant tick by tick, as fast as both can go.
 // realtime: the fc arms on the first complete snapshot and then runs its own 10 ms loop on an
 //   absolute clock (clock_nanosleep, TIMER_ABSTIME), phase-shifted after the plant's publish.
-#include <sched.h>
-#include <sys/mman.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -269,21 +267,7 @@ int main(int argc, char** argv) {
     port.set_observer(log.get());
   }
   const bool realtime = s.proc.process_mode() == wt::ProcessMode::kRealtime;
-  if (realtime) {
-    // Page faults in the loop would be late ticks: lock what is mapped and what will be.
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      std::fprintf(stderr, "%s: warning: mlockall failed (%s); running unlocked\n", kProgram,
-                   std::strerror(errno));
-    }
-    if (s.rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = s.rt_priority;
-      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-        std::fprintf(stderr, "%s: warning: SCHED_FIFO %d refused (%s); normal scheduling\n",
-                     kProgram, s.rt_priority, std::strerror(errno));
-      }
-    }
-  }
+  if (realtime) wt::prepare_realtime(kProgram, s.rt_priority);
   wt::install_stop_handlers();
 
   wt::QueuedPort q(port);

@@ -8,8 +8,6 @@
 //   it, integrate; time is simulated, so a run is deterministic.
 // realtime: tick k is published at S + k*Ts on CLOCK_MONOTONIC (absolute sleeps); commands
 //   that arrived by S + k*Ts + window are applied, stamped with their kernel receive time.
-#include <sched.h>
-#include <sys/mman.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -354,20 +352,7 @@ int main(int argc, char** argv) {
     }
     port.set_observer(log.get());
   }
-  if (realtime) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      std::fprintf(stderr, "%s: warning: mlockall failed (%s); running unlocked\n", kProgram,
-                   std::strerror(errno));
-    }
-    if (s.rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = s.rt_priority;
-      if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-        std::fprintf(stderr, "%s: warning: SCHED_FIFO %d refused (%s); normal scheduling\n",
-                     kProgram, s.rt_priority, std::strerror(errno));
-      }
-    }
-  }
+  if (realtime) wt::prepare_realtime(kProgram, s.rt_priority);
   wt::install_stop_handlers();
 
   windhover::hal::SimClock sim_clock;
