@@ -7,7 +7,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-option(WINDHOVER_WERROR "Treat warnings on project code as errors" ON)
+# Warnings are errors in the presets developers and CI use (CMakePresets.json), not in a plain
+# user build: another compiler version's false positive must not break a packager's build.
+option(WINDHOVER_WERROR "Treat warnings on project code as errors" OFF)
 # Firmware-only: firmware/ and the HAL interfaces with Eigen alone (no CLI11, nlohmann-json,
 # GoogleTest or plant), plus the board runtime and image. On by default when cross-compiling.
 option(WINDHOVER_FIRMWARE_ONLY "Build only the firmware and the target image" ${CMAKE_CROSSCOMPILING})

@@ -1,4 +1,7 @@
-// Monotonic time source injected into the flight task.
+// A monotonic time source: the simulated clock of the in-memory bus (hal/mem/sim_clock.hpp)
+// and CLOCK_MONOTONIC (hal/socketcan) implement it. Bus backends stamp received frames with
+// it and the two-process drivers (tools/canproc) wait on it; the flight task itself takes no
+// clock: it counts control periods (one step() per period).
 #pragma once
 
 #include <cstdint>

@@ -4,26 +4,6 @@
 
 namespace windhover::sitl {
 
-std::string_view name(PayloadProfile p) noexcept {
-  switch (p) {
-    case PayloadProfile::kNone: return "none";
-    case PayloadProfile::kStep: return "step";
-    case PayloadProfile::kSine: return "sine";
-    case PayloadProfile::kRamp: return "ramp";
-    case PayloadProfile::kDrop: return "drop";
-    case PayloadProfile::kBreakpoints: return "breakpoints";
-  }
-  return "unknown";
-}
-
-std::optional<PayloadProfile> payload_from_name(std::string_view n) noexcept {
-  for (PayloadProfile p : {PayloadProfile::kNone, PayloadProfile::kStep, PayloadProfile::kSine,
-                           PayloadProfile::kRamp, PayloadProfile::kDrop, PayloadProfile::kBreakpoints}) {
-    if (name(p) == n) return p;
-  }
-  return std::nullopt;
-}
-
 double total_mass_kg(PayloadProfile p, double m, double t) noexcept {
   return total_mass_kg(PayloadParams{p}, m, t);
 }

@@ -6,15 +6,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <optional>
-#include <string_view>
+
+#include "sitl/profiles.hpp"
 
 namespace windhover::sitl {
-
-enum class PayloadProfile : std::uint8_t { kNone, kStep, kSine, kRamp, kDrop, kBreakpoints };
-
-std::string_view name(PayloadProfile p) noexcept;
-std::optional<PayloadProfile> payload_from_name(std::string_view name) noexcept;
 
 /// Payload onset [s] for both profiles (paper, section 4.2).
 inline constexpr double kPayloadOnset_s = 4.0;

@@ -17,7 +17,7 @@ void Plant::draw_sensor_error() noexcept {
 Forces Plant::forces_at(double t, const State& x) const noexcept {
   Forces f;
   f.u = u_;
-  f.mass_kg = total_mass_kg(cfg_.payload, cfg_.vehicle.mass_kg, t);
+  f.mass_kg = total_mass_kg(cfg_.payload, cfg_.airframe.mass_kg, t);
   f.dist_mps2 = wind_.disturbance_mps2(t, x, f.mass_kg);
   return f;
 }
@@ -29,13 +29,13 @@ void Plant::step_period() noexcept {
   const std::array<double, 3> v0 = x_.vel_mps;
   for (unsigned j = 0; j < cfg_.substeps; ++j) {
     const double t = t0 + static_cast<double>(j) * h;
-    const StateDerivative k1 = derivative(x_, forces_at(t, x_), cfg_.vehicle);
+    const StateDerivative k1 = derivative(x_, forces_at(t, x_), cfg_.airframe);
     const State x2 = advance(x_, k1, 0.5 * h);
-    const StateDerivative k2 = derivative(x2, forces_at(t + 0.5 * h, x2), cfg_.vehicle);
+    const StateDerivative k2 = derivative(x2, forces_at(t + 0.5 * h, x2), cfg_.airframe);
     const State x3 = advance(x_, k2, 0.5 * h);
-    const StateDerivative k3 = derivative(x3, forces_at(t + 0.5 * h, x3), cfg_.vehicle);
+    const StateDerivative k3 = derivative(x3, forces_at(t + 0.5 * h, x3), cfg_.airframe);
     const State x4 = advance(x_, k3, h);
-    const StateDerivative k4 = derivative(x4, forces_at(t + h, x4), cfg_.vehicle);
+    const StateDerivative k4 = derivative(x4, forces_at(t + h, x4), cfg_.airframe);
     StateDerivative sum;
     for (std::size_t i = 0; i < 3; ++i) {
       sum.vel_mps[i] = (k1.vel_mps[i] + 2.0 * (k2.vel_mps[i] + k3.vel_mps[i]) + k4.vel_mps[i]) / 6.0;
@@ -60,7 +60,7 @@ SensorReading Plant::sense() const noexcept {
   s.rate_radps = x_.rate_radps;
   // Before the first period there is no mean yet: report the instantaneous acceleration.
   s.acc_mps2 = have_mean_acc_ ? mean_acc_mps2_
-                              : derivative(x_, forces_at(time_s(), x_), cfg_.vehicle).acc_mps2;
+                              : derivative(x_, forces_at(time_s(), x_), cfg_.airframe).acc_mps2;
   if (cfg_.sensor_noise.any()) {
     for (std::size_t k = 0; k < 3; ++k) {
       s.pos_m[k] += sensor_error_[k];

@@ -5,10 +5,10 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/control/mixer.hpp"
-#include "firmware/control/vehicle.hpp"
+#include "sitl/airframe.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/rigid_body.hpp"
+#include "sitl/rotor_map.hpp"
 #include "sitl/wind.hpp"
 #include "sitl/wind_profile.hpp"
 
@@ -29,9 +29,9 @@ struct SensorNoise {
 };
 
 struct PlantConfig {
-  control::VehicleParams vehicle{};
+  Airframe airframe{};
   PayloadParams payload{};
-  double period_s = control::kTs_s;
+  double period_s = 0.01;  ///< one control period of the flight controller (the paper's Ts)
   unsigned substeps = 10;  ///< RK4 steps per period: 10 -> 1 kHz
   State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
   SensorNoise sensor_noise{};
@@ -58,9 +58,9 @@ class Plant {
   Plant(const PlantConfig& config, WindModel& wind) noexcept;
 
   /// Rotor speeds the ESCs hold over the next period [rad/s].
-  void set_rotor_speeds(const control::RotorSpeeds& omega_radps) noexcept {
+  void set_rotor_speeds(const RotorSpeeds& omega_radps) noexcept {
     omega_ = omega_radps;
-    u_ = control::control_from_rotor_speeds(omega_radps);
+    u_ = rotor_inputs(omega_radps);
   }
   /// Integrates [t, t + Ts] and advances the tick.
   void step_period() noexcept;
@@ -68,7 +68,7 @@ class Plant {
   [[nodiscard]] std::uint64_t tick() const noexcept { return tick_; }
   [[nodiscard]] double time_s() const noexcept { return static_cast<double>(tick_) * cfg_.period_s; }
   [[nodiscard]] const State& state() const noexcept { return x_; }
-  [[nodiscard]] const control::RotorSpeeds& rotor_speeds() const noexcept { return omega_; }
+  [[nodiscard]] const RotorSpeeds& rotor_speeds() const noexcept { return omega_; }
   [[nodiscard]] SensorReading sense() const noexcept;
   [[nodiscard]] PlantTruth truth() const noexcept;
   [[nodiscard]] const PlantConfig& config() const noexcept { return cfg_; }
@@ -79,8 +79,8 @@ class Plant {
   PlantConfig cfg_;
   WindModel& wind_;
   State x_;
-  control::RotorSpeeds omega_{};
-  control::ControlVector u_{};  ///< (9) of omega_, held over the period
+  RotorSpeeds omega_{};
+  RotorInputs u_{};  ///< (9) of omega_, held over the period
   std::array<double, 3> mean_acc_mps2_{};
   bool have_mean_acc_ = false;
   std::uint64_t tick_ = 0;

@@ -23,7 +23,7 @@ struct PlantNodeCounters {
 class PlantNode {
  public:
   PlantNode(Plant& plant, hal::CanPort& port, bool publish_truth) noexcept
-      : plant_(plant), port_(port), escs_(plant.config().vehicle), publish_truth_(publish_truth) {}
+      : plant_(plant), port_(port), escs_(plant.config().airframe.esc), publish_truth_(publish_truth) {}
 
   /// Sends the sensor frames (0x100..0x107) of the current tick, then the truth frames.
   void publish() noexcept;

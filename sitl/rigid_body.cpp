@@ -4,8 +4,7 @@
 
 namespace windhover::sitl {
 
-StateDerivative derivative(const State& x, const Forces& f,
-                           const control::VehicleParams& v) noexcept {
+StateDerivative derivative(const State& x, const Forces& f, const Airframe& v) noexcept {
   const double phi = x.att_rad[0];
   const double theta = x.att_rad[1];
   const double p = x.rate_radps[0];
@@ -17,7 +16,7 @@ StateDerivative derivative(const State& x, const Forces& f,
   d.vel_mps = x.vel_mps;
   d.acc_mps2[0] = -f.dist_mps2[0] - std::sin(theta) * std::cos(phi) * thrust_acc;           // (37)
   d.acc_mps2[1] = -f.dist_mps2[1] + std::sin(phi) * thrust_acc;                             // (38)
-  d.acc_mps2[2] = -f.dist_mps2[2] - control::kGravity_mps2 +
+  d.acc_mps2[2] = -f.dist_mps2[2] - kGravity_mps2 +
                   std::cos(theta) * std::cos(phi) * thrust_acc;                             // (39)
   d.rate_radps = x.rate_radps;
   const double lb = v.arm_m * v.thrust_coeff_Ns2;

@@ -4,8 +4,8 @@
 
 #include <array>
 
-#include "firmware/control/mixer.hpp"
-#include "firmware/control/vehicle.hpp"
+#include "sitl/airframe.hpp"
+#include "sitl/rotor_map.hpp"
 
 namespace windhover::sitl {
 
@@ -28,12 +28,12 @@ struct StateDerivative {
 
 /// Inputs held constant over an integration step.
 struct Forces {
-  control::ControlVector u{};               ///< u1..u4 of (9) from the actual rotor speeds
+  RotorInputs u{};                          ///< u1..u4 of (9) from the actual rotor speeds
   double mass_kg = 0.0;                     ///< m + dist_m (34)
   std::array<double, 3> dist_mps2{};        ///< dist_w X, Y, Z of (37)-(39)
 };
 
-StateDerivative derivative(const State& x, const Forces& f, const control::VehicleParams& v) noexcept;
+StateDerivative derivative(const State& x, const Forces& f, const Airframe& a) noexcept;
 
 /// x + h * d
 State advance(const State& x, const StateDerivative& d, double h_s) noexcept;

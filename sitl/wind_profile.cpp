@@ -4,26 +4,6 @@
 
 namespace windhover::sitl {
 
-std::string_view name(WindProfile w) noexcept {
-  switch (w) {
-    case WindProfile::kNone: return "none";
-    case WindProfile::kStep: return "step";
-    case WindProfile::kSine: return "sine";
-    case WindProfile::kGusts: return "gusts";
-    case WindProfile::kBreakpoints: return "breakpoints";
-  }
-  return "unknown";
-}
-
-std::optional<WindProfile> wind_from_name(std::string_view n) noexcept {
-  if (n == "none") return WindProfile::kNone;
-  if (n == "step") return WindProfile::kStep;
-  if (n == "sine") return WindProfile::kSine;
-  if (n == "gusts") return WindProfile::kGusts;
-  if (n == "breakpoints") return WindProfile::kBreakpoints;
-  return std::nullopt;
-}
-
 std::uint64_t GaussianNoise::next_u64() noexcept {
   // splitmix64 (Steele, Lea, Flood 2014): full period 2^64, passes BigCrush.
   std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);

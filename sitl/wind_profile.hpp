@@ -22,14 +22,10 @@
 #include <optional>
 #include <string_view>
 
+#include "sitl/profiles.hpp"
 #include "sitl/wind.hpp"
 
 namespace windhover::sitl {
-
-enum class WindProfile : std::uint8_t { kNone, kStep, kSine, kGusts, kBreakpoints };
-
-std::string_view name(WindProfile w) noexcept;
-std::optional<WindProfile> wind_from_name(std::string_view name) noexcept;
 
 inline constexpr std::size_t kMaxGusts = 8;
 inline constexpr std::size_t kMaxWindBreakpoints = 32;

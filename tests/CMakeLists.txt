@@ -30,6 +30,7 @@ add_subdirectory(functional)
 add_subdirectory(tools)
 add_subdirectory(pil)  # the Cortex-M7 image in QEMU against the host plant (label pil)
 add_subdirectory(slurm)  # the campaign as a Slurm job array on a one-node cluster
+add_subdirectory(canproc)  # the two-process drivers, simulated
 add_subdirectory(wcet)   # windhover-wcet on the host and on the Cortex-M7 image (label wcet)
 if(TARGET windhover_hal_socketcan)
   add_subdirectory(vcan)  # end-to-end over vcan0 (label vcan), program command lines (functional)

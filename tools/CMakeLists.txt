@@ -14,8 +14,8 @@ add_subdirectory(wcet)      # windhover-wcet: worst-case timing of the flight ta
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qformat/CMakeLists.txt)
   add_subdirectory(qformat)  # windhover-qformat: prints the fixed-point format table
 endif()
+add_subdirectory(canproc)     # the two-process programs' drivers (and their SocketCAN side)
 if(TARGET windhover_hal_socketcan)
-  add_subdirectory(canproc)   # shared pieces of the two-process programs
   add_subdirectory(fc)        # windhover-fc: the firmware on SocketCAN
   add_subdirectory(plant)     # windhover-plant: the plant process on SocketCAN
   add_subdirectory(bench)     # windhover-canbench: SocketCAN throughput and round-trip latency

@@ -17,6 +17,7 @@ campaign=build/bin/windhover-campaign
 "$campaign" "${jobs[@]}" --experiments payload-step --esc forward-only --estimators nominal \
   --out "$out/forward-only" --stats >/dev/null
 "$campaign" "${jobs[@]}" tools/scenarios/examples/heavy-quad-survey.toml --out "$out/example" --stats >/dev/null
+/usr/bin/python3 tools/campaign/plant_mismatch.py "$campaign" "${jobs[@]}" >"$out/plant-mismatch.md"
 tools/plot/paper_figures.sh docs/figures
 /usr/bin/python3 tools/results/make_results.py tools/results/results.md.in docs/results.md "$out"
 echo "docs/results.md: Tables 3-6 (payload-step, wind-step), the sine, undisturbed, forward-only and example tables; figures in docs/figures/" >&2

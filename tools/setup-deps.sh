@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  can-utils python3-can user-mode-linux kmod iproute2
+  can-utils python3-can python3-canmatrix user-mode-linux kmod iproute2
   python3-matplotlib
   libtomlplusplus-dev
   slurm-wlm munge

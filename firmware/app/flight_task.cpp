@@ -7,9 +7,7 @@ namespace windhover::app {
 namespace {
 estimation::BankConfig bank_config(const FlightConfig& c) noexcept {
   estimation::BankConfig b = c.estimators;
-  b.nominal_mass_kg = c.vehicle.mass_kg;
-  b.thrust_coeff = c.vehicle.thrust_coeff_Ns2;
-  b.gravity_mps2 = control::kGravity_mps2;
+  b.vehicle = c.vehicle;
   return b;
 }
 
@@ -27,7 +25,8 @@ FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
       pid_y_(config.gains.y, control::kTs_s),
       pid_z_(config.gains.z, control::kTs_s),
       position_law_(config.vehicle),
-      attitude_(config.vehicle, config.gains, control::kTs_s) {}
+      attitude_(config.vehicle, config.gains, control::kTs_s),
+      periods_(config.vehicle.omega_max_radps) {}
 
 void FlightTask::drain_port() noexcept {
   hal::ReceivedFrame rf;
@@ -62,7 +61,7 @@ void FlightTask::step() noexcept {
     control(sample);
   } else {
     ++cnt_.missed_snapshots;  // no command: the ESCs time out if this persists
-    commanded_last_tick_ = false;
+    periods_.skip();
   }
   hal::enter_stage(probe_, hal::Stage::kEncode);
   if (cfg_.status_every_ticks != 0 && tick_ % cfg_.status_every_ticks == 0) send_node_status();
@@ -78,22 +77,9 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   const std::array<Real, 3> ref =
       to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s)));
   // The period [t_{i-1}, t_i] that just ended, if this task commanded it.
-  estimation::PeriodData period;
-  const bool have_period = commanded_last_tick_;
-  if (have_period) {
-    period.acc_mps2[0] = s.acc_mps2[0];
-    period.acc_mps2[1] = s.acc_mps2[1];
-    period.acc_mps2[2] = s.acc_mps2[2];
-    period.roll_start_rad = prev_roll_pitch_rad_[0];
-    period.pitch_start_rad = prev_roll_pitch_rad_[1];
-    period.roll_end_rad = s.att_rad[0];
-    period.pitch_end_rad = s.att_rad[1];
-    period.u1_rad2ps2 = last_u1_sent_rad2ps2_;
-    period.mass_est_kg = last_mass_est_kg_;
-  }
-  const estimation::Estimates est = estimator_.current(have_period ? &period : nullptr);
-  tel_.learned = have_period;
-  last_mass_est_kg_ = est.mass_kg;
+  const estimation::PeriodData* period = periods_.end(s.acc_mps2, s.att_rad[0], s.att_rad[1]);
+  const estimation::Estimates est = estimator_.current(period);
+  tel_.learned = period != nullptr;
   // (18)-(20) use the attitude of the previous sample; the first sample has none, so it
   // primes the filters and the delay line and commands the rotors to zero.
   if (!primed_) prev_roll_pitch_rad_ = {s.att_rad[0], s.att_rad[1]};
@@ -103,6 +89,20 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0]);
   in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1]);
   in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2]);
+  // Hand-over: while the estimate was the nominal mass, the Z integrator has learnt the weight
+  // the controller did not know; when the trained network's estimate takes over (or a reset
+  // hands back to the nominal value), the integrator is shifted so that (18) gives the same
+  // collective as the previous source would, and from then on it carries only what the new
+  // estimate misses: m_old (rZ + g) = m_new (rZ' + g).
+  if (cfg_.mass_handover && primed_ && est.mass_learned != mass_learned_ && est.mass_kg > Real(0.0)) {
+    const Real rz_new =
+        (in.rz_mps2 + control::kGravity_mps2) * (last_mass_kg_ / est.mass_kg) - control::kGravity_mps2;
+    pid_z_.shift_integral(rz_new - in.rz_mps2);
+    in.rz_mps2 = rz_new;
+    ++cnt_.mass_handovers;
+  }
+  mass_learned_ = est.mass_learned;
+  last_mass_kg_ = est.mass_kg;
   in.mass_est_kg = est.mass_kg;
   in.dist_x_est_mps2 = est.dist_x_mps2;
   in.dist_y_est_mps2 = est.dist_y_mps2;
@@ -138,10 +138,12 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   tel_.pitch_ref_rad = pos.pitch_ref_rad;
   tel_.estimates = est;
   hal::enter_stage(probe_, hal::Stage::kEncode);
-  send_rotor_command(mixed.omega_radps);
+  if (send_rotor_command(mixed.omega_radps)) {
+    periods_.begin(s.att_rad[0], s.att_rad[1], tel_.esc_cmd, est.mass_kg);
+  }
 }
 
-void FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept {
+bool FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept {
   std::array<std::int16_t, 4> cmd{};
   for (std::size_t i = 0; i < 4; ++i) {
     const math::Guarded<std::int16_t> c =
@@ -152,22 +154,15 @@ void FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept 
   }
   tel_.omega_radps = omega;
   tel_.esc_cmd = cmd;
-  control::RotorSpeeds sent{};
-  for (std::size_t i = 0; i < 4; ++i) {
-    sent[i] = static_cast<Real>(
-        can::cmd_to_rotor_speed(cmd[i], static_cast<double>(cfg_.vehicle.omega_max_radps)));
-  }
-  last_u1_sent_rad2ps2_ = control::control_from_rotor_speeds(sent)[0];
-  commanded_last_tick_ = false;
   hal::CanFrame f;
   const can::dronecan::Status st = can::dronecan::encode_raw_command(
       cmd, cfg_.esc_priority, cfg_.node_id, esc_tid_.take(), f);
   if (st != can::dronecan::Status::kOk || port_.send(f) != hal::SendStatus::kOk) {
     ++cnt_.send_failures;
-    return;
+    return false;
   }
   tel_.commanded = true;
-  commanded_last_tick_ = true;
+  return true;
 }
 
 void FlightTask::send_node_status() noexcept {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/period_recorder.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
 #include "firmware/control/attitude_controller.hpp"
@@ -34,6 +35,9 @@ struct FlightConfig {
   std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
   std::uint8_t status_priority = 24; ///< NodeStatus priority
   std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
+  /// Bumpless hand-over of the Z integrator when the mass estimate's source changes (nominal
+  /// value <-> trained network); false flies the paper's law unchanged (docs/control.md).
+  bool mass_handover = true;
 };
 
 /// What the task computed in its last control sample (for logs and tests).
@@ -64,6 +68,7 @@ struct FlightCounters {
   std::uint64_t saturated_rotors = 0;  ///< rotor-samples at a speed limit
   std::uint64_t clipped_commands = 0;  ///< ESC command values that had to be clipped
   std::uint64_t send_failures = 0;
+  std::uint64_t mass_handovers = 0;    ///< Z integrator handed over (mass estimate's source changed)
 };
 
 class FlightTask {
@@ -88,7 +93,8 @@ class FlightTask {
  private:
   void drain_port() noexcept;
   void control(const can::SensorSample& sample) noexcept;
-  void send_rotor_command(const control::RotorSpeeds& omega) noexcept;
+  /// true when the command went out.
+  bool send_rotor_command(const control::RotorSpeeds& omega) noexcept;
   void send_node_status() noexcept;
 
   FlightConfig cfg_;
@@ -103,10 +109,10 @@ class FlightTask {
   can::dronecan::TransferId status_tid_{};
   std::array<Real, 2> prev_roll_pitch_rad_{};
   bool primed_ = false;
+  bool mass_learned_ = false;   ///< last sample's mass estimate came from the network
+  Real last_mass_kg_ = 0.0;     ///< the mass estimate the last sample used
   /// What the estimators learn from: the period that started at the last command.
-  bool commanded_last_tick_ = false;
-  Real last_u1_sent_rad2ps2_ = 0.0;  ///< (9) of the quantised speeds actually sent
-  Real last_mass_est_kg_ = 0.0;
+  PeriodRecorder periods_;
   std::uint64_t tick_ = 0;
   FlightTelemetry tel_{};
   FlightCounters cnt_{};

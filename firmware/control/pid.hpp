@@ -1,6 +1,6 @@
 // Discrete PID (paper, Table 2 gains), Ts fixed.
 //
-// Discretisation (docs/control.md): the one of a discrete parallel PID with a forward-Euler
+// Discretisation (docs/model.md, "PID discretisation"): the one of a discrete parallel PID with a forward-Euler
 // integrator and a forward-Euler derivative filter of coefficient N = 1/Ts, which reduces the
 // filtered derivative exactly to a backward difference:
 //   u_k = Kp e_k + I_k + Kd (e_k - e_{k-1}) / Ts,   I_{k+1} = I_k + Ki Ts e_k,   I_0 = 0.
@@ -40,6 +40,9 @@ class Pid {
     previous_error_ = 0.0;
     primed_ = false;
   }
+
+  /// Adds delta to the integrator (a bumpless hand-over to another feed-forward).
+  constexpr void shift_integral(Real delta) noexcept { integral_ += delta; }
 
   [[nodiscard]] constexpr Real integral() const noexcept { return integral_; }
   [[nodiscard]] constexpr const PidGains& gains() const noexcept { return gains_; }

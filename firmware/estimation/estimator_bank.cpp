@@ -18,10 +18,10 @@ hal::Stage train_stage(nn::BatchTrainer<EstimatorNet, kBatchRowsPerUnit>::Phase 
 
 ModelLimits model_limits(const BankConfig& cfg) noexcept {
   ModelLimits lim;
-  lim.thrust_coeff = cfg.thrust_coeff;
-  lim.gravity_mps2 = cfg.gravity_mps2;
-  lim.mass_min_kg = cfg.mass_min_kg;
-  lim.mass_max_kg = cfg.mass_max_kg;
+  lim.thrust_coeff = cfg.vehicle.thrust_coeff_Ns2;
+  lim.gravity_mps2 = control::kGravity_mps2;
+  lim.mass_min_kg = cfg.mass_min_kg();
+  lim.mass_max_kg = cfg.mass_max_kg();
   lim.dist_max_mps2 = cfg.dist_max_mps2;
   return lim;
 }
@@ -30,11 +30,11 @@ NeuralEstimatorConfig<kNetInputs> mass_estimator_config(const BankConfig& cfg) n
   const nn::Range acc{-kAccRange_mps2, kAccRange_mps2};
   NeuralEstimatorConfig<kNetInputs> m;
   m.input_range = {acc, acc, nn::Range{Real(0.0), Real(1.0)}, nn::Range{Real(0.0), Real(1.0)}};
-  m.target_range = {Real(0.0), cfg.mass_max_kg};
-  m.nominal = cfg.nominal_mass_kg;
-  m.lo = cfg.mass_min_kg;
-  m.hi = cfg.mass_max_kg;
-  m.max_step = cfg.mass_step_kg;
+  m.target_range = {Real(0.0), cfg.mass_max_kg()};
+  m.nominal = cfg.nominal_mass_kg();
+  m.lo = cfg.mass_min_kg();
+  m.hi = cfg.mass_max_kg();
+  m.max_step = cfg.mass_step_kg();
   m.collect_ticks = cfg.collect_ticks;
   m.lm = cfg.lm;
   m.seed = cfg.seed;
@@ -80,7 +80,7 @@ InputTaps::Inputs InputTaps::push(const PeriodData& p) noexcept {
 }
 
 EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg), limits_(model_limits(cfg)) {
-  last_.mass_kg = cfg.nominal_mass_kg;
+  last_.mass_kg = cfg.nominal_mass_kg();
   mass_.configure(mass_estimator_config(cfg));
   dist_x_.configure(dist_estimator_config(cfg, cfg.seed + 1));
   dist_y_.configure(dist_estimator_config(cfg, cfg.seed + 2));

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/neural_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "hal/stage_probe.hpp"
@@ -35,18 +36,23 @@ using EstimatorNet = MassEstimator::Net;
 static_assert(EstimatorNet::kParams == 121, "P = Hidden (In + 2) + 1");
 
 struct BankConfig {
-  Real nominal_mass_kg = Real(0.52);
-  Real thrust_coeff = Real(3.13e-5);
-  Real gravity_mps2 = Real(9.81);
-  Real mass_min_kg = Real(0.26);     ///< estimate bounds: half the vehicle ...
-  Real mass_max_kg = Real(2.08);     ///< ... to four times it (payload capacity)
-  Real mass_step_kg = Real(0.52);    ///< rate limit per tick
-  Real dist_max_mps2 = Real(40.0);   ///< |dist| bound
-  Real dist_step_mps2 = Real(10.0);  ///< rate limit per tick
+  /// The vehicle the firmware believes it flies: the nominal mass, the thrust coefficient and
+  /// the mass bounds come from it (and g from control::kGravity_mps2), nowhere else.
+  control::VehicleParams vehicle{};
+  Real mass_min_factor = Real(0.5);   ///< estimate bounds: half the vehicle's mass ...
+  Real mass_max_factor = Real(4.0);   ///< ... to four times it (payload capacity)
+  Real mass_step_factor = Real(1.0);  ///< rate limit per tick, in vehicle masses
+  Real dist_max_mps2 = Real(40.0);    ///< |dist| bound
+  Real dist_step_mps2 = Real(10.0);   ///< rate limit per tick
   int collect_ticks = 200;
   int batch_units_per_tick = 4;
   nn::LmConfig lm{};
   std::uint64_t seed = 1;
+
+  [[nodiscard]] Real nominal_mass_kg() const noexcept { return vehicle.mass_kg; }
+  [[nodiscard]] Real mass_min_kg() const noexcept { return mass_min_factor * vehicle.mass_kg; }
+  [[nodiscard]] Real mass_max_kg() const noexcept { return mass_max_factor * vehicle.mass_kg; }
+  [[nodiscard]] Real mass_step_kg() const noexcept { return mass_step_factor * vehicle.mass_kg; }
 };
 
 struct BankCounters {

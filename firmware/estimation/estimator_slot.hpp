@@ -23,6 +23,9 @@ struct Estimates {
   Real mass_kg = 0.0;
   Real dist_x_mps2 = 0.0;  ///< dist_w X of (37): the controller adds it to rX in (20)
   Real dist_y_mps2 = 0.0;  ///< dist_w Y of (38)
+  /// mass_kg comes from the trained mass network (neuro), not the nominal value: the flight
+  /// task hands the Z integrator over when this changes (docs/control.md, "Hand-over").
+  bool mass_learned = false;
 };
 
 /// The disturbance truth a SITL plant can publish (never present on a real aircraft).
@@ -36,7 +39,7 @@ struct Truth {
 class EstimatorSlot {
  public:
   EstimatorSlot(Mode mode, const BankConfig& bank) noexcept
-      : mode_(mode), nominal_{bank.nominal_mass_kg, Real(0.0), Real(0.0)}, bank_(bank) {}
+      : mode_(mode), nominal_{bank.nominal_mass_kg(), Real(0.0), Real(0.0)}, bank_(bank) {}
 
   /// Oracle input; ignored in nominal mode.
   void set_truth(const Truth& truth) noexcept {
@@ -52,7 +55,7 @@ class EstimatorSlot {
     if (mode_ == Mode::kNominal) return nominal_;
     if (mode_ == Mode::kNeuro) {
       const BankEstimates b = period != nullptr ? bank_.step(*period) : bank_.hold();
-      return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2};
+      return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready};
     }
     if (!have_truth_) {
       ++oracle_fallbacks_;

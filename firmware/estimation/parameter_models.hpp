@@ -45,12 +45,13 @@ struct Target {
 };
 
 struct ModelLimits {
-  Real thrust_coeff = Real(3.13e-5);       ///< b [N s^2]
-  Real gravity_mps2 = Real(9.81);
-  Real min_specific_force_mps2 = 1.0;  ///< |Zdd + g| below this: (33) is singular
-  Real mass_min_kg = 0.0;            ///< plausible total mass
-  Real mass_max_kg = 0.0;
-  Real dist_max_mps2 = 0.0;          ///< plausible |dist|
+  // Set from the vehicle by model_limits(BankConfig); no values of their own.
+  Real thrust_coeff = Real(0.0);            ///< b [N s^2]
+  Real gravity_mps2 = Real(0.0);
+  Real min_specific_force_mps2 = Real(1.0);  ///< |Zdd + g| below this: (33) is singular
+  Real mass_min_kg = Real(0.0);             ///< plausible total mass
+  Real mass_max_kg = Real(0.0);
+  Real dist_max_mps2 = Real(0.0);           ///< plausible |dist|
 };
 
 Target mass_target(const PeriodData& d, const ModelLimits& lim) noexcept;

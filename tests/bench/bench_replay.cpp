@@ -12,7 +12,7 @@
 
 #include "tools/io/candump_log.hpp"
 #include "tools/replay/replay.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace {
 

@@ -24,3 +24,14 @@ if(Python3_Interpreter_FOUND)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(candump_python_can_interop PROPERTIES LABELS "interop" SKIP_RETURN_CODE 77)
 endif()
+
+# docs/windhover.dbc against the bus, read by Debian's python3-canmatrix (a third-party DBC
+# reader): every frame of a windhover-sim --trace has a message, every signal decodes to the
+# CSV's true value within half its resolution. Fails when python3-canmatrix is missing
+# (tools/setup-deps.sh installs it); Debian's interpreter, where the package lives.
+add_test(NAME dbc_decodes_a_flight_trace
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_dbc_trace.py
+          $<TARGET_FILE:windhover-sim> ${PROJECT_SOURCE_DIR}/docs/windhover.dbc
+          ${CMAKE_CURRENT_BINARY_DIR}/dbc-trace
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dbc_decodes_a_flight_trace PROPERTIES LABELS "interop")

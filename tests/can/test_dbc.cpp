@@ -193,8 +193,10 @@ TEST(Dbc, DroneCanFramesAreListedWithAComment) {
   const Dbc& dbc = project_dbc();
   const std::uint64_t raw_id =
       0x80000000u | dronecan::message_id(8, dronecan::kRawCommandTypeId, 10);
+  // Priorities as app::FlightConfig sends them (8 and 24); check_dbc_trace.py checks the DBC
+  // against the frames of a real flight.
   const std::uint64_t ns_id =
-      0x80000000u | dronecan::message_id(16, dronecan::kNodeStatusTypeId, 10);
+      0x80000000u | dronecan::message_id(24, dronecan::kNodeStatusTypeId, 10);
   for (const std::uint64_t id : {raw_id, ns_id}) {
     bool found = false;
     for (const DbcMessage& m : dbc.messages) {

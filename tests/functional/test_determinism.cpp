@@ -10,7 +10,7 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "tools/io/candump_log.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 #include "tools/io/trace_writer.hpp"
 
 namespace windhover {

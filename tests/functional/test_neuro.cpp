@@ -80,6 +80,50 @@ TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
   }
 }
 
+// Tables 3 and 4, neuro columns, every cell, two-sided: within the paper's tolerance (10 %, or
+// 0.002 absolute for cells below 0.02) above and below, except the cells that knowingly
+// deviate, listed here with the value they have now (mean over seeds 1..3), so drift in them is
+// caught too. Why they deviate: docs/results.md (the paper's lemniscate MSE_y 0.003 is above
+// its own PID cell; the Z errors of the two lemniscates are smaller than the paper's).
+TEST(NeuroPayloadStep, EveryCellOfTheNeuroColumnsTwoSidedWithTheKnownDeviationsPinned) {
+  struct Known {
+    trajectory::Kind kind;
+    std::size_t cell;  // mse_x, mse_y, mse_z, mse_t, max_x, max_y, max_z, max_t
+    double now;
+  };
+  const Known kKnown[] = {
+      {trajectory::Kind::kCyclicHelical, 1, 0.014614287472556659},      // paper 0.0126
+      {trajectory::Kind::kLemniscate, 1, 0.0002957581480651839},        // paper 0.0030
+      {trajectory::Kind::kLemniscate, 6, 0.07652929815799088},          // paper 0.0913
+      {trajectory::Kind::kHelicalLemniscate, 2, 0.0009318542668828537},  // paper 0.0034
+      {trajectory::Kind::kHelicalLemniscate, 6, 0.06718214715615407},    // paper 0.1322
+  };
+  const Experiment e = *tools::experiment_from_name("payload-step");
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNeuro};
+  cfg.seeds = seeds(3);
+  const auto rows = tools::run_campaign(e, cfg);
+  for (trajectory::Kind k : trajectory::kAllKinds) {
+    const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
+    ASSERT_TRUE(neu.paper.has_value());
+    for (std::size_t c = 0; c < neu.stats.mean.size(); ++c) {
+      const std::string where = std::string(trajectory::name(k)) + " " + tools::kMetricKeys[c];
+      const double ours = neu.stats.mean[c];
+      const Known* known = nullptr;
+      for (const Known& kn : kKnown) {
+        if (kn.kind == k && kn.cell == c) known = &kn;
+      }
+      if (known != nullptr) {
+        EXPECT_FALSE(paper::within_paper_tolerance(ours, (*neu.paper)[c])) << where << ": now agrees, unlist it";
+        EXPECT_NEAR(ours, known->now, 0.02 * known->now) << where << " drifted";
+      } else {
+        EXPECT_TRUE(paper::within_paper_tolerance(ours, (*neu.paper)[c]))
+            << where << ": ours " << ours << ", paper " << (*neu.paper)[c];
+      }
+    }
+  }
+}
+
 // No run diverges or emits a non-finite command: all trajectories x {none, payload step,
 // payload sine, wind step, wind sine} x 10 seeds, neuro estimator. "Diverges" = the tracking
 // error ever exceeds 6 m (the largest start error is 5.48 m) or a network had to be reset.

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tools/campaign/paper_tables.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "tests/tools/temp_path.hpp"
 #include "tools/io/csv_log.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {
 namespace {

@@ -15,7 +15,7 @@
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "temp_path.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 #include "tools/io/trace_writer.hpp"
 #include "tools/replay/replay.hpp"
 #include "tools/replay/trace_header.hpp"

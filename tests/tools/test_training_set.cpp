@@ -14,7 +14,7 @@
 #include "firmware/control/mixer.hpp"
 #include "tests/tools/temp_path.hpp"
 #include "tools/io/csv_log.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 #include "tools/io/weights_file.hpp"
 
 namespace windhover::tools {
@@ -148,7 +148,7 @@ TEST_F(RecordedNeuroFlight, HostInputsAndNormalisationEqualTheBanks) {
   const auto free = [](double raw, double prev, double lo, double hi, double step) {
     return raw > lo && raw < hi && std::fabs(raw - prev) < step;
   };
-  double prev[3] = {cfg.nominal_mass_kg, 0.0, 0.0};
+  double prev[3] = {cfg.nominal_mass_kg(), 0.0, 0.0};
   std::size_t compared[3] = {0, 0, 0};
   for (const RecordedPeriod& p : fp.periods) {
     const InputBuilder::Inputs in = inputs.push(p.data);
@@ -164,9 +164,9 @@ TEST_F(RecordedNeuroFlight, HostInputsAndNormalisationEqualTheBanks) {
     const estimation::BankEstimates e = bank->step(p.data);
     ASSERT_TRUE(e.mass_ready && e.dist_x_ready && e.dist_y_ready);
     const double got[3] = {e.mass_kg, e.dist_x_mps2, e.dist_y_mps2};
-    const double lo[3] = {cfg.mass_min_kg, -cfg.dist_max_mps2, -cfg.dist_max_mps2};
-    const double hi[3] = {cfg.mass_max_kg, cfg.dist_max_mps2, cfg.dist_max_mps2};
-    const double step[3] = {cfg.mass_step_kg, cfg.dist_step_mps2, cfg.dist_step_mps2};
+    const double lo[3] = {cfg.mass_min_kg(), -cfg.dist_max_mps2, -cfg.dist_max_mps2};
+    const double hi[3] = {cfg.mass_max_kg(), cfg.dist_max_mps2, cfg.dist_max_mps2};
+    const double step[3] = {cfg.mass_step_kg(), cfg.dist_step_mps2, cfg.dist_step_mps2};
     for (int i = 0; i < 3; ++i) {
       if (free(raw[i], prev[i], lo[i], hi[i], step[i])) {
         EXPECT_NEAR(got[i], raw[i], 1e-12) << "network " << i << " period " << p.row;

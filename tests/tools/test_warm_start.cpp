@@ -14,7 +14,7 @@
 #include "tests/tools/temp_path.hpp"
 #include "tools/io/csv_log.hpp"
 #include "tools/io/weights_file.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 #include "tools/train/training_set.hpp"
 
 namespace windhover::tools {

@@ -2,26 +2,25 @@
 
 #include <gtest/gtest.h>
 
-#include "firmware/can/esc_scaling.hpp"
 
 namespace windhover::sitl {
 namespace {
 
 TEST(EscBank, StoppedUntilFirstCommandThenFollows) {
-  control::VehicleParams v;
+  EscParams v;
   EscBank esc(v);
   for (double w : esc.output(0)) EXPECT_EQ(w, 0.0);
   esc.command({4096, 8191, -8192, 0}, 4, 1000);
   const auto w = esc.output(1000);
-  EXPECT_NEAR(w[0], 4096.0 / 8191.0 * v.omega_max_radps, 1e-9);
-  EXPECT_EQ(w[1], v.omega_max_radps);
-  EXPECT_LT(w[2], -v.omega_max_radps);  // -8192 is one step beyond -omega_max
+  EXPECT_NEAR(w[0], 4096.0 / 8191.0 * v.full_scale_radps, 1e-9);
+  EXPECT_EQ(w[1], v.full_scale_radps);
+  EXPECT_LT(w[2], -v.full_scale_radps);  // -8192 is one step beyond -omega_max
   EXPECT_EQ(w[3], 0.0);
 }
 
 TEST(EscBank, ForwardOnlyClampsReverseToZero) {
-  control::VehicleParams v;
-  v.reversible_rotors = false;
+  EscParams v;
+  v.reversible = false;
   EscBank esc(v);
   esc.command({-100, 100, -8192, 8191}, 4, 0);
   const auto w = esc.output(0);
@@ -31,7 +30,7 @@ TEST(EscBank, ForwardOnlyClampsReverseToZero) {
 }
 
 TEST(EscBank, MotorsStopAtTheCommandTimeout) {
-  control::VehicleParams v;
+  EscParams v;
   EscBank esc(v);
   esc.command({5000, 5000, 5000, 5000}, 4, 1'000'000);
   EXPECT_GT(esc.output(1'000'000 + kEscTimeout_us - 1)[0], 0.0);
@@ -46,13 +45,13 @@ TEST(EscBank, MotorsStopAtTheCommandTimeout) {
 }
 
 TEST(EscBank, ShortCommandUpdatesOnlyThoseMotors) {
-  control::VehicleParams v;
+  EscParams v;
   EscBank esc(v);
   esc.command({1000, 1000, 1000, 1000}, 4, 0);
   esc.command({2000, 0, 0, 0}, 1, 10);
   const auto w = esc.output(10);
-  EXPECT_NEAR(w[0], can::cmd_to_rotor_speed(2000, v.omega_max_radps), 1e-12);
-  EXPECT_NEAR(w[1], can::cmd_to_rotor_speed(1000, v.omega_max_radps), 1e-12);
+  EXPECT_NEAR(w[0], 2000.0 / 8191.0 * v.full_scale_radps, 1e-12);
+  EXPECT_NEAR(w[1], 1000.0 / 8191.0 * v.full_scale_radps, 1e-12);
 }
 
 }  // namespace

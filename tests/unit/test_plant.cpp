@@ -4,13 +4,12 @@
 
 #include <cmath>
 
-#include "firmware/control/mixer.hpp"
 
 namespace windhover::sitl {
 namespace {
 
-control::RotorSpeeds hover_speeds(double mass_kg, const control::VehicleParams& v) {
-  const double w = std::sqrt(mass_kg * control::kGravity_mps2 / (4.0 * v.thrust_coeff_Ns2));
+RotorSpeeds hover_speeds(double mass_kg, const Airframe& v) {
+  const double w = std::sqrt(mass_kg * kGravity_mps2 / (4.0 * v.thrust_coeff_Ns2));
   return {w, w, w, w};
 }
 
@@ -18,7 +17,7 @@ TEST(Plant, HoverEquilibriumHoldsPosition) {
   CalmAir air;
   PlantConfig cfg;
   Plant plant(cfg, air);
-  plant.set_rotor_speeds(hover_speeds(cfg.vehicle.mass_kg, cfg.vehicle));
+  plant.set_rotor_speeds(hover_speeds(cfg.airframe.mass_kg, cfg.airframe));
   for (int k = 0; k < 1500; ++k) plant.step_period();
   const State& x = plant.state();
   EXPECT_NEAR(x.pos_m[2], 20.0, 1e-9);
@@ -30,9 +29,9 @@ TEST(Plant, HoverEquilibriumHoldsPosition) {
 }
 
 TEST(Plant, HoverSpeedsForTripledMassWithinRotorLimit) {
-  control::VehicleParams v;
+  const Airframe v;
   const auto w = hover_speeds(3.0 * v.mass_kg, v);
-  EXPECT_LT(w[0], 0.5 * v.omega_max_radps);  // room to manoeuvre
+  EXPECT_LT(w[0], 0.5 * v.esc.full_scale_radps);  // room to manoeuvre
   CalmAir air;
   PlantConfig cfg;
   cfg.payload = PayloadProfile::kStep;
@@ -48,14 +47,14 @@ TEST(Plant, FreeFallWithRotorsStopped) {
   CalmAir air;
   PlantConfig cfg;
   Plant plant(cfg, air);
-  EXPECT_NEAR(plant.sense().acc_mps2[2], -control::kGravity_mps2, 1e-12);
+  EXPECT_NEAR(plant.sense().acc_mps2[2], -kGravity_mps2, 1e-12);
   for (int k = 0; k < 100; ++k) plant.step_period();  // 1 s
   const double t = plant.time_s();
   EXPECT_NEAR(t, 1.0, 1e-12);
   // RK4 integrates a constant acceleration exactly.
-  EXPECT_NEAR(plant.state().pos_m[2], 20.0 - 0.5 * control::kGravity_mps2 * t * t, 1e-9);
-  EXPECT_NEAR(plant.state().vel_mps[2], -control::kGravity_mps2 * t, 1e-9);
-  EXPECT_NEAR(plant.sense().acc_mps2[2], -control::kGravity_mps2, 1e-9);
+  EXPECT_NEAR(plant.state().pos_m[2], 20.0 - 0.5 * kGravity_mps2 * t * t, 1e-9);
+  EXPECT_NEAR(plant.state().vel_mps[2], -kGravity_mps2 * t, 1e-9);
+  EXPECT_NEAR(plant.sense().acc_mps2[2], -kGravity_mps2, 1e-9);
   EXPECT_NEAR(plant.state().pos_m[0], 0.0, 1e-15);
 }
 
@@ -63,7 +62,7 @@ TEST(Plant, RollTorqueFromRotorDifferenceMatchesEquation10) {
   CalmAir air;
   PlantConfig cfg;
   Plant plant(cfg, air);
-  const control::VehicleParams& v = cfg.vehicle;
+  const Airframe& v = cfg.airframe;
   const double w = 200.0;
   const double dw = 10.0;
   plant.set_rotor_speeds({w, w - dw, w, w + dw});  // u2 = Omega4^2 - Omega2^2 > 0

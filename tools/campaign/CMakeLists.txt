@@ -9,5 +9,5 @@ set_property(SOURCE campaign.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(windhover-campaign main.cpp)
-target_link_libraries(windhover-campaign PRIVATE windhover_campaign CLI11::CLI11
+target_link_libraries(windhover-campaign PRIVATE windhover_campaign windhover_cli CLI11::CLI11
   nlohmann_json::nlohmann_json windhover_warnings)

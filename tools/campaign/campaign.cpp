@@ -136,6 +136,29 @@ std::string safe(std::string_view s) {
 
 }  // namespace
 
+CellStats cell_stats(const std::vector<Cells>& per_seed) {
+  CellStats st;
+  st.min.fill(INFINITY);
+  st.max.fill(-INFINITY);
+  for (const Cells& c : per_seed) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      st.min[i] = std::fmin(st.min[i], c[i]);
+      st.max[i] = std::fmax(st.max[i], c[i]);
+    }
+  }
+  st.runs = per_seed.size();
+  const double n = static_cast<double>(st.runs);
+  for (std::size_t i = 0; i < st.mean.size(); ++i) {
+    double sum = 0.0;
+    for (const Cells& c : per_seed) sum += c[i];
+    st.mean[i] = sum / n;
+    double ss = 0.0;
+    for (const Cells& c : per_seed) ss += (c[i] - st.mean[i]) * (c[i] - st.mean[i]);
+    st.sd[i] = n > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
+  }
+  return st;
+}
+
 bool seed_matters(const Scenario& sc) {
   return sc.wind.profile != sitl::WindProfile::kNone || sc.sensor_noise.any() ||
          sc.estimator == estimation::Mode::kNeuro;
@@ -159,7 +182,9 @@ std::vector<CampaignCase> campaign_cases(const Experiment& e, std::size_t index,
       sc.wind = e.wind;
       sc.estimator = est;
       if (cfg.duration_s) sc.duration_s = *cfg.duration_s;
-      if (cfg.reversible_rotors) sc.vehicle.reversible_rotors = *cfg.reversible_rotors;
+      if (cfg.reversible_rotors) set_reversible_escs(sc, *cfg.reversible_rotors);
+      if (cfg.mass_handover) sc.estimator_settings.mass_handover = *cfg.mass_handover;
+      if (cfg.plant_scale) sc.plant = sitl::scaled(sc.plant, *cfg.plant_scale);
       std::vector<std::uint64_t> row_seeds = seeds;
       if (!cfg.all_seeds && !seed_matters(sc) && row_seeds.size() > 1) row_seeds.resize(1);
       for (std::uint64_t seed : row_seeds) {
@@ -205,31 +230,19 @@ std::vector<CampaignRow> campaign_rows(const Experiment& e, const std::vector<Ca
       row.trajectory = c.trajectory;
       row.estimator = c.estimator;
       row.paper = paper_cells(e, c.estimator, c.trajectory.kind);
-      row.stats.min.fill(INFINITY);
-      row.stats.max.fill(-INFINITY);
     }
     CampaignRow& row = rows[c.row];
-    const Cells& v = results[i].cells;
-    per_seed[c.row].push_back(v);
-    for (std::size_t k = 0; k < v.size(); ++k) {
-      row.stats.min[k] = std::fmin(row.stats.min[k], v[k]);
-      row.stats.max[k] = std::fmax(row.stats.max[k], v[k]);
-    }
+    per_seed[c.row].push_back(results[i].cells);
     row.stats.non_finite_commands += results[i].non_finite_commands;
     row.stats.estimator_resets += results[i].estimator_resets;
-    ++row.stats.runs;
   }
   for (std::size_t r = 0; r < rows.size(); ++r) {
     CampaignRow& row = rows[r];
-    const double n = static_cast<double>(row.stats.runs);
-    for (std::size_t i = 0; i < row.stats.mean.size(); ++i) {
-      double sum = 0.0;
-      for (const Cells& c : per_seed[r]) sum += c[i];
-      row.stats.mean[i] = sum / n;
-      double ss = 0.0;
-      for (const Cells& c : per_seed[r]) ss += (c[i] - row.stats.mean[i]) * (c[i] - row.stats.mean[i]);
-      row.stats.sd[i] = n > 1 ? std::sqrt(ss / (n - 1.0)) : 0.0;
-    }
+    const std::uint64_t non_finite = row.stats.non_finite_commands;
+    const std::uint64_t resets = row.stats.estimator_resets;
+    row.stats = cell_stats(per_seed[r]);
+    row.stats.non_finite_commands = non_finite;
+    row.stats.estimator_resets = resets;
   }
   return rows;
 }

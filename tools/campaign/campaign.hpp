@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tools/campaign/paper_tables.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {
 
@@ -76,11 +76,18 @@ struct CampaignConfig {
   std::vector<std::uint64_t> seeds{1};
   std::optional<double> duration_s;      ///< overrides the scenario's (15 s in the paper's)
   std::optional<bool> reversible_rotors; ///< overrides the scenario's ESC model
+  std::optional<bool> mass_handover;     ///< overrides the scenario's hand-over setting
   bool all_seeds = false;  ///< fly every seed even where it changes nothing
   /// Applies to the experiment's own grid: when false, the experiment's [campaign] estimators
   /// and seeds win over the two above.
   bool override_grid = false;
+  /// The true plant against the firmware's belief: factors on each scenario's plant.
+  std::optional<sitl::AirframeScale> plant_scale;
 };
+
+/// The statistics of a cell over its seeds: mean, sample standard deviation (0 for one
+/// seed), min and max of each metric; runs = the number of seeds.
+CellStats cell_stats(const std::vector<Cells>& per_seed);
 
 /// The paper's row for (experiment, estimator, trajectory), or nothing.
 std::optional<Cells> paper_cells(const Experiment& e, estimation::Mode est, trajectory::Kind k);

@@ -16,6 +16,12 @@ std::string settings_key(const Experiment& e, const RunSettings& s) {
   k.precision(17);
   k << e.fingerprint << ";duration=" << (s.duration_s ? *s.duration_s : -1.0)
     << ";esc=" << (s.reversible_rotors ? (*s.reversible_rotors ? "reversible" : "forward-only") : "file");
+  // Only a scaled plant changes the key, so case files written before the plant scales resume.
+  if (s.plant_scale) {
+    const sitl::AirframeScale& p = *s.plant_scale;
+    k << ";plant=" << p.mass << "," << p.inertia << "," << p.thrust << "," << p.drag << "," << p.arm;
+  }
+  if (s.mass_handover) k << ";handover=" << (*s.mass_handover ? "on" : "off");
   return k.str();
 }
 

@@ -16,6 +16,8 @@ struct RunSettings {
   std::optional<double> duration_s;
   std::optional<bool> reversible_rotors;
   bool all_seeds = false;
+  std::optional<sitl::AirframeScale> plant_scale;  ///< --plant-*-scale (none: the files' plants)
+  std::optional<bool> mass_handover;               ///< --mass-handover (none: the files')
 };
 
 /// DIR/cases/<id with '/' as '__'>.json

@@ -24,6 +24,7 @@
 #include "tools/campaign/case_store.hpp"
 #include "tools/campaign/summary_writer.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/cli/scenario_cli.hpp"
 #include "tools/scenario/scenario_file.hpp"
 
 namespace wt = windhover::tools;
@@ -100,6 +101,11 @@ int main(int argc, char** argv) {
                         ->capture_default_str();
   auto* duration_opt = app.add_option("--duration", duration_s, "flight time [s] (default: each file's, 15 s in the paper's)")
                            ->check(CLI::Range(0.01, 3600.0));
+  std::string mass_handover;
+  auto* handover_opt = app.add_option("--mass-handover", mass_handover,
+                                      "on/off: bumpless Z-integrator hand-over when the trained mass "
+                                      "estimate takes over (default: each file's, on)")
+                           ->check(CLI::IsMember({"on", "off"}));
   auto* esc_opt = app.add_option("--esc", esc, "ESC model: reversible or forward-only (see docs/model.md)")
                       ->check(CLI::IsMember({"reversible", "forward-only"}));
   app.add_flag("--all-seeds", all_seeds,
@@ -117,6 +123,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   app.add_flag("--stats", stats, "print cases, wall time and throughput on stderr (always on a terminal)");
   app.add_flag("--json", json, "print one JSON object on stdout instead of Markdown tables");
+  windhover::sitl::AirframeScale plant_scale;
+  wt::add_plant_flags(app, plant_scale);
   CLI11_PARSE(app, argc, argv);
 
   const bool tty = isatty(STDERR_FILENO) == 1;
@@ -166,7 +174,12 @@ int main(int argc, char** argv) {
   for (unsigned s = 1; s <= seeds; ++s) cfg.seeds.push_back(s);
   if (duration_opt->count() > 0) cfg.duration_s = duration_s;
   if (esc_opt->count() > 0) cfg.reversible_rotors = esc == "reversible";
+  if (handover_opt->count() > 0) cfg.mass_handover = mass_handover == "on";
   cfg.all_seeds = all_seeds;
+  for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
+                           "--plant-drag-scale", "--plant-arm-scale"}) {
+    if (app.get_option(flag)->count() > 0) cfg.plant_scale = plant_scale;
+  }
   // Flags given on the command line win over the files' [campaign] grid.
   const bool grid_flags = estimators_opt->count() > 0 || seeds_opt->count() > 0;
   std::vector<std::vector<wt::CampaignCase>> cases;
@@ -179,7 +192,8 @@ int main(int argc, char** argv) {
   for (const auto& v : cases) {
     for (const wt::CampaignCase& c : v) flat.push_back(&c);
   }
-  const wt::RunSettings settings{cfg.duration_s, cfg.reversible_rotors, all_seeds};
+  const wt::RunSettings settings{cfg.duration_s, cfg.reversible_rotors, all_seeds, cfg.plant_scale,
+                                 cfg.mass_handover};
 
   std::optional<Shard> shard;
   if (!shard_text.empty()) {

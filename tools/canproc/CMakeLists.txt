@@ -1,7 +1,27 @@
-# Shared by the two-process programs (windhover-fc, windhover-plant, windhover-canbench):
-# flags, receive filters, the queued port, absolute-time loops and their lateness statistics.
-add_library(windhover_canproc STATIC bus_setup.cpp queued_port.cpp rt_timing.cpp)
-target_include_directories(windhover_canproc PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_canproc
-  PUBLIC windhover_hal_socketcan windhover_can CLI11::CLI11 nlohmann_json::nlohmann_json
+# The two-process programs (windhover-fc, windhover-plant, windhover-canbench).
+
+# Their drivers: when to step, publish, apply and integrate, in lockstep or in real time, on any
+# hal::CanPort with an injected clock and sleep (DriverEnv): unit-tested on the in-memory bus
+# with a simulated clock (tests/canproc). The fc's driver does not link the plant.
+add_library(windhover_canproc_core STATIC queued_port.cpp bus_errors.cpp rt_timing.cpp)
+target_include_directories(windhover_canproc_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_canproc_core PUBLIC windhover_hal_api nlohmann_json::nlohmann_json
   PRIVATE windhover_warnings)
+
+add_library(windhover_canproc_fc STATIC fc_driver.cpp)
+target_link_libraries(windhover_canproc_fc PUBLIC windhover_canproc_core windhover_flight
+  PRIVATE windhover_warnings)
+
+add_library(windhover_canproc_plant STATIC plant_driver.cpp)
+target_link_libraries(windhover_canproc_plant PUBLIC windhover_canproc_core windhover_runner
+  PRIVATE windhover_warnings)
+
+# The SocketCAN side: flags, receive filters, port statistics, opening the port with its log,
+# the real-time set-up, and the driver environment of a real process.
+if(TARGET windhover_hal_socketcan)
+  add_library(windhover_canproc STATIC bus_setup.cpp socket_process.cpp)
+  target_link_libraries(windhover_canproc
+    PUBLIC windhover_canproc_core windhover_hal_socketcan windhover_can windhover_candump
+           CLI11::CLI11 nlohmann_json::nlohmann_json
+    PRIVATE windhover_warnings)
+endif()

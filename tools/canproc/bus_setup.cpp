@@ -79,22 +79,4 @@ nlohmann::json port_json(const hal::socketcan::PortStats& s) {
           {"receive_errors", s.receive_errors}};
 }
 
-void BusErrorReporter::check(const hal::socketcan::PortStats& s) {
-  if (s.error_frames == errors_) return;
-  if (errors_ == 0) {
-    std::fprintf(stderr, "%s: error frame on %s (class 0x%03X); counting them from here on\n",
-                 program_, iface_.c_str(), static_cast<unsigned>(s.last_error_class));
-  }
-  if (s.bus_off_events != bus_off_) {
-    std::fprintf(stderr, "%s: %s is bus-off: the controller may not transmit, sends are refused "
-                 "until it restarts\n", program_, iface_.c_str());
-  }
-  if (s.restarts != restarts_) {
-    std::fprintf(stderr, "%s: %s restarted after bus-off; sending again\n", program_, iface_.c_str());
-  }
-  errors_ = s.error_frames;
-  bus_off_ = s.bus_off_events;
-  restarts_ = s.restarts;
-}
-
 }  // namespace windhover::tools

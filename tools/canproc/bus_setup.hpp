@@ -38,17 +38,4 @@ std::vector<hal::socketcan::Filter> plant_filters(bool own_frames);
 
 nlohmann::json port_json(const hal::socketcan::PortStats& stats);
 
-/// Says on stderr, when it happens, that the controller went bus-off or restarted, and
-/// announces the first error frame (the summary has the counts); call after reading frames.
-class BusErrorReporter {
- public:
-  BusErrorReporter(const char* program, std::string iface) : program_(program), iface_(std::move(iface)) {}
-  void check(const hal::socketcan::PortStats& stats);
-
- private:
-  const char* program_;
-  std::string iface_;
-  std::uint64_t bus_off_ = 0, restarts_ = 0, errors_ = 0;
-};
-
 }  // namespace windhover::tools

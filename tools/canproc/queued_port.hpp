@@ -1,6 +1,7 @@
-// A hal::CanPort over a SocketCAN port that takes frames off the socket into a fixed queue
-// first (pump), so a lockstep loop can look at what arrived (is the tick's snapshot complete?
-// has the rotor command come?) before the flight task or the plant node drains it.
+// A hal::CanPort over another port (SocketCAN in the programs, the in-memory bus in the tests)
+// that takes frames off it into a fixed queue first (pump), so a driver loop can look at what
+// arrived (is the tick's snapshot complete? has the rotor command come?) before the flight task
+// or the plant node drains it.
 #pragma once
 
 #include <array>
@@ -9,7 +10,6 @@
 
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
-#include "hal/socketcan/socketcan_port.hpp"
 
 namespace windhover::tools {
 
@@ -19,13 +19,13 @@ class QueuedPort final : public hal::CanPort {
 
   /// restamp: when set, receive() stamps frames with this clock instead of the kernel's
   /// receive time (lockstep: the plant's ESCs must see simulated time).
-  explicit QueuedPort(hal::socketcan::SocketCanPort& port, const hal::Clock* restamp = nullptr) noexcept
+  explicit QueuedPort(hal::CanPort& port, const hal::Clock* restamp = nullptr) noexcept
       : port_(port), restamp_(restamp) {}
 
   hal::SendStatus send(const hal::CanFrame& frame) noexcept override { return port_.send(frame); }
   bool receive(hal::ReceivedFrame& out) noexcept override;
 
-  /// Moves every frame the socket has now into the queue; calls on_frame(frame) for each.
+  /// Moves every frame the underlying port has now into the queue; calls on_frame(frame) for each.
   /// Returns the number moved. Frames beyond the queue depth are dropped and counted.
   template <typename F>
   std::size_t pump(F&& on_frame) noexcept {
@@ -57,12 +57,11 @@ class QueuedPort final : public hal::CanPort {
 
   [[nodiscard]] std::size_t pending() const noexcept { return count_; }
   [[nodiscard]] std::uint64_t overflows() const noexcept { return overflows_; }
-  [[nodiscard]] hal::socketcan::SocketCanPort& socket() noexcept { return port_; }
 
  private:
   void push(const hal::ReceivedFrame& rf) noexcept;
 
-  hal::socketcan::SocketCanPort& port_;
+  hal::CanPort& port_;
   const hal::Clock* restamp_;
   std::array<hal::ReceivedFrame, kDepth> queue_{};
   std::size_t head_ = 0;

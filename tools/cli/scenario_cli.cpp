@@ -43,9 +43,35 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   app.add_option("--duration", f.duration_s, "flight time [s]")
       ->check(CLI::Range(0.01, 3600.0))
       ->capture_default_str();
-  for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration"}) {
+  app.add_option("--mass-handover", f.mass_handover,
+                 "on: the Z integrator is handed over bumplessly when the trained mass estimate "
+                 "takes over from the nominal mass (or gives back); off: the paper's law as printed")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
+                           "--mass-handover"}) {
     f.options[flag] = app.get_option(flag);
   }
+  add_plant_flags(app, f.plant_scale);
+  for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
+                           "--plant-drag-scale", "--plant-arm-scale"}) {
+    f.options[flag] = app.get_option(flag);
+  }
+}
+
+void add_plant_flags(CLI::App& app, sitl::AirframeScale& s) {
+  const auto factor = [&](const char* name, double& v, const char* what) {
+    app.add_option(name, v,
+                   std::string("true plant: ") + what +
+                       " times this factor; the firmware still believes its own value")
+        ->check(CLI::Range(0.05, 20.0))
+        ->capture_default_str();
+  };
+  factor("--plant-mass-scale", s.mass, "mass m (without payload)");
+  factor("--plant-inertia-scale", s.inertia, "moments of inertia Ix, Iy, Iz");
+  factor("--plant-thrust-scale", s.thrust, "rotor thrust coefficient b");
+  factor("--plant-drag-scale", s.drag, "rotor drag coefficient d");
+  factor("--plant-arm-scale", s.arm, "arm length l");
 }
 
 Scenario to_scenario(const ScenarioFlags& f) {
@@ -61,9 +87,15 @@ Scenario to_scenario(const ScenarioFlags& f) {
   if (given("--payload")) sc.payload = sitl::payload_from_name(f.payload).value_or(sc.payload.profile);
   if (given("--wind")) sc.wind = sitl::wind_from_name(f.wind).value_or(sc.wind.profile);
   if (given("--estimator")) sc.estimator = estimation::mode_from_name(f.estimator).value_or(sc.estimator);
-  if (given("--esc")) sc.vehicle.reversible_rotors = f.esc == "reversible";
+  if (given("--esc")) set_reversible_escs(sc, f.esc == "reversible");
   if (given("--seed")) sc.seed = f.seed;
   if (given("--duration")) sc.duration_s = f.duration_s;
+  if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
+  // The scale flags act on the plant the file describes (the paper's by default).
+  const bool scaled = given("--plant-mass-scale") || given("--plant-inertia-scale") ||
+                      given("--plant-thrust-scale") || given("--plant-drag-scale") ||
+                      given("--plant-arm-scale");
+  if (scaled) sc.plant = sitl::scaled(sc.plant, f.plant_scale);
   return sc;
 }
 

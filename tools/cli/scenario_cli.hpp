@@ -20,14 +20,20 @@ struct ScenarioFlags {
   std::string esc = "reversible";
   std::uint64_t seed = 1;
   double duration_s = 15.0;
+  std::string mass_handover = "on";
   std::string scenario_file;            ///< --scenario FILE (docs/scenario-format.md)
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
   std::map<std::string, const CLI::Option*> options{};  ///< to tell given flags from defaults
+  sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
 };
 
-/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration to app,
-/// with checks that admit only valid values (CLI11 reports the rest and exits non-zero). A bad
-/// scenario file is reported the same way, naming the file, line and key.
+/// --plant-mass-scale --plant-inertia-scale --plant-thrust-scale --plant-drag-scale
+/// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).
+void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
+
+/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration and the
+/// plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
+/// exits non-zero). A bad scenario file is reported the same way, naming the file, line and key.
 void add_scenario_flags(CLI::App& app, ScenarioFlags& flags);
 
 /// The scenario of parsed (hence valid) flags: the scenario file's if one was given, with every

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {
 

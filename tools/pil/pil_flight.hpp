@@ -17,6 +17,8 @@
 
 #include "hal/bus_observer.hpp"
 #include "tools/pil/qemu_process.hpp"
+#include "tools/runner/lockstep_flight.hpp"
+#include "tools/runner/plant_rig.hpp"
 #include "tools/runner/scenario.hpp"
 
 namespace windhover::tools {

@@ -1,3 +1,3 @@
 add_executable(windhover-plant main.cpp)
-target_link_libraries(windhover-plant PRIVATE windhover_canproc windhover_runner windhover_cli windhover_candump windhover_sitl
-  windhover_warnings)
+target_link_libraries(windhover-plant PRIVATE windhover_canproc windhover_canproc_plant
+  windhover_runner windhover_cli windhover_warnings)

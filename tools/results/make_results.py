@@ -5,7 +5,8 @@
 
 A line `@@tables NAME EXPERIMENT [HEADING]@@` becomes the Markdown tables of EXPERIMENT from
 RESULTS-DIR/NAME/summary.md (windhover-campaign --out), their headings at level HEADING
-(default ###). Every image the output links must exist. Deterministic: nothing but the template
+(default ###). A line `@@include FILE@@` becomes the text of RESULTS-DIR/FILE (a table a
+script in tools/ wrote there). Every image the output links must exist. Deterministic: nothing but the template
 and the summaries goes into the page.
 """
 
@@ -40,6 +41,15 @@ def main(argv):
         text = f.read().split("\n")
     out = []
     for n, line in enumerate(text, start=1):
+        inc = re.fullmatch(r"@@include (\S+)@@", line)
+        if inc:
+            path = os.path.join(results, inc.group(1))
+            if not os.path.exists(path):
+                print(f"{template}:{n}: {path} missing", file=sys.stderr)
+                return 2
+            with open(path, encoding="utf-8") as f:
+                out.extend(f.read().rstrip("\n").split("\n"))
+            continue
         m = re.fullmatch(r"@@tables (\S+) (\S+)(?: (#+))?@@", line)
         if not m:
             if line.startswith("@@"):

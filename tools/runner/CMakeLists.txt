@@ -1,7 +1,14 @@
-# The lockstep scenario runner (firmware and plant on an in-memory bus), its metrics and the
-# flight summary: shared by windhover-sim, the campaign, windhover-plant and the functional tests.
-add_library(windhover_runner STATIC metrics.cpp scenario.cpp summary.cpp)
+# What a flight is (Scenario) and the firmware's half of it (flight_config): no plant, so
+# windhover-fc links it alone.
+add_library(windhover_scenario STATIC scenario.cpp)
+target_include_directories(windhover_scenario PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_scenario PUBLIC windhover_flight PRIVATE windhover_warnings)
+
+# The plant's half (PlantRig), the lockstep runner (firmware and plant on an in-memory bus),
+# its metrics and the flight summary: shared by windhover-sim, the campaign, windhover-plant
+# and the functional tests.
+add_library(windhover_runner STATIC plant_rig.cpp lockstep_flight.cpp metrics.cpp summary.cpp)
 target_include_directories(windhover_runner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_runner
-  PUBLIC windhover_flight windhover_sitl windhover_hal_mem nlohmann_json::nlohmann_json
+  PUBLIC windhover_scenario windhover_sitl windhover_hal_mem nlohmann_json::nlohmann_json
   PRIVATE windhover_warnings)

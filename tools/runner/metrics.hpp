@@ -1,4 +1,4 @@
-// Tracking-error metrics with the paper's names (Tables 3-6), as DESIGN.md defines them:
+// Tracking-error metrics with the paper's names (Tables 3-6), as the project defines them:
 // mse_x/y/z = mean squared per-axis error, mse_t = mean of the Euclidean error (24) (the
 // paper's MSE_T column behaves as that, not as a squared quantity), max_* = maxima of |error|
 // and of (24). One sample per control period, t = 0 included.

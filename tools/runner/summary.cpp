@@ -4,6 +4,24 @@
 
 namespace windhover::tools {
 
+nlohmann::json plant_json(const Scenario& sc) {
+  const sitl::Airframe& p = sc.plant;
+  const control::VehicleParams& b = sc.vehicle;
+  return {{"mass_kg", p.mass_kg},
+          {"ixx_kgm2", p.ixx_kgm2},
+          {"iyy_kgm2", p.iyy_kgm2},
+          {"izz_kgm2", p.izz_kgm2},
+          {"thrust_coeff_Ns2", p.thrust_coeff_Ns2},
+          {"drag_coeff_Nms2", p.drag_coeff_Nms2},
+          {"arm_m", p.arm_m},
+          {"vs_firmware",
+           {{"mass", p.mass_kg / b.mass_kg},
+            {"inertia", {p.ixx_kgm2 / b.ixx_kgm2, p.iyy_kgm2 / b.iyy_kgm2, p.izz_kgm2 / b.izz_kgm2}},
+            {"thrust", p.thrust_coeff_Ns2 / b.thrust_coeff_Ns2},
+            {"drag", p.drag_coeff_Nms2 / b.drag_coeff_Nms2},
+            {"arm", p.arm_m / b.arm_m}}}};
+}
+
 nlohmann::json scenario_json(const Scenario& sc) {
   nlohmann::json j;
   j["trajectory"] = std::string(trajectory::name(sc.trajectory));
@@ -13,6 +31,7 @@ nlohmann::json scenario_json(const Scenario& sc) {
   j["esc"] = sc.vehicle.reversible_rotors ? "reversible" : "forward-only";
   j["seed"] = sc.seed;
   j["duration_s"] = sc.duration_s;
+  j["plant"] = plant_json(sc);
   return j;
 }
 
@@ -61,6 +80,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"rejected_frames", r.fc.rejected_frames}, {"tilt_singular", r.fc.tilt_singular},
       {"roll_guarded", r.fc.roll_guarded},   {"pitch_guarded", r.fc.pitch_guarded},
       {"saturated_rotors", r.fc.saturated_rotors}, {"clipped_commands", r.fc.clipped_commands},
+      {"mass_handovers", r.fc.mass_handovers},
       {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
       {"rx_overflows", r.rx_overflows}};

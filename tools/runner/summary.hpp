@@ -6,11 +6,13 @@
 
 #include <cstdio>
 
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {
 
-/// trajectory, payload, wind, estimator, esc, seed, duration_s.
+/// The true plant's airframe and, under vs_firmware, each value over the firmware's belief.
+nlohmann::json plant_json(const Scenario& scenario);
+/// trajectory, payload, wind, estimator, esc, seed, duration_s, plant.
 nlohmann::json scenario_json(const Scenario& scenario);
 /// samples, mse_x .. mse_t, max_x .. max_t (the paper's names).
 nlohmann::json metrics_json(const Metrics& metrics);

@@ -2,4 +2,4 @@
 find_package(tomlplusplus REQUIRED)
 add_library(windhover_scenario_file STATIC scenario_file.cpp)
 target_include_directories(windhover_scenario_file PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_scenario_file PUBLIC windhover_runner PRIVATE tomlplusplus::tomlplusplus windhover_warnings)
+target_link_libraries(windhover_scenario_file PUBLIC windhover_scenario PRIVATE tomlplusplus::tomlplusplus windhover_warnings)

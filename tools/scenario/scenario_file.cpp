@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -215,6 +216,34 @@ void read_vehicle(Reader& r, control::VehicleParams& v) {
   r.set("omega_max_radps", v.omega_max_radps, 1.0, 1e5);
 }
 
+// The true airframe, where it differs from [vehicle]: absolute values, or factors on the
+// believed vehicle's (mass_scale ...), as windhover-sim's --plant-*-scale flags; not both.
+void read_plant(Reader& r, sitl::Airframe& a) {
+  r.set("mass_kg", a.mass_kg, 0.01, 1000.0);
+  r.set("arm_m", a.arm_m, 0.01, 10.0);
+  r.set("thrust_coeff_Ns2", a.thrust_coeff_Ns2, 1e-9, 1.0);
+  r.set("drag_coeff_Nms2", a.drag_coeff_Nms2, 1e-12, 1.0);
+  r.set("ixx_kgm2", a.ixx_kgm2, 1e-6, 1000.0);
+  r.set("iyy_kgm2", a.iyy_kgm2, 1e-6, 1000.0);
+  r.set("izz_kgm2", a.izz_kgm2, 1e-6, 1000.0);
+  r.set("esc_full_scale_radps", a.esc.full_scale_radps, 1.0, 1e5);
+  sitl::AirframeScale k;
+  const auto factor = [&](const char* key, std::initializer_list<const char*> absolute, double& v) {
+    if (auto x = r.number(key, 0.05, 20.0)) {
+      for (const char* abs_key : absolute) {
+        if (r.has(abs_key)) r.fail(key, std::string("give either ") + key + " or " + abs_key + ", not both");
+      }
+      v = *x;
+    }
+  };
+  factor("mass_scale", {"mass_kg"}, k.mass);
+  factor("inertia_scale", {"ixx_kgm2", "iyy_kgm2", "izz_kgm2"}, k.inertia);
+  factor("thrust_scale", {"thrust_coeff_Ns2"}, k.thrust);
+  factor("drag_scale", {"drag_coeff_Nms2"}, k.drag);
+  factor("arm_scale", {"arm_m"}, k.arm);
+  a = sitl::scaled(a, k);
+}
+
 void read_trajectory(Reader& r, trajectory::Path& p) {
   std::vector<std::string> kinds = paper_trajectory_names();
   kinds.emplace_back("waypoints");
@@ -366,6 +395,7 @@ void read_estimator(Reader& r, Scenario& sc) {
   if (auto v = r.number("dist_step_mps2", 0.0, 1000.0)) e.dist_step_mps2 = v;
   if (auto v = r.integer("collect_ticks", 1, 100000)) e.collect_ticks = static_cast<int>(*v);
   if (auto v = r.integer("batch_units_per_tick", 1, 1000)) e.batch_units_per_tick = static_cast<int>(*v);
+  if (auto v = r.boolean("mass_handover")) e.mass_handover = *v;
   if (e.mass_min_kg && e.mass_max_kg && *e.mass_min_kg > *e.mass_max_kg) {
     r.fail("mass_min_kg", "must not exceed mass_max_kg");
   }
@@ -416,11 +446,19 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
   Scenario& sc = out.scenario;
   r.set("duration_s", sc.duration_s, 0.01, kMaxTime_s);
   if (auto v = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) sc.seed = static_cast<std::uint64_t>(*v);
-  if (auto e = r.choice("esc", {"reversible", "forward-only"})) sc.vehicle.reversible_rotors = *e == "reversible";
+  const std::optional<std::string> esc = r.choice("esc", {"reversible", "forward-only"});
+  if (esc) sc.vehicle.reversible_rotors = *esc == "reversible";
 
   if (const toml::table* t = r.subtable("vehicle")) {
     Reader v(*t, "vehicle", file);
     read_vehicle(v, sc.vehicle);
+    v.finish();
+  }
+  // The true plant is the believed vehicle unless [plant] says where it differs.
+  sc.plant = airframe_of(sc.vehicle);
+  if (const toml::table* t = r.subtable("plant")) {
+    Reader v(*t, "plant", file);
+    read_plant(v, sc.plant);
     v.finish();
   }
   if (const toml::table* t = r.subtable("trajectory")) {

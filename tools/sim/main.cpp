@@ -8,7 +8,7 @@
 #include <string>
 
 #include "tools/io/csv_log.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/runner/lockstep_flight.hpp"
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/runner/summary.hpp"
 #include "tools/io/trace_writer.hpp"

@@ -3,8 +3,7 @@
 #include <cmath>
 #include <memory>
 
-#include "firmware/can/esc_scaling.hpp"
-#include "firmware/control/mixer.hpp"
+#include "firmware/app/period_recorder.hpp"
 
 namespace windhover::tools {
 
@@ -36,12 +35,7 @@ void add_target(const estimation::Target& t, const EstimatorNet::Input& x, const
 }  // namespace
 
 estimation::BankConfig default_bank_config() {
-  const control::VehicleParams v{};
-  estimation::BankConfig b{};
-  b.nominal_mass_kg = v.mass_kg;
-  b.thrust_coeff = v.thrust_coeff_Ns2;
-  b.gravity_mps2 = control::kGravity_mps2;
-  return b;
+  return estimation::BankConfig{};  // the paper's vehicle (control::VehicleParams defaults)
 }
 
 BankNormalisation bank_normalisation(const estimation::BankConfig& cfg) {
@@ -69,6 +63,7 @@ InputBuilder::Inputs InputBuilder::push(const estimation::PeriodData& p) {
 
 FlightPeriods periods_of(const RecordedFlight& f, const control::VehicleParams& vehicle) {
   FlightPeriods out;
+  app::PeriodRecorder recorder(vehicle.omega_max_radps);
   bool gap = true;
   for (std::size_t k = 0; k + 1 < f.rows.size(); ++k) {
     const FlightRow& a = f.rows[k];
@@ -80,17 +75,14 @@ FlightPeriods periods_of(const RecordedFlight& f, const control::VehicleParams& 
       if (a.commanded) gap = true;
       continue;
     }
+    // The flight task's own record of the period, from the CSV's values: the sensor model's
+    // acceleration is the mean over the period, dv / Ts.
     RecordedPeriod p;
     p.row = k;
-    for (std::size_t i = 0; i < 3; ++i) p.data.acc_mps2[i] = (b.vel_mps[i] - a.vel_mps[i]) / control::kTs_s;
-    p.data.roll_start_rad = a.roll_rad;
-    p.data.pitch_start_rad = a.pitch_rad;
-    p.data.roll_end_rad = b.roll_rad;
-    p.data.pitch_end_rad = b.pitch_rad;
-    control::RotorSpeeds sent{};
-    for (std::size_t i = 0; i < 4; ++i) sent[i] = can::cmd_to_rotor_speed(a.esc_cmd[i], vehicle.omega_max_radps);
-    p.data.u1_rad2ps2 = control::control_from_rotor_speeds(sent)[0];
-    p.data.mass_est_kg = a.mass_est_kg;
+    std::array<double, 3> acc{};
+    for (std::size_t i = 0; i < 3; ++i) acc[i] = (b.vel_mps[i] - a.vel_mps[i]) / control::kTs_s;
+    recorder.begin(a.roll_rad, a.pitch_rad, a.esc_cmd, a.mass_est_kg);
+    p.data = *recorder.end(acc, b.roll_rad, b.pitch_rad);
     out.periods.push_back(p);
     out.new_segment.push_back(gap);
     gap = false;

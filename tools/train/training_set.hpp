@@ -1,11 +1,10 @@
 // The estimators' training data rebuilt from a recorded flight, and the host-side offline
 // training of the three networks with the firmware's batch Levenberg-Marquardt.
 //
-// For every control period [t_k, t_k+1] of the recording the firmware's PeriodData is rebuilt:
-//   mean acceleration (v_k+1 - v_k) / Ts  (the plant's boxcar accelerometer, docs/model.md),
-//   attitude at both ends, u1 of the RawCommand values sent at tick k (decoded by the codec's
-//   can::cmd_to_rotor_speed, then (9) by control::control_from_rotor_speeds), and the mass
-//   estimate the controller used at tick k. The network inputs come from the same tapped
+// For every control period [t_k, t_k+1] of the recording the firmware's PeriodData is rebuilt
+// by the flight task's own app::PeriodRecorder: mean acceleration (v_k+1 - v_k) / Ts (the
+// plant's boxcar accelerometer, docs/model.md), attitude at both ends, u1 of the RawCommand
+// values sent at tick k, and the mass estimate the controller used at tick k. The network inputs come from the same tapped
 //   delay lines as EstimatorBank::step and the targets from the firmware's parameter models
 //   (firmware/estimation/parameter_models.hpp); a target the models call singular,
 //   implausible or non-finite is dropped and counted, as on the vehicle.

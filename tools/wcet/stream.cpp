@@ -1,5 +1,7 @@
 #include "tools/wcet/stream.hpp"
 
+#include "tools/runner/plant_rig.hpp"
+
 #include <cstdio>
 #include <deque>
 #include <memory>
@@ -77,7 +79,7 @@ Stream record_stream(const StreamConfig& cfg) {
     const Scenario sc = episode_scenario(cfg, seed);
     PlantRig rig(sc);
     sitl::Plant& plant = rig.plant();
-    sitl::EscBank escs(plant.config().vehicle);
+    sitl::EscBank escs(plant.config().airframe.esc);
     auto port = std::make_unique<CollectPort>();
     auto fc = std::make_unique<app::FlightTask>(flight_config(sc), *port);
     can::AliveCounter sensor_counter{};

@@ -1,0 +1,6 @@
+# The two-process drivers (tools/canproc) on the in-memory bus with a simulated clock: no
+# process, no CAN interface, no user-mode Linux.
+windhover_test(windhover_canproc_tests
+  SOURCES test_fc_driver.cpp test_plant_driver.cpp
+  LIBS windhover_canproc_fc windhover_canproc_plant windhover_runner
+  LABELS unit functional)

@@ -1,0 +1,70 @@
+#include "tools/runner/lockstep_flight.hpp"
+
+#include <cmath>
+
+#include "firmware/control/period.hpp"
+#include <memory>
+
+namespace windhover::tools {
+
+// Same construction order as run_scenario: the plant's port is attached first, then the flight
+// task's (port order decides delivery order on the bus, hence the trace).
+LockstepFlight::LockstepFlight(const Scenario& sc)
+    : sc_(sc),
+      bus_(clock_),
+      plant_port_(bus_.attach()),
+      fc_port_(bus_.attach()),
+      rig_(sc),
+      node_(rig_.plant(), *plant_port_, /*publish_truth=*/true),
+      fc_(flight_config(sc), *fc_port_) {}
+
+RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_observer) {
+  if (ran_) return result_;
+  ran_ = true;
+  bus_.set_observer(bus_observer);
+  sitl::Plant& plant = rig_.plant();
+  const std::uint64_t last = last_tick(sc_);
+  MetricsAccumulator acc;
+  for (std::uint64_t k = 0;; ++k) {
+    clock_.set_us(k * control::kTs_us);
+    node_.publish();
+    TickRecord rec;
+    rec.tick = k;
+    rec.t_s = static_cast<double>(k) * control::kTs_s;
+    rec.state = plant.state();
+    rec.reference_m = trajectory::reference_m(sc_.trajectory, rec.t_s);
+    rec.truth = plant.truth();
+    acc.add(rec.state.pos_m, rec.reference_m);
+    if (k == last) {
+      if (observer != nullptr) observer->on_tick(rec);
+      break;
+    }
+    fc_.step();
+    rec.fc = &fc_.telemetry();
+    if (observer != nullptr) observer->on_tick(rec);
+    node_.receive();
+    node_.advance(clock_.now_us());
+  }
+  bus_.set_observer(nullptr);
+  result_.metrics = acc.result();
+  result_.fc = fc_.counters();
+  result_.plant = node_.counters();
+  result_.esc_timeouts = node_.escs().timeouts();
+  result_.bus_frames = bus_.frames_sent();
+  result_.rx_overflows = plant_port_->rx_overflows() + fc_port_->rx_overflows();
+  result_.ticks = last + 1;
+  result_.estimators = fc_.estimator().bank().snapshot_counters();
+  for (const estimation::EstimatorCounters* c :
+       {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
+    result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
+  }
+  return result_;
+}
+
+RunResult run_scenario(const Scenario& sc, RunObserver* observer, hal::BusObserver* bus_observer) {
+  // On the heap: the flight task carries the estimators' training workspace (~300 KiB).
+  const auto flight = std::make_unique<LockstepFlight>(sc);
+  return flight->run(observer, bus_observer);
+}
+
+}  // namespace windhover::tools

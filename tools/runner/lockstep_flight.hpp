@@ -1,0 +1,87 @@
+// One SITL flight in lockstep: the firmware's flight task and the plant node on an in-memory
+// CAN bus with a simulated clock, in one process, deterministically.
+//
+// Per tick k (t_k = k Ts): the plant publishes the sensor frames of t_k; the metrics sample
+// the true state against the reference at t_k; the flight task runs and sends its rotor
+// command; the ESCs take it; the plant integrates [t_k, t_k+1]. Samples k = 0 .. duration/Ts.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "firmware/app/flight_task.hpp"
+#include "hal/mem/memory_bus.hpp"
+#include "hal/mem/sim_clock.hpp"
+#include "sitl/plant.hpp"
+#include "sitl/plant_node.hpp"
+#include "tools/runner/metrics.hpp"
+#include "tools/runner/plant_rig.hpp"
+#include "tools/runner/scenario.hpp"
+
+namespace windhover::tools {
+
+/// Everything known about one tick, for logs.
+struct TickRecord {
+  std::uint64_t tick = 0;
+  double t_s = 0.0;
+  sitl::State state{};
+  std::array<double, 3> reference_m{};
+  sitl::PlantTruth truth{};
+  const app::FlightTelemetry* fc = nullptr;  ///< null on the last sample (no control step)
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_tick(const TickRecord& record) = 0;
+};
+
+struct RunResult {
+  Metrics metrics{};
+  app::FlightCounters fc{};
+  sitl::PlantNodeCounters plant{};
+  std::uint64_t esc_timeouts = 0;
+  std::uint64_t bus_frames = 0;
+  std::uint64_t rx_overflows = 0;
+  std::uint64_t ticks = 0;
+  estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
+  std::uint64_t estimator_resets = 0;     ///< networks reset by the protection layer
+};
+
+/// One lockstep flight whose flight task can be reached before the run (e.g. to load
+/// estimator weights: windhover-sim --weights) and after it (--save-weights). run_scenario is
+/// this class flown once.
+class LockstepFlight {
+ public:
+  explicit LockstepFlight(const Scenario& scenario);
+  LockstepFlight(const LockstepFlight&) = delete;
+  LockstepFlight& operator=(const LockstepFlight&) = delete;
+
+  /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
+  [[nodiscard]] app::FlightTask& task() noexcept { return fc_; }
+  [[nodiscard]] const app::FlightTask& task() const noexcept { return fc_; }
+
+  /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
+  /// and the result of the first run is returned): the plant and the task have moved on.
+  RunResult run(RunObserver* observer = nullptr, hal::BusObserver* bus_observer = nullptr);
+  [[nodiscard]] bool ran() const noexcept { return ran_; }
+
+ private:
+  Scenario sc_;
+  hal::SimClock clock_;
+  hal::MemoryBus bus_;
+  hal::MemoryBus::Port* plant_port_;
+  hal::MemoryBus::Port* fc_port_;
+  PlantRig rig_;
+  sitl::PlantNode node_;
+  app::FlightTask fc_;
+  bool ran_ = false;
+  RunResult result_{};
+};
+
+/// Runs the scenario. observer gets every tick; bus_observer every frame on the bus.
+RunResult run_scenario(const Scenario& scenario, RunObserver* observer = nullptr,
+                       hal::BusObserver* bus_observer = nullptr);
+
+}  // namespace windhover::tools
