@@ -63,13 +63,48 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"waypoint-time-order.toml", "8:11: trajectory.waypoints[2].t_s", "must increase"},
                       BadFile{"malformed-unclosed.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-duplicate.toml", "3:", "malformed TOML"},
-                      BadFile{"malformed-value.toml", "2:", "malformed TOML"}),
+                      BadFile{"malformed-value.toml", "2:", "malformed TOML"},
+                      BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"}),
     [](const auto& param_info) {
       std::string n = param_info.param.file;
       n = n.substr(0, n.size() - 5);
       for (char& c : n) c = (c == '-') ? '_' : c;
       return n;
     });
+
+TEST(ScenarioFile, ThePlantIsTheBelievedVehicleUnlessPlantSaysOtherwise) {
+  const auto same = tools::parse_scenario_text(R"(windhover_scenario = 1
+esc = "forward-only"
+[vehicle]
+mass_kg = 1.2
+thrust_coeff_Ns2 = 5.5e-5
+omega_max_radps = 900
+)", "same.toml").scenario;
+  EXPECT_EQ(same.plant.mass_kg, 1.2);
+  EXPECT_EQ(same.plant.thrust_coeff_Ns2, 5.5e-5);
+  EXPECT_EQ(same.plant.arm_m, same.vehicle.arm_m);
+  EXPECT_EQ(same.plant.esc.full_scale_radps, 900.0);
+  EXPECT_FALSE(same.plant.esc.reversible);
+
+  const auto differs = tools::parse_scenario_text(R"(windhover_scenario = 1
+[vehicle]
+mass_kg = 1.0
+ixx_kgm2 = 0.01
+[plant]
+mass_scale = 1.25
+inertia_scale = 2
+drag_coeff_Nms2 = 1e-6
+[estimator]
+mass_handover = false
+)", "differs.toml").scenario;
+  EXPECT_EQ(differs.vehicle.mass_kg, 1.0);  // the firmware's belief is untouched
+  EXPECT_EQ(differs.plant.mass_kg, 1.25);
+  EXPECT_EQ(differs.plant.ixx_kgm2, 0.02);
+  EXPECT_EQ(differs.plant.drag_coeff_Nms2, 1e-6);
+  EXPECT_EQ(differs.plant.thrust_coeff_Ns2, differs.vehicle.thrust_coeff_Ns2);
+  EXPECT_FALSE(differs.estimator_settings.mass_handover);
+  EXPECT_FALSE(tools::flight_config(differs).mass_handover);
+}
 
 TEST(ScenarioFile, MissingFileIsAnError) {
   EXPECT_THROW((void)tools::load_scenario_file(kBad + "no-such-file.toml"), ScenarioFileError);
