@@ -13,6 +13,18 @@ estimation::BankConfig bank_config(const FlightConfig& c) noexcept {
   return b;
 }
 
+/// The baselines' settings by their rules (docs/estimators.md): the observer bandwidth of each
+/// axis from that axis's position-loop gains; RLS forgetting from the neural windows.
+estimation::DobConfig dob_config(const FlightConfig& c) noexcept {
+  estimation::DobConfig d;
+  d.ts_s = control::kTs_s;
+  const control::PidGains* axes[3] = {&c.gains.x, &c.gains.y, &c.gains.z};
+  for (std::size_t i = 0; i < 3; ++i) {
+    d.bandwidth_radps[i] = estimation::dob_bandwidth_rule_radps(axes[i]->kp, axes[i]->kd, d.ts_s);
+  }
+  return d;
+}
+
 /// The codec decodes in double (the wire contract); the flight code works in Real.
 std::array<Real, 3> to_real(const std::array<double, 3>& v) noexcept {
   return {static_cast<Real>(v[0]), static_cast<Real>(v[1]), static_cast<Real>(v[2])};
@@ -22,7 +34,7 @@ std::array<Real, 3> to_real(const std::array<double, 3>& v) noexcept {
 FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
     : cfg_(config),
       port_(port),
-      estimator_(config.estimator, bank_config(config)),
+      estimator_(config.estimator, bank_config(config), dob_config(config)),
       pid_x_(config.gains.x, control::kTs_s),
       pid_y_(config.gains.y, control::kTs_s),
       pid_z_(config.gains.z, control::kTs_s),

@@ -1,20 +1,29 @@
 // The estimator slot: where the controller gets m_est, distX_est, distY_est from.
 //
 // Modes: nominal (the model mass, no disturbance: the paper's "PID" columns), neuro (the three
-// adaptive neural estimators: the paper's "Neuro" columns) and oracle (the true values from the
-// SITL harness: the floor the neural estimators are measured against).
+// adaptive neural estimators: the paper's "Neuro" columns), the classic baselines dob (a
+// disturbance observer per axis) and rls (recursive least squares with forgetting) on the same
+// parameter models, and oracle (the true values from the SITL harness: the floor the
+// estimators are measured against).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string_view>
 
+#include "firmware/estimation/disturbance_observer.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
+#include "firmware/estimation/rls_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 
 namespace windhover::estimation {
 
-enum class Mode : std::uint8_t { kNominal, kNeuro, kOracle };
+enum class Mode : std::uint8_t { kNominal, kNeuro, kOracle, kDob, kRls };
+
+/// Every mode's name, in the order the tables list them (what --estimator accepts).
+inline constexpr std::array<std::string_view, 5> kModeNames = {"nominal", "neuro", "dob", "rls",
+                                                               "oracle"};
 
 std::string_view name(Mode mode) noexcept;
 std::optional<Mode> mode_from_name(std::string_view name) noexcept;
@@ -35,8 +44,14 @@ struct Truth {
 
 class EstimatorSlot {
  public:
-  EstimatorSlot(Mode mode, const BankConfig& bank) noexcept
-      : mode_(mode), nominal_{bank.nominal_mass_kg, Real(0.0), Real(0.0)}, bank_(bank) {}
+  /// baselines: the settings of the dob and rls modes (the flight task derives them by their
+  /// rules; docs/estimators.md).
+  EstimatorSlot(Mode mode, const BankConfig& bank, const DobConfig& dob = DobConfig{},
+                const RlsConfig& rls = RlsConfig{}) noexcept
+      : mode_(mode), nominal_{bank.nominal_mass_kg, Real(0.0), Real(0.0)}, bank_(bank) {
+    dob_.configure(bank, dob);
+    rls_.configure(bank, rls);
+  }
 
   /// Oracle input; ignored in nominal mode.
   void set_truth(const Truth& truth) noexcept {
@@ -54,6 +69,8 @@ class EstimatorSlot {
       const BankEstimates b = period != nullptr ? bank_.step(*period) : bank_.hold();
       return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2};
     }
+    if (mode_ == Mode::kDob) return from(period != nullptr ? dob_.step(*period) : dob_.hold());
+    if (mode_ == Mode::kRls) return from(period != nullptr ? rls_.step(*period) : rls_.hold());
     if (!have_truth_) {
       ++oracle_fallbacks_;
       return nominal_;
@@ -66,11 +83,26 @@ class EstimatorSlot {
   /// The neural estimators (used in neuro mode only).
   [[nodiscard]] const EstimatorBank& bank() const noexcept { return bank_; }
   [[nodiscard]] EstimatorBank& bank() noexcept { return bank_; }
+  /// The classic baselines (used in dob and rls mode only).
+  [[nodiscard]] const DisturbanceObserver& dob() const noexcept { return dob_; }
+  [[nodiscard]] const RlsEstimator& rls() const noexcept { return rls_; }
+  /// The counters of the active baseline (zero in the other modes).
+  [[nodiscard]] BaselineCounters baseline_counters() const noexcept {
+    if (mode_ == Mode::kDob) return dob_.counters();
+    if (mode_ == Mode::kRls) return rls_.counters();
+    return BaselineCounters{};
+  }
 
  private:
+  static Estimates from(const BaselineEstimates& b) noexcept {
+    return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2};
+  }
+
   Mode mode_;
   Estimates nominal_;
   EstimatorBank bank_;
+  DisturbanceObserver dob_{};
+  RlsEstimator rls_{};
   Truth truth_{};
   bool have_truth_ = false;
   std::uint32_t oracle_fallbacks_ = 0;

@@ -45,6 +45,8 @@ Target mass_target(const PeriodData& d, const ModelLimits& lim) noexcept {
   return classify(num / den, lim.mass_min_kg, lim.mass_max_kg);
 }
 
+Real mean_cos_tilt(const PeriodData& d) noexcept { return mean_cc(d); }
+
 Target dist_x_target(const PeriodData& d, const ModelLimits& lim) noexcept {
   return dist_target(-mean_sc(d), d.acc_mps2[0], d, lim);
 }

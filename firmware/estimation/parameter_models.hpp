@@ -54,6 +54,8 @@ struct ModelLimits {
 };
 
 Target mass_target(const PeriodData& d, const ModelLimits& lim) noexcept;
+/// c = cos(theta) cos(phi) of the period (the mean of its ends), the factor of u1 in (33).
+Real mean_cos_tilt(const PeriodData& d) noexcept;
 Target dist_x_target(const PeriodData& d, const ModelLimits& lim) noexcept;
 Target dist_y_target(const PeriodData& d, const ModelLimits& lim) noexcept;
 

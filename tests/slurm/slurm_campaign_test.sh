@@ -5,7 +5,7 @@
 # same grid. Every wait is bounded; the daemons this test started are stopped on exit.
 #   slurm_campaign_test.sh WINDHOVER-CAMPAIGN SOURCE-DIR
 # The flights are 4 s long (--duration 4) to keep the test near a minute; the grid is the
-# paper's (5 disturbance cases x 6 trajectories x 3 estimators x 10 seeds).
+# paper's (5 disturbance cases x 6 trajectories x 5 estimators x 10 seeds).
 set -euo pipefail
 campaign="$(realpath "$1")"
 src="$(realpath "$2")"

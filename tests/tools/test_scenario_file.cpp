@@ -84,7 +84,7 @@ TEST(ScenarioFile, PaperPayloadStepIsThePapersScenario) {
   EXPECT_DOUBLE_EQ(sitl::total_mass_kg(f.scenario.payload, 0.52, 5.0), 1.56);
   EXPECT_DOUBLE_EQ(sitl::total_mass_kg(f.scenario.payload, 0.52, 3.99), 0.52);
   EXPECT_EQ(f.campaign.trajectories.size(), 6u);
-  EXPECT_EQ(f.campaign.estimators.size(), 3u);
+  EXPECT_EQ(f.campaign.estimators.size(), 5u);  // nominal, neuro, dob, rls, oracle
   EXPECT_EQ(f.campaign.seeds, 10u);
   EXPECT_EQ(f.campaign.paper, "payload-step");
   EXPECT_EQ(f.campaign.mse_table, "Table 3");

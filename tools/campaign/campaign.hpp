@@ -72,6 +72,7 @@ struct CampaignRow {
 
 struct CampaignConfig {
   std::vector<estimation::Mode> estimators{estimation::Mode::kNominal, estimation::Mode::kNeuro,
+                                           estimation::Mode::kDob, estimation::Mode::kRls,
                                            estimation::Mode::kOracle};
   std::vector<std::uint64_t> seeds{1};
   std::optional<double> duration_s;      ///< overrides the scenario's (15 s in the paper's)

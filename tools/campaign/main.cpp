@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   std::string payload;
   std::string wind;
-  std::vector<std::string> estimators = {"nominal", "neuro", "oracle"};
+  std::vector<std::string> estimators(windhover::estimation::kModeNames.begin(), windhover::estimation::kModeNames.end());
   unsigned seeds = 10;
   double duration_s = 15.0;
   std::string esc = "reversible";
@@ -89,9 +89,10 @@ int main(int argc, char** argv) {
                        ->check(CLI::IsMember({"none", "step", "sine"}));
   auto* estimators_opt = app.add_option("--estimators", estimators,
                                         "estimators to fly, comma separated (default: each file's [campaign] "
-                                        "list, else all three)")
+                                        "list, else all of them)")
                              ->delimiter(',')
-                             ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
+                             ->check(CLI::IsMember(std::vector<std::string>(windhover::estimation::kModeNames.begin(),
+                                                                             windhover::estimation::kModeNames.end())))
                              ->capture_default_str();
   auto* seeds_opt = app.add_option("--seeds", seeds,
                                    "seeds 1..N: the wind noise and the networks' initial weights (default: "

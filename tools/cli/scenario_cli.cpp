@@ -30,9 +30,11 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->check(CLI::IsMember({"none", "step", "sine"}))
       ->capture_default_str();
   app.add_option("--estimator", f.estimator,
-                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators) "
-                 "or oracle (true values from the plant)")
-      ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
+                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators), "
+                 "dob (a disturbance observer per axis), rls (recursive least squares with "
+                 "forgetting) or oracle (true values from the plant); docs/estimators.md")
+      ->check(CLI::IsMember(std::vector<std::string>(estimation::kModeNames.begin(),
+                                                     estimation::kModeNames.end())))
       ->capture_default_str();
   app.add_option("--esc", f.esc,
                  "ESC model: reversible (the paper's unconstrained u1..u4) or forward-only")

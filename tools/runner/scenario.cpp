@@ -100,6 +100,11 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
        {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
     result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
   }
+  result_.baseline = fc_.estimator().baseline_counters();
+  for (const estimation::BaselineChannelCounters* c :
+       {&result_.baseline.mass, &result_.baseline.dist_x, &result_.baseline.dist_y}) {
+    result_.estimator_resets += c->resets_non_finite;
+  }
   return result_;
 }
 

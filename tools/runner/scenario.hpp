@@ -91,7 +91,8 @@ struct RunResult {
   std::uint64_t rx_overflows = 0;
   std::uint64_t ticks = 0;
   estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
-  std::uint64_t estimator_resets = 0;     ///< networks reset by the protection layer
+  estimation::BaselineCounters baseline{};  ///< the classic baselines (dob, rls mode)
+  std::uint64_t estimator_resets = 0;     ///< networks (or baseline states) reset by the protection layer
 };
 
 /// One lockstep flight whose flight task can be reached before the run (e.g. to load

@@ -53,6 +53,23 @@ nlohmann::json estimators_json(const estimation::BankCounters& b) {
                         {"held_ticks", b.held_ticks}};
 }
 
+nlohmann::json baseline_json(const estimation::BaselineCounters& b) {
+  auto one = [](const estimation::BaselineChannelCounters& c) {
+    return nlohmann::json{{"samples", c.samples},
+                          {"dropped_singular", c.singular},
+                          {"dropped_implausible", c.implausible},
+                          {"dropped_non_finite", c.non_finite_targets},
+                          {"clamped", c.clamped},
+                          {"rate_limited", c.rate_limited},
+                          {"projected", c.projected},
+                          {"resets_non_finite", c.resets_non_finite}};
+  };
+  return nlohmann::json{{"mass", one(b.mass)},
+                        {"dist_x", one(b.dist_x)},
+                        {"dist_y", one(b.dist_y)},
+                        {"held_ticks", b.held_ticks}};
+}
+
 nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
   nlohmann::json j = scenario_json(sc);
   j.update(metrics_json(r.metrics));
@@ -65,6 +82,9 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
       {"rx_overflows", r.rx_overflows}};
   if (sc.estimator == estimation::Mode::kNeuro) j["estimators"] = estimators_json(r.estimators);
+  if (sc.estimator == estimation::Mode::kDob || sc.estimator == estimation::Mode::kRls) {
+    j["estimators"] = baseline_json(r.baseline);
+  }
   return j;
 }
 

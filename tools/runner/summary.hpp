@@ -16,6 +16,7 @@ nlohmann::json scenario_json(const Scenario& scenario);
 nlohmann::json metrics_json(const Metrics& metrics);
 /// The neural estimators' counters (samples, drops, online steps, protection events).
 nlohmann::json estimators_json(const estimation::BankCounters& counters);
+nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
 /// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
 

@@ -357,7 +357,7 @@ void read_gains(Reader& r, control::CascadeGains& g) {
 }
 
 void read_estimator(Reader& r, Scenario& sc) {
-  if (auto m = r.choice("mode", {"nominal", "neuro", "oracle"})) sc.estimator = *estimation::mode_from_name(*m);
+  if (auto m = r.choice("mode", std::vector<std::string>(estimation::kModeNames.begin(), estimation::kModeNames.end()))) sc.estimator = *estimation::mode_from_name(*m);
   EstimatorSettings& e = sc.estimator_settings;
   if (auto v = r.number("mass_min_kg", 0.0, 1000.0)) e.mass_min_kg = v;
   if (auto v = r.number("mass_max_kg", 0.001, 1000.0)) e.mass_max_kg = v;
@@ -390,7 +390,7 @@ void read_campaign(Reader& r, CampaignSpec& c) {
       const std::string key = r.full("estimators") + "[" + std::to_string(i) + "]";
       const auto* s = n.as_string();
       const auto m = s != nullptr ? estimation::mode_from_name(s->get()) : std::nullopt;
-      if (!m) r.fail_at(n.source(), key, "expected one of nominal, neuro, oracle");
+      if (!m) r.fail_at(n.source(), key, "expected one of nominal, neuro, dob, rls, oracle");
       c.estimators.push_back(*m);
     }
   }

@@ -1,0 +1,86 @@
+#include "firmware/estimation/rls_estimator.hpp"
+
+#include <cmath>
+
+namespace windhover::estimation {
+
+namespace {
+constexpr Real kCovarianceFloor = Real(1e-12);  ///< P_min = P0 * this
+}  // namespace
+
+void ScalarRls::configure(Real prior, Real p0, Real lo, Real hi, Real lambda) noexcept {
+  prior_ = prior;
+  p0_ = p0;
+  lo_ = lo;
+  hi_ = hi;
+  lambda_ = lambda > Real(0.0) && lambda <= Real(1.0) ? lambda : Real(1.0);
+  restart();
+}
+
+bool ScalarRls::update(Real phi, Real y, BaselineChannelCounters& c) noexcept {
+  const Real e = y - phi * theta_;
+  const Real den = lambda_ + phi * phi * p_;
+  const Real k = p_ * phi / den;
+  Real theta = theta_ + k * e;
+  Real p = (Real(1.0) - k * phi) * p_ / lambda_;
+  if (!std::isfinite(theta) || !std::isfinite(p)) {
+    ++c.resets_non_finite;
+    restart();
+    return false;
+  }
+  const math::Guarded<Real> t = math::clamp(theta, lo_, hi_);
+  const math::Guarded<Real> pc = math::clamp(p, p0_ * kCovarianceFloor, p0_);
+  c.projected += t.intervened || pc.intervened ? 1u : 0u;
+  theta_ = t.value;
+  p_ = pc.value;
+  return true;
+}
+
+void RlsEstimator::configure(const BankConfig& bank, const RlsConfig& cfg) noexcept {
+  lim_ = baseline_limits(bank);
+  const Real inv_lo = Real(1.0) / lim_.mass_max_kg;
+  const Real inv_hi = Real(1.0) / lim_.mass_min_kg;
+  const Real inv_span = inv_hi - inv_lo;
+  inv_mass_.configure(Real(1.0) / lim_.nominal_mass_kg, inv_span * inv_span, inv_lo, inv_hi,
+                      cfg.lambda_mass);
+  const Real d_span = Real(2.0) * lim_.dist_max_mps2;
+  dist_x_.configure(Real(0.0), d_span * d_span, -lim_.dist_max_mps2, lim_.dist_max_mps2,
+                    cfg.lambda_dist);
+  dist_y_.configure(Real(0.0), d_span * d_span, -lim_.dist_max_mps2, lim_.dist_max_mps2,
+                    cfg.lambda_dist);
+  out_ = {lim_.nominal_mass_kg, Real(0.0), Real(0.0)};
+  cnt_ = BaselineCounters{};
+}
+
+BaselineEstimates RlsEstimator::hold() noexcept {
+  ++cnt_.held_ticks;
+  return out_;
+}
+
+BaselineEstimates RlsEstimator::step(const PeriodData& p) noexcept {
+  const ModelLimits& m = lim_.model;
+  if (count_sample(mass_target(p, m), cnt_.mass)) {
+    const Real thrust = m.thrust_coeff * p.u1_rad2ps2 * mean_cos_tilt(p);  // b u1 c [N]
+    (void)inv_mass_.update(thrust, p.acc_mps2[2] + m.gravity_mps2, cnt_.mass);
+    // theta is projected onto [1/m_max, 1/m_min], so the division is regular; guarded anyway.
+    const math::Guarded<Real> mass =
+        math::safe_div(Real(1.0), inv_mass_.value(), out_.mass_kg);
+    out_.mass_kg = protect(mass.value, out_.mass_kg, lim_.mass_step_kg, lim_.mass_min_kg,
+                           lim_.mass_max_kg, cnt_.mass);
+  }
+  const Target tx = dist_x_target(p, m);
+  if (count_sample(tx, cnt_.dist_x)) {
+    (void)dist_x_.update(Real(1.0), tx.value, cnt_.dist_x);
+    out_.dist_x_mps2 = protect(dist_x_.value(), out_.dist_x_mps2, lim_.dist_step_mps2,
+                               -lim_.dist_max_mps2, lim_.dist_max_mps2, cnt_.dist_x);
+  }
+  const Target ty = dist_y_target(p, m);
+  if (count_sample(ty, cnt_.dist_y)) {
+    (void)dist_y_.update(Real(1.0), ty.value, cnt_.dist_y);
+    out_.dist_y_mps2 = protect(dist_y_.value(), out_.dist_y_mps2, lim_.dist_step_mps2,
+                               -lim_.dist_max_mps2, lim_.dist_max_mps2, cnt_.dist_y);
+  }
+  return out_;
+}
+
+}  // namespace windhover::estimation

@@ -1,0 +1,119 @@
+// The classic baselines (dob, rls) flown in closed loop: the stability matrix over the same
+// grid as the neural estimators' (every trajectory x {none, payload step, payload sine, wind
+// step, wind sine} x seeds), and the checks that they act on the disturbances at all.
+//
+// CI flies seeds 1..3 (every seed, also where it changes nothing); the full grid of 10 seeds:
+//   WINDHOVER_STABILITY_SEEDS=10 ctest --test-dir build -R BaselineStability
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "tools/campaign/campaign.hpp"
+
+namespace {
+
+using namespace windhover;
+using tools::CampaignConfig;
+using tools::CampaignRow;
+using tools::Experiment;
+
+constexpr std::size_t kMseZ = 2;
+constexpr std::size_t kMseT = 3;
+constexpr std::size_t kMaxT = 7;
+
+std::uint64_t stability_seeds() {
+  const char* s = std::getenv("WINDHOVER_STABILITY_SEEDS");
+  const long n = s != nullptr ? std::strtol(s, nullptr, 10) : 0;
+  return n >= 1 && n <= 100 ? static_cast<std::uint64_t>(n) : 3u;
+}
+
+std::vector<std::uint64_t> seeds(std::uint64_t n) {
+  std::vector<std::uint64_t> out;
+  for (std::uint64_t i = 1; i <= n; ++i) out.push_back(i);
+  return out;
+}
+
+struct Case {
+  const char* name;
+  estimation::Mode mode;
+  sitl::PayloadProfile payload;
+  sitl::WindProfile wind;
+};
+
+class BaselineStability : public ::testing::TestWithParam<Case> {};
+
+// "Diverges" as for NeuroStability: the tracking error ever above 6 m (the largest start error
+// is 5.48 m), a non-finite rotor command, or an estimator state reset by its protection.
+TEST_P(BaselineStability, EveryTrajectoryEverySeedStaysBoundedAndFinite) {
+  const Case c = GetParam();
+  Experiment e;
+  e.name = c.name;
+  e.payload = c.payload;
+  e.wind = c.wind;
+  CampaignConfig cfg;
+  cfg.estimators = {c.mode};
+  const std::uint64_t n = stability_seeds();
+  cfg.seeds = seeds(n);
+  cfg.all_seeds = true;
+  const auto rows = tools::run_campaign(e, cfg);
+  ASSERT_EQ(rows.size(), trajectory::kAllKinds.size());
+  for (const CampaignRow& r : rows) {
+    const std::string where = std::string(trajectory::name(r.trajectory));
+    EXPECT_EQ(r.stats.runs, n) << where;
+    EXPECT_EQ(r.stats.non_finite_commands, 0u) << where;
+    EXPECT_EQ(r.stats.estimator_resets, 0u) << where;
+    EXPECT_TRUE(std::isfinite(r.stats.max[kMaxT])) << where;
+    EXPECT_LT(r.stats.max[kMaxT], 6.0) << where;
+  }
+}
+
+constexpr auto kNone = sitl::PayloadProfile::kNone;
+constexpr auto kCalm = sitl::WindProfile::kNone;
+
+INSTANTIATE_TEST_SUITE_P(
+    AllDisturbances, BaselineStability,
+    ::testing::Values(
+        Case{"dob_none", estimation::Mode::kDob, kNone, kCalm},
+        Case{"dob_payload_step", estimation::Mode::kDob, sitl::PayloadProfile::kStep, kCalm},
+        Case{"dob_payload_sine", estimation::Mode::kDob, sitl::PayloadProfile::kSine, kCalm},
+        Case{"dob_wind_step", estimation::Mode::kDob, kNone, sitl::WindProfile::kStep},
+        Case{"dob_wind_sine", estimation::Mode::kDob, kNone, sitl::WindProfile::kSine},
+        Case{"rls_none", estimation::Mode::kRls, kNone, kCalm},
+        Case{"rls_payload_step", estimation::Mode::kRls, sitl::PayloadProfile::kStep, kCalm},
+        Case{"rls_payload_sine", estimation::Mode::kRls, sitl::PayloadProfile::kSine, kCalm},
+        Case{"rls_wind_step", estimation::Mode::kRls, kNone, sitl::WindProfile::kStep},
+        Case{"rls_wind_sine", estimation::Mode::kRls, kNone, sitl::WindProfile::kSine}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+const CampaignRow& find(const std::vector<CampaignRow>& rows, trajectory::Kind k, estimation::Mode m) {
+  for (const CampaignRow& r : rows) {
+    if (r.trajectory == k && r.estimator == m) return r;
+  }
+  static CampaignRow none;
+  ADD_FAILURE() << "row missing";
+  return none;
+}
+
+// Each baseline compensates: under the payload step its MSE_z and MSE_T are below nominal's in
+// every row (the estimators see what the controller without them cannot).
+TEST(BaselinePayloadStep, BothBaselinesBeatNominalOnZ) {
+  const Experiment e = *tools::experiment_from_name("payload-step");
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNominal, estimation::Mode::kDob, estimation::Mode::kRls};
+  cfg.seeds = seeds(1);
+  cfg.override_grid = true;
+  const auto rows = tools::run_campaign(e, cfg);
+  for (trajectory::Kind k : trajectory::kAllKinds) {
+    const CampaignRow& nom = find(rows, k, estimation::Mode::kNominal);
+    for (estimation::Mode m : {estimation::Mode::kDob, estimation::Mode::kRls}) {
+      const CampaignRow& b = find(rows, k, m);
+      const std::string where = std::string(trajectory::name(k)) + " " + std::string(estimation::name(m));
+      EXPECT_LT(b.stats.mean[kMseZ], 0.5 * nom.stats.mean[kMseZ]) << where;
+      EXPECT_LT(b.stats.mean[kMseT], nom.stats.mean[kMseT]) << where;
+    }
+  }
+}
+
+}  // namespace
