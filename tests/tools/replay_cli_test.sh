@@ -79,11 +79,37 @@ grep -q ' 0804060A#\| 1801550A#' "$work/side.log" && bad "--plant-side: fc frame
 [ "$(($(wc -l < "$golden") - $(wc -l < "$work/side.log")))" -eq 303 ] || bad "--plant-side: not 303 lines removed"
 "$replay" "$work/side.log" > /dev/null 2>&1; [ $? -eq 2 ] || bad "plant side alone: not exit 2"
 
-# 6. Arguments.
+# 6. Arguments and bad input: each exits 2 with one clear line on stderr naming what was wrong
+# (never a crash, never CLI11's own exit codes), and prints nothing but the JSON with --json.
 "$replay" --help > /dev/null || bad "--help"
-"$replay" > /dev/null 2>&1; [ $? -ne 0 ] || bad "no TRACE accepted"
-"$replay" "$work/missing.log" > /dev/null 2>&1; [ $? -eq 2 ] || bad "missing file: not exit 2"
-"$replay" --estimator magic "$golden" > /dev/null 2>&1; [ $? -ne 0 ] || bad "bad --estimator accepted"
+: > "$work/empty.log"
+printf '# windhover-trace v1 estimator=nominal\n# nothing else\n' > "$work/comments.log"
+expect2() {  # expect2 PATTERN ARGS...: exit 2, PATTERN on stderr
+  local pattern="$1"; shift
+  "$replay" "$@" > "$work/a.out" 2> "$work/a.err"
+  local rc=$?
+  [ "$rc" -eq 2 ] || bad "$*: exit $rc, expected 2"
+  grep -q -- "$pattern" "$work/a.err" || bad "$*: stderr lacks '$pattern': $(head -c 300 "$work/a.err")"
+  grep -q "terminate called\|Aborted" "$work/a.err" && bad "$*: crashed"
+}
+expect2 "TRACE is required"
+expect2 "not expected: --bogus" --bogus "$golden"
+expect2 "estimator" --estimator magic "$golden"
+expect2 "ticks" --ticks sometimes "$golden"
+expect2 "tolerance" --tolerance -1 "$golden"
+expect2 "cannot open $work/missing.log: No such file" "$work/missing.log"
+expect2 "cannot open $work/missing.log" --parse-only "$work/missing.log"
+expect2 "$work is a directory" "$work"
+expect2 "$work is a directory" --parse-only "$work"
+expect2 "$work is a directory" --json "$work"
+py "import json; j=json.load(open('$work/a.out')); assert j['match'] is False and 'directory' in j['error'], j" ||
+  bad "directory --json: no JSON error object"
+expect2 "$work/empty.log: empty file" "$work/empty.log"
+expect2 "$work/empty.log: empty file" --parse-only "$work/empty.log"
+expect2 "no CAN frame in 2 lines" "$work/comments.log"
+expect2 "need --target" --image /nonexistent.elf "$golden"
+expect2 "no such image" --target cortex-m7 --image "$work/missing.elf" "$golden"
+expect2 "cannot load weights" --target cortex-m7 --weights "$work/missing.w" "$golden"
 "$replay" --trajectory linear "$golden" > /dev/null 2>&1; [ $? -eq 1 ] || bad "a flag overriding the header's trajectory: not exit 1"
 "$replay" --to 0.5 --json "$golden" > "$work/w.json" || bad "--to 0.5"
 py "import json; j=json.load(open('$work/w.json')); assert j['compared']==51, j['compared']" || bad "--to window"

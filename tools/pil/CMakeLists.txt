@@ -1,5 +1,5 @@
 # windhover-pil: the plant on the host, the firmware image in QEMU, SLCAN over the emulated UART.
-add_library(windhover_pil STATIC pil_flight.cpp qemu_process.cpp)
+add_library(windhover_pil STATIC pil_flight.cpp qemu_process.cpp image_link.cpp)
 target_include_directories(windhover_pil PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_pil PUBLIC windhover_runner windhover_hal_slcan windhover_image_config
   PRIVATE windhover_warnings)

@@ -4,13 +4,16 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "tools/runner/scenario.hpp"
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/io/weights_file.hpp"
+#include "tools/replay/image_target.hpp"
 #include "tools/replay/replay.hpp"
 #include "tools/replay/trace_header.hpp"
 
@@ -94,8 +97,59 @@ int main(int argc, char** argv) {
   app.add_option("--plant-side", plant_side_path,
                  "write the trace without the flight controller's own frames (its comments kept) to "
                  "FILE, for canplayer to play into a live windhover-fc, and exit");
+  std::string target = "host";
+  wt::QemuOptions qemu;
+  double tick_timeout_s = 10.0;
+  app.add_option("--target", target,
+                 "where the flight task runs: host (this build), or cortex-m7 / cortex-m4f (the flight "
+                 "image in QEMU, fed the same frames over its SLCAN link; the host replay runs as well and "
+                 "the report compares the image with the recording and with the host)")
+      ->check(CLI::IsMember({"host", "cortex-m7", "cortex-m4f"}))
+      ->capture_default_str();
+  std::string image_path;
+  app.add_option("--image", image_path,
+                 "the flight image for --target (default: build-cortex-m7/bin/windhover-fw.elf, or "
+                 "build-cortex-m4f/... for cortex-m4f, in the source tree)");
+  app.add_option("--qemu", qemu.qemu, "the QEMU system emulator for --target")->capture_default_str();
+  app.add_option("--tick-timeout", tick_timeout_s, "seconds to wait for the image's answer to one tick")
+      ->check(CLI::Range(0.1, 600.0))
+      ->capture_default_str();
   wt::add_scenario_flags(app, cli_flags);
-  CLI11_PARSE(app, argc, argv);
+  // Bad arguments exit 2 like a bad trace (CLI11's own codes are 100 and up); --help exits 0.
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : kExitBadTrace;
+  }
+  const bool on_image = target != "host";
+  if (!on_image && (app.count("--image") != 0 || app.count("--qemu") != 0 || app.count("--tick-timeout") != 0)) {
+    std::fprintf(stderr, "%s: --image, --qemu and --tick-timeout need --target cortex-m7 or cortex-m4f\n",
+                 kProgram);
+    return kExitBadTrace;
+  }
+  if (on_image && (parse_only || !plant_side_path.empty())) {
+    std::fprintf(stderr, "%s: --target %s replays; it does not go with --parse-only or --plant-side\n",
+                 kProgram, target.c_str());
+    return kExitBadTrace;
+  }
+  if (on_image && !weights_path.empty()) {
+    std::fprintf(stderr, "%s: --weights: the flight image cannot load weights (it starts its networks as "
+                         "the flight did without --weights)\n", kProgram);
+    return kExitBadTrace;
+  }
+  if (on_image) {
+    qemu.board = target == "cortex-m7" ? "mps2-an500" : "mps2-an386";
+    qemu.image = !image_path.empty() ? image_path
+                 : target == "cortex-m7" ? WINDHOVER_SOURCE_DIR "/build-cortex-m7/bin/windhover-fw.elf"
+                                         : WINDHOVER_SOURCE_DIR "/build-cortex-m4f/bin/windhover-fw.elf";
+    std::ifstream probe(qemu.image, std::ios::binary);
+    if (!probe || std::filesystem::is_directory(qemu.image)) {
+      std::fprintf(stderr, "%s: --image %s: no such image (build it: cmake --build --preset %s)\n", kProgram,
+                   qemu.image.c_str(), target.c_str());
+      return kExitBadTrace;
+    }
+  }
 
   opt.ticks = ticks == "snapshot" ? wt::TickSource::kSnapshot : wt::TickSource::kTime;
   wt::TraceFile trace;
@@ -111,6 +165,10 @@ int main(int argc, char** argv) {
                      &trace);
   }
   if (trace.cut) std::fprintf(stderr, "%s: %s (the log was cut)\n", kProgram, trace.locate(*trace.cut).c_str());
+  if (trace.records.empty()) {
+    return bad_trace(json, path + (trace.lines == 0 ? ": empty file" : ": no CAN frame in " + std::to_string(trace.lines) + " lines"),
+                     &trace);
+  }
 
   if (!plant_side_path.empty()) {
     std::ofstream out(plant_side_path, std::ios::out | std::ios::trunc);
@@ -192,13 +250,27 @@ int main(int argc, char** argv) {
       return kExitBadTrace;
     }
   }
-  const auto report = wt::replay_trace(trace, wt::flight_config(sc), opt, error,
-                                       weights_path.empty() ? nullptr : &load_weights, &ctx);
-  if (!report) return bad_trace(json, path + ": " + error, nullptr);
-  const wt::ReplayReport& r = *report;
-  if (r.compared == 0 && !r.first_divergence) {
+  const windhover::app::FlightConfig config = wt::flight_config(sc);
+  opt.keep_commands = on_image;
+  const auto host = wt::replay_trace(trace, config, opt, error, weights_path.empty() ? nullptr : &load_weights, &ctx);
+  if (!host) return bad_trace(json, path + ": " + error, nullptr);
+  if (host->compared == 0 && !host->first_divergence) {
     return bad_trace(json, path + ": no recorded RawCommand in the time window: nothing compared", nullptr);
   }
+  // On an image target the report is the image's; the host's replay is compared with it.
+  std::optional<wt::ReplayReport> image;
+  std::optional<wt::ImageTarget> image_target;
+  wt::CommandComparison image_vs_host;
+  if (on_image) {
+    image_target.emplace(config, qemu, tick_timeout_s);
+    std::fprintf(stderr, "%s: replaying %s through %s in QEMU (%s)\n", kProgram, path.c_str(), qemu.image.c_str(),
+                 qemu.board.c_str());
+    image = wt::replay_trace(trace, config, opt, *image_target, error);
+    if (!image) return bad_trace(json, path + ": --target " + target + ": " + error, nullptr);
+    image_vs_host = wt::compare_commands(image->commands, host->commands, config.vehicle.omega_max_radps,
+                                         opt.tolerance_radps);
+  }
+  const wt::ReplayReport& r = on_image ? *image : *host;
 
   if (json) {
     nlohmann::json j = wt::to_json(r);
@@ -206,6 +278,20 @@ int main(int argc, char** argv) {
     j["scenario"] = {{"trajectory", flags.trajectory}, {"estimator", flags.estimator},
                      {"esc", flags.esc}, {"seed", flags.seed}};
     j["tolerance_radps"] = opt.tolerance_radps;
+    j["target"] = target;
+    if (on_image) {
+      nlohmann::json img = {{"path", qemu.image}, {"board", qemu.board},
+                            {"wall_s", image_target->wall_time_s()},
+                            {"undelivered_error_frames", image_target->undelivered_error_frames()},
+                            {"largest_burst", image_target->largest_burst()}};
+      img["counters"] = image_target->image_counters();
+      j["image"] = img;
+      nlohmann::json h = wt::to_json(*host);
+      j["host"] = {{"match", h["match"]}, {"compared", h["compared"]}, {"equal", h["equal"]},
+                   {"divergent", h["divergent"]}, {"max_difference_lsb", h["max_difference_lsb"]},
+                   {"first_divergence", h["first_divergence"]}, {"wall_s", h["wall_s"]}};
+      j["image_vs_host"] = wt::to_json(image_vs_host);
+    }
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("%s: %s on %s: %llu ticks (%llu..%llu), %llu frames replayed, estimator %s\n", kProgram,
@@ -229,6 +315,29 @@ int main(int argc, char** argv) {
     std::printf("  skipped: %llu CAN FD, %llu on other interfaces; %.3f s wall, %.0f ticks/s\n",
                 static_cast<unsigned long long>(r.skipped_fd), static_cast<unsigned long long>(r.skipped_other_iface),
                 r.wall_s, r.wall_s > 0 ? static_cast<double>(r.ticks) / r.wall_s : 0.0);
+    if (on_image) {
+      std::printf("  target %s (%s, %s): %.1f s wall; the image against the recording above\n", target.c_str(),
+                  qemu.board.c_str(), qemu.image.c_str(), image_target->wall_time_s());
+      std::printf("  host replay: %llu compared, %llu equal, %llu divergent -> %s\n",
+                  static_cast<unsigned long long>(host->compared), static_cast<unsigned long long>(host->equal),
+                  static_cast<unsigned long long>(host->divergent), host->match() ? "MATCH" : "DIVERGENCE");
+      if (host->first_divergence) {
+        std::printf("    first divergence: %s\n", wt::describe(*host->first_divergence).c_str());
+      }
+      std::printf("  image against host: %llu compared, %llu equal, %llu divergent, largest difference %lld LSB\n",
+                  static_cast<unsigned long long>(image_vs_host.compared),
+                  static_cast<unsigned long long>(image_vs_host.equal),
+                  static_cast<unsigned long long>(image_vs_host.divergent),
+                  static_cast<long long>(image_vs_host.max_difference_lsb));
+      if (image_vs_host.first_divergence) {
+        std::printf("    first divergence (recorded = image, replayed = host): %s\n",
+                    wt::describe(*image_vs_host.first_divergence).c_str());
+      }
+      if (image_target->undelivered_error_frames() != 0) {
+        std::printf("  %llu error frames not delivered to the image (SLCAN cannot carry them)\n",
+                    static_cast<unsigned long long>(image_target->undelivered_error_frames()));
+      }
+    }
   }
   return r.match() ? kExitMatch : kExitDivergence;
 }

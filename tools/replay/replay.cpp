@@ -1,6 +1,10 @@
 #include "tools/replay/replay.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <deque>
@@ -48,12 +52,23 @@ TraceFile read_trace(std::istream& is, std::string name) {
 }
 
 bool read_trace_file(const std::string& path, TraceFile& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = "cannot open " + path;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    error = path + " is a directory, not a trace file";
     return false;
   }
-  out = read_trace(in, path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = "cannot open " + path + ": " + std::strerror(errno);
+    return false;
+  }
+  // libstdc++'s filebuf throws when read(2) fails (EIO, EISDIR on a special file).
+  try {
+    out = read_trace(in, path);
+  } catch (const std::ios_base::failure& e) {
+    error = "cannot read " + path + ": " + e.what();
+    return false;
+  }
   return true;
 }
 
@@ -135,6 +150,73 @@ Decoded decode(const hal::CanFrame& f) {
   return d;
 }
 
+/// Compares two RawCommand frames field by field: count, priority, transfer ID, then each
+/// command value (bit-exact, or within tol [rad/s]). true when equal; else d gets the first
+/// differing field. max_lsb grows to the largest command-value difference seen.
+bool same_command(const hal::CanFrame& fa, const hal::CanFrame& fb, double omega_max, double tol,
+                  Divergence& d, std::int64_t& max_lsb) {
+  const Decoded a = decode(fa);
+  const Decoded b = decode(fb);
+  bool same = true;
+  const auto field = [&](const std::string& name, std::int64_t ra, std::int64_t rb, double pa, double pb,
+                         const char* unit, double t) {
+    if (!same) return;
+    const bool eq = t > 0.0 ? std::fabs(pa - pb) <= t : ra == rb;
+    if (eq) return;
+    same = false;
+    d.field = name;
+    d.recorded_lsb = ra;
+    d.replayed_lsb = rb;
+    d.recorded_value = pa;
+    d.replayed_value = pb;
+    d.unit = unit;
+  };
+  field("count", a.cmd.count, b.cmd.count, a.cmd.count, b.cmd.count, "", 0.0);
+  field("priority", a.info.priority, b.info.priority, a.info.priority, b.info.priority, "", 0.0);
+  field("transfer_id", a.info.transfer_id, b.info.transfer_id, a.info.transfer_id, b.info.transfer_id, "",
+        0.0);
+  for (std::size_t j = 0; j < a.cmd.count && j < b.cmd.count; ++j) {
+    const std::int64_t ra = a.cmd.cmd[j];
+    const std::int64_t rb = b.cmd.cmd[j];
+    max_lsb = std::max(max_lsb, ra > rb ? ra - rb : rb - ra);
+    field("cmd[" + std::to_string(j) + "]", ra, rb, can::cmd_to_rotor_speed(a.cmd.cmd[j], omega_max),
+          can::cmd_to_rotor_speed(b.cmd.cmd[j], omega_max), "rad/s", tol);
+  }
+  return same;
+}
+
+// The host's flight task behind a port that delivers what the replay pushes and keeps what
+// the task sends.
+class HostTarget final : public ReplayTarget {
+ public:
+  HostTarget(const app::FlightConfig& config, TaskSetup setup, void* context)
+      : config_(config), setup_(setup), context_(context) {}
+  bool start(std::string& error) override {
+    // On the heap: the flight task carries the estimators' training workspace.
+    task_ = std::make_unique<app::FlightTask>(config_, port_);
+    return setup_ == nullptr || setup_(*task_, context_, error);
+  }
+  bool step(const std::vector<hal::ReceivedFrame>& in, std::vector<hal::CanFrame>& sent,
+            std::string& /*error*/) override {
+    port_.queue.insert(port_.queue.end(), in.begin(), in.end());
+    port_.sent.clear();
+    task_->step();
+    sent.swap(port_.sent);
+    return true;
+  }
+  bool finish(app::FlightCounters& counters, std::string& /*error*/) override {
+    counters = task_->counters();
+    return true;
+  }
+
+ private:
+  app::FlightConfig config_;
+  TaskSetup setup_;
+  void* context_;
+  ReplayPort port_;
+  std::unique_ptr<app::FlightTask> task_;
+};
+
 }  // namespace
 
 bool is_node_output(const CandumpRecord& record, std::uint8_t node_id) {
@@ -158,6 +240,13 @@ nlohmann::json to_json(const KindCounts& c) {
 std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::FlightConfig& config,
                                          const ReplayOptions& opt, std::string& error,
                                          TaskSetup setup, void* setup_context) {
+  HostTarget host(config, setup, setup_context);
+  return replay_trace(trace, config, opt, host, error);
+}
+
+std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::FlightConfig& config,
+                                         const ReplayOptions& opt, ReplayTarget& target,
+                                         std::string& error) {
   ReplayReport rep;
   // The interface: given, or the one the first sensor frame came on.
   rep.iface = opt.iface;
@@ -239,10 +328,7 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
   }
   std::size_t next_recorded = 0;
 
-  ReplayPort port;
-  // On the heap: the flight task carries the estimators' training workspace.
-  const auto task = std::make_unique<app::FlightTask>(config, port);
-  if (setup != nullptr && !setup(*task, setup_context, error)) return std::nullopt;
+  if (!target.start(error)) return std::nullopt;
   // The receivers' verdict on each frame: a second pair fed the same frames in the same order
   // reaches the same states as the task's own (they are deterministic state machines).
   can::SensorReceiver sensors;
@@ -277,31 +363,8 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
         note(d);
         continue;
       }
-      const Decoded a = decode(recorded[i]->r->rec.frame);
-      const Decoded b = decode(replayed[i]);
-      bool same = true;
-      const auto field = [&](const std::string& name, std::int64_t ra, std::int64_t rb, double pa,
-                             double pb, const char* unit, double tol) {
-        if (!same) return;
-        const bool eq = tol > 0.0 ? std::fabs(pa - pb) <= tol : ra == rb;
-        if (eq) return;
-        same = false;
-        d.field = name;
-        d.recorded_lsb = ra;
-        d.replayed_lsb = rb;
-        d.recorded_value = pa;
-        d.replayed_value = pb;
-        d.unit = unit;
-      };
-      field("count", a.cmd.count, b.cmd.count, a.cmd.count, b.cmd.count, "", 0.0);
-      field("priority", a.info.priority, b.info.priority, a.info.priority, b.info.priority, "", 0.0);
-      field("transfer_id", a.info.transfer_id, b.info.transfer_id, a.info.transfer_id,
-            b.info.transfer_id, "", 0.0);
-      for (std::size_t j = 0; j < a.cmd.count && j < b.cmd.count; ++j) {
-        field("cmd[" + std::to_string(j) + "]", a.cmd.cmd[j], b.cmd.cmd[j],
-              can::cmd_to_rotor_speed(a.cmd.cmd[j], omega_max),
-              can::cmd_to_rotor_speed(b.cmd.cmd[j], omega_max), "rad/s", opt.tolerance_radps);
-      }
+      const bool same = same_command(recorded[i]->r->rec.frame, replayed[i], omega_max, opt.tolerance_radps,
+                                     d, rep.max_difference_lsb);
       if (same) {
         ++rep.equal;
       } else {
@@ -313,6 +376,8 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
   const auto start = std::chrono::steady_clock::now();
   std::size_t idx = 0;
   std::vector<const Item*> recorded;
+  std::vector<hal::ReceivedFrame> in;
+  std::vector<hal::CanFrame> sent;
   for (std::uint64_t k = 0; k <= rep.last_tick; ++k) {
     if (in_order && next_recorded == all_recorded.size()) {
       rep.last_tick = k == 0 ? 0 : k - 1;
@@ -320,6 +385,7 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
     }
     if (static_cast<double>(k) * control::kTs_s > opt.to_s + 1e-9) break;
     recorded.clear();
+    in.clear();
     for (; idx < items.size() && items[idx].tick <= k; ++idx) {
       const Item& it = items[idx];
       if (it.out != Output::kNone) {
@@ -340,15 +406,20 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
         ++rep.refused_by_reason[reason_name(st)];
         if (rep.refused.size() < opt.max_listed) rep.refused.push_back({it.r->line, it.tick, f.id, reason_name(st)});
       }
-      port.queue.push_back({f, it.r->rec.timestamp_us});
+      in.push_back({f, it.r->rec.timestamp_us});
       ++rep.frames;
     }
-    port.sent.clear();
-    task->step();
+    if (!target.step(in, sent, error)) {
+      error = "tick " + std::to_string(k) + ": " + error;
+      return std::nullopt;
+    }
     ++rep.ticks;
     std::vector<hal::CanFrame> replayed;
-    for (const hal::CanFrame& f : port.sent) {
-      if (output_of(f, config.node_id) == Output::kRawCommand) replayed.push_back(f);
+    for (const hal::CanFrame& f : sent) {
+      if (output_of(f, config.node_id) == Output::kRawCommand) {
+        replayed.push_back(f);
+        if (opt.keep_commands) rep.commands.push_back({k, f});
+      }
     }
     rep.replayed_commands += replayed.size();
     if (in_order) {
@@ -366,7 +437,7 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
       ++rep.recorded_outputs;
     }
   }
-  rep.fc = task->counters();
+  if (!target.finish(rep.fc, error)) return std::nullopt;
   for (const can::RxCounters* c : {&sensors.counters(), &truth.counters()}) {
     rep.incomplete_snapshots += c->incomplete_snapshot;
     rep.lost_frames += c->lost;
@@ -399,6 +470,73 @@ std::string describe(const Divergence& d) {
   return s + v;
 }
 
+CommandComparison compare_commands(const std::vector<TickFrame>& a, const std::vector<TickFrame>& b,
+                                   double omega_max, double tol) {
+  CommandComparison c;
+  std::size_t i = 0;
+  std::size_t j = 0;
+  const auto note = [&](const Divergence& d) {
+    ++c.divergent;
+    if (!c.first_divergence) c.first_divergence = d;
+  };
+  while (i < a.size() || j < b.size()) {
+    const std::uint64_t k = i < a.size() && (j >= b.size() || a[i].tick <= b[j].tick) ? a[i].tick : b[j].tick;
+    Divergence d;
+    d.tick = k;
+    d.t_s = static_cast<double>(k) * control::kTs_s;
+    const bool ha = i < a.size() && a[i].tick == k;
+    const bool hb = j < b.size() && b[j].tick == k;
+    if (ha) ++c.compared;
+    if (ha && hb) {
+      d.frame_id = a[i].frame.id;
+      if (same_command(a[i].frame, b[j].frame, omega_max, tol, d, c.max_difference_lsb)) {
+        ++c.equal;
+      } else {
+        note(d);
+      }
+    } else {
+      d.field = "frame";
+      d.frame_id = ha ? a[i].frame.id : b[j].frame.id;
+      d.recorded_present = ha;
+      d.replayed_present = hb;
+      note(d);
+    }
+    if (ha) ++i;
+    if (hb) ++j;
+  }
+  return c;
+}
+
+namespace {
+nlohmann::json divergence_json(const Divergence& d) {
+  nlohmann::json fd = {{"tick", d.tick}, {"t_s", d.t_s}, {"frame_id", hex32(d.frame_id)},
+                       {"field", d.field}, {"text", describe(d)}};
+  fd["line"] = d.line == 0 ? nlohmann::json(nullptr) : nlohmann::json(d.line);
+  if (d.field == "frame") {
+    fd["recorded"] = d.recorded_present;
+    fd["replayed"] = d.replayed_present;
+  } else {
+    fd["recorded"] = {{"lsb", d.recorded_lsb}};
+    fd["replayed"] = {{"lsb", d.replayed_lsb}};
+    if (!d.unit.empty()) {
+      fd["recorded"]["value"] = d.recorded_value;
+      fd["replayed"]["value"] = d.replayed_value;
+      fd["unit"] = d.unit;
+    }
+  }
+  return fd;
+}
+}  // namespace
+
+nlohmann::json to_json(const CommandComparison& c) {
+  return {{"match", c.divergent == 0 && c.compared > 0},
+          {"compared", c.compared},
+          {"equal", c.equal},
+          {"divergent", c.divergent},
+          {"max_difference_lsb", c.max_difference_lsb},
+          {"first_divergence", c.first_divergence ? divergence_json(*c.first_divergence) : nlohmann::json(nullptr)}};
+}
+
 nlohmann::json to_json(const ReplayReport& r) {
   nlohmann::json j;
   j["match"] = r.match();
@@ -410,27 +548,8 @@ nlohmann::json to_json(const ReplayReport& r) {
   j["compared"] = r.compared;
   j["equal"] = r.equal;
   j["divergent"] = r.divergent;
-  if (r.first_divergence) {
-    const Divergence& d = *r.first_divergence;
-    nlohmann::json fd = {{"tick", d.tick}, {"t_s", d.t_s}, {"frame_id", hex32(d.frame_id)},
-                         {"field", d.field}, {"text", describe(d)}};
-    fd["line"] = d.line == 0 ? nlohmann::json(nullptr) : nlohmann::json(d.line);
-    if (d.field == "frame") {
-      fd["recorded"] = d.recorded_present;
-      fd["replayed"] = d.replayed_present;
-    } else {
-      fd["recorded"] = {{"lsb", d.recorded_lsb}};
-      fd["replayed"] = {{"lsb", d.replayed_lsb}};
-      if (!d.unit.empty()) {
-        fd["recorded"]["value"] = d.recorded_value;
-        fd["replayed"]["value"] = d.replayed_value;
-        fd["unit"] = d.unit;
-      }
-    }
-    j["first_divergence"] = fd;
-  } else {
-    j["first_divergence"] = nullptr;
-  }
+  j["max_difference_lsb"] = r.max_difference_lsb;
+  j["first_divergence"] = r.first_divergence ? divergence_json(*r.first_divergence) : nlohmann::json(nullptr);
   nlohmann::json refused = nlohmann::json::array();
   for (const RefusedFrame& f : r.refused) {
     char id[8];

@@ -88,6 +88,7 @@ struct ReplayOptions {
   double to_s = std::numeric_limits<double>::infinity();
   double tolerance_radps = 0.0;  ///< 0: bit-exact; else |recorded - replayed| <= tolerance
   std::size_t max_listed = 100;  ///< refused frames listed one by one (all are counted)
+  bool keep_commands = false;    ///< keep every replayed RawCommand (ReplayReport::commands)
 };
 
 /// One compared field that differed (or a frame present on one side only: field "frame").
@@ -104,6 +105,12 @@ struct Divergence {
   double recorded_value = 0.0;  ///< physical value (cmd: rotor speed [rad/s])
   double replayed_value = 0.0;
   std::string unit;             ///< "rad/s" for commands, "" for counters
+};
+
+/// A RawCommand frame a replay produced, with its tick.
+struct TickFrame {
+  std::uint64_t tick = 0;
+  hal::CanFrame frame;
 };
 
 struct RefusedFrame {
@@ -124,6 +131,8 @@ struct ReplayReport {
   std::uint64_t equal = 0;
   std::uint64_t divergent = 0;         ///< differing, missing or extra command frames
   std::optional<Divergence> first_divergence;
+  std::int64_t max_difference_lsb = 0; ///< largest |recorded - replayed| of a command value
+  std::vector<TickFrame> commands;     ///< the replayed RawCommands (options.keep_commands)
   // Frames not replayed.
   std::uint64_t skipped_fd = 0;
   std::uint64_t skipped_other_iface = 0;
@@ -146,11 +155,45 @@ struct ReplayReport {
 /// Called once before the first step (e.g. to load estimator weights); false aborts with error.
 using TaskSetup = bool (*)(app::FlightTask& task, void* context, std::string& error);
 
-/// Replays trace through a flight task of config. error set (and nullopt) when there is
-/// nothing to replay: no frame on the interface, or no recorded output of config.node_id.
+/// What a replay drives, one control step per tick: the host's flight task (replay_trace) or
+/// the flight image on an emulated microcontroller (tools/replay/image_target.hpp).
+class ReplayTarget {
+ public:
+  ReplayTarget() = default;
+  ReplayTarget(const ReplayTarget&) = delete;
+  ReplayTarget& operator=(const ReplayTarget&) = delete;
+  virtual ~ReplayTarget() = default;
+  /// Called once before the first tick.
+  virtual bool start(std::string& error) = 0;
+  /// Delivers in (in order, as a bus would), runs one control step; sent: what the step sent.
+  virtual bool step(const std::vector<hal::ReceivedFrame>& in, std::vector<hal::CanFrame>& sent,
+                    std::string& error) = 0;
+  /// After the last tick: the flight task's counters.
+  virtual bool finish(app::FlightCounters& counters, std::string& error) = 0;
+};
+
+/// Replays trace through a flight task of config on the host. error set (and nullopt) when
+/// there is nothing to replay: no frame on the interface, or no recorded output of
+/// config.node_id.
 std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::FlightConfig& config,
                                          const ReplayOptions& options, std::string& error,
                                          TaskSetup setup = nullptr, void* setup_context = nullptr);
+/// The same replay through another target; error set (and nullopt) also when the target fails.
+std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::FlightConfig& config,
+                                         const ReplayOptions& options, ReplayTarget& target,
+                                         std::string& error);
+
+/// Two replays' RawCommands compared tick by tick (e.g. the image's against the host's).
+struct CommandComparison {
+  std::uint64_t compared = 0;  ///< command frames of a
+  std::uint64_t equal = 0;
+  std::uint64_t divergent = 0; ///< differing frames, and frames on one side only
+  std::int64_t max_difference_lsb = 0;
+  std::optional<Divergence> first_divergence;  ///< "recorded" = a, "replayed" = b
+};
+CommandComparison compare_commands(const std::vector<TickFrame>& a, const std::vector<TickFrame>& b,
+                                   double omega_max_radps, double tolerance_radps);
+nlohmann::json to_json(const CommandComparison& c);
 
 /// A RawCommand or NodeStatus sent by node_id (the flight controller's own frames).
 [[nodiscard]] bool is_node_output(const CandumpRecord& record, std::uint8_t node_id);
