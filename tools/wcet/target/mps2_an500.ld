@@ -23,8 +23,8 @@ SECTIONS
   . = ALIGN(8);
   __data_load = .;
   .data : AT(__data_load) { __data_start = .; *(.data .data.*) . = ALIGN(8); __data_end = .; } > RAM
-  .bss (NOLOAD) : { __bss_start = .; *(.bss .bss.* COMMON) . = ALIGN(8); __bss_end = .; } > RAM
-  .stack (NOLOAD) :
+  .bss (NOLOAD) : AT(ADDR(.bss)) { __bss_start = .; *(.bss .bss.* COMMON) . = ALIGN(8); __bss_end = .; } > RAM
+  .stack (NOLOAD) : AT(ADDR(.stack))
   {
     . = ORIGIN(RAM) + LENGTH(RAM) - STACK_SIZE;
     __stack_limit = .;
