@@ -18,11 +18,7 @@ ctest --preset cortex-m7
 cmake --preset default >/dev/null
 cmake --build --preset default -j "$jobs"
 rm -f build/tests/vcan/vcan-report.txt
-# The windhover-wcet runs on the Cortex-M7 timing image (label image: tests/wcet) are left out:
-# on this tree they do not finish within their 600 s timeouts (over 6 min per QEMU run, the
-# nominal one included), which is an open defect of the timing image. Run them with
-# `ctest --preset default -L image`.
-ctest --preset default -j "$jobs" -LE image
+ctest --preset default -j "$jobs"
 # CTest hides a passing test's output: show what the vcan tests measured (real-time lateness,
 # ESC stop after the fc was killed, benchmark).
 if [ -f build/tests/vcan/vcan-report.txt ]; then cat build/tests/vcan/vcan-report.txt; fi
