@@ -149,6 +149,11 @@ int main(int argc, char** argv) {
                    qemu.image.c_str(), target.c_str());
       return kExitBadTrace;
     }
+    char magic[4] = {};
+    if (!probe.read(magic, sizeof magic) || std::string(magic, sizeof magic) != "\x7f" "ELF") {
+      std::fprintf(stderr, "%s: --image %s: not an ELF file\n", kProgram, qemu.image.c_str());
+      return kExitBadTrace;
+    }
   }
 
   opt.ticks = ticks == "snapshot" ? wt::TickSource::kSnapshot : wt::TickSource::kTime;
