@@ -20,3 +20,7 @@ add_test(NAME pil.replay_image_one_lsb
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_image.py $<TARGET_FILE:windhover-replay>
           ${PROJECT_SOURCE_DIR}/tests/data/golden/nominal.log --one-lsb)
 set_tests_properties(pil.replay_image_one_lsb PROPERTIES LABELS "pil;replay" TIMEOUT 120)
+add_test(NAME pil.replay_image_crowded_tick
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_image.py $<TARGET_FILE:windhover-replay>
+          ${PROJECT_SOURCE_DIR}/tests/data/golden/nominal.log --crowded-tick)
+set_tests_properties(pil.replay_image_crowded_tick PROPERTIES LABELS "pil;replay" TIMEOUT 60)

@@ -3,13 +3,19 @@
 every recorded RawCommand bit for bit, and the same as the host replay.
 
   check_replay_image.py REPLAY TRACE            the trace as recorded: exit 0, all equal
+  check_replay_image.py REPLAY TRACE --crowded-tick
+                                                tick 5's plant frames repeated 4 times (over the
+                                                32 the image's SLCAN receive ring holds): exit 2
+                                                with the reason, not a replay with frames lost
   check_replay_image.py REPLAY TRACE --one-lsb  one bit flipped in the lowest bit of cmd[2] of
                                                 the RawCommand of tick 123 (one LSB): exit 1,
                                                 the one divergence at tick 123, cmd[2], 1 LSB,
                                                 and the image still equal to the host
 """
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -20,6 +26,23 @@ TICK, CMD = 123, 2
 RAW_COMMAND = ' 0804060A#'  # the flight controller's RawCommand (priority 8, type 1030, node 10)
 
 work = tempfile.mkdtemp()
+atexit.register(shutil.rmtree, work, ignore_errors=True)
+if '--crowded-tick' in sys.argv[3:]:
+    # The plant frames between the RawCommands of ticks 4 and 5 are tick 5's input.
+    lines = open(trace).readlines()
+    cmds = [i for i, l in enumerate(lines) if RAW_COMMAND in l]
+    block = [l for l in lines[cmds[4] + 1:cmds[5]] if RAW_COMMAND not in l and not l.startswith('#')]
+    assert len(block) >= 9, block
+    crowded = os.path.join(work, 'crowded.log')
+    with open(crowded, 'w') as f:
+        f.writelines(lines[:cmds[5]] + block * 3 + lines[cmds[5]:])
+    proc = subprocess.run([replay, '--target', 'cortex-m7', '--json', crowded], capture_output=True, text=True)
+    sys.stderr.write(proc.stderr)
+    j = json.loads(proc.stdout)
+    print(json.dumps(j))
+    if proc.returncode != 2 or 'receive ring holds 32' not in j.get('error', '') or 'tick 5' not in j['error']:
+        sys.exit(f'crowded tick: exit {proc.returncode}, {j}')
+    sys.exit(0)
 if one_lsb:
     # The RawCommands of a trace recorded in process stand one per tick from tick 0 on (the
     # check below confirms the tick). An int14 value of DroneCAN's tail array is its low byte

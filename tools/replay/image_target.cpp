@@ -3,6 +3,7 @@
 #include <chrono>
 #include <utility>
 
+#include "hal/slcan/slcan_port.hpp"
 #include "tools/pil/pil_flight.hpp"
 
 namespace windhover::tools {
@@ -34,6 +35,11 @@ bool ImageTarget::step(const std::vector<hal::ReceivedFrame>& in, std::vector<ha
     burst_.push_back(rf.frame);
   }
   largest_burst_ = std::max(largest_burst_, burst_.size());
+  if (burst_.size() > hal::SlcanPort::kRxCapacity) {
+    error = std::to_string(burst_.size()) + " frames in one tick; the image's SLCAN receive ring holds " +
+            std::to_string(hal::SlcanPort::kRxCapacity) + ", so it would not see the tick the host replay sees";
+    return false;
+  }
   return link_.tick(burst_, sent, tick_timeout_s_, error);
 }
 
