@@ -16,7 +16,7 @@ add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;16000" "oracle;16000" "neuro;6600000")
+foreach(cfg IN ITEMS "nominal;16000" "oracle;16000" "dob;17000" "rls;17000" "neuro;6600000")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}
