@@ -36,8 +36,9 @@ struct FlightConfig {
   std::uint8_t status_priority = 24; ///< NodeStatus priority
   std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
   /// Bumpless hand-over of the Z integrator when the mass estimate's source changes (nominal
-  /// value <-> trained network); false flies the paper's law unchanged (docs/control.md).
-  bool mass_handover = true;
+  /// value <-> trained network); false (the default) flies the paper's law as printed
+  /// (docs/model.md, "Hand-over of the Z integrator").
+  bool mass_handover = false;
 };
 
 /// What the task computed in its last control sample (for logs and tests).

@@ -95,15 +95,15 @@ mass_scale = 1.25
 inertia_scale = 2
 drag_coeff_Nms2 = 1e-6
 [estimator]
-mass_handover = false
+mass_handover = true
 )", "differs.toml").scenario;
   EXPECT_EQ(differs.vehicle.mass_kg, 1.0);  // the firmware's belief is untouched
   EXPECT_EQ(differs.plant.mass_kg, 1.25);
   EXPECT_EQ(differs.plant.ixx_kgm2, 0.02);
   EXPECT_EQ(differs.plant.drag_coeff_Nms2, 1e-6);
   EXPECT_EQ(differs.plant.thrust_coeff_Ns2, differs.vehicle.thrust_coeff_Ns2);
-  EXPECT_FALSE(differs.estimator_settings.mass_handover);
-  EXPECT_FALSE(tools::flight_config(differs).mass_handover);
+  EXPECT_TRUE(differs.estimator_settings.mass_handover);
+  EXPECT_TRUE(tools::flight_config(differs).mass_handover);
 }
 
 TEST(ScenarioFile, MissingFileIsAnError) {
@@ -119,7 +119,7 @@ TEST(ScenarioFile, PaperPayloadStepIsThePapersScenario) {
   EXPECT_DOUBLE_EQ(sitl::total_mass_kg(f.scenario.payload, 0.52, 5.0), 1.56);
   EXPECT_DOUBLE_EQ(sitl::total_mass_kg(f.scenario.payload, 0.52, 3.99), 0.52);
   EXPECT_EQ(f.campaign.trajectories.size(), 6u);
-  EXPECT_EQ(f.campaign.estimators.size(), 3u);
+  EXPECT_EQ(f.campaign.estimators.size(), 5u);  // nominal, neuro, dob, rls, oracle
   EXPECT_EQ(f.campaign.seeds, 10u);
   EXPECT_EQ(f.campaign.paper, "payload-step");
   EXPECT_EQ(f.campaign.mse_table, "Table 3");

@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> names;
   std::string payload;
   std::string wind;
-  std::vector<std::string> estimators = {"nominal", "neuro", "oracle"};
+  std::vector<std::string> estimators(windhover::estimation::kModeNames.begin(), windhover::estimation::kModeNames.end());
   unsigned seeds = 10;
   double duration_s = 15.0;
   std::string esc = "reversible";
@@ -90,9 +90,10 @@ int main(int argc, char** argv) {
                        ->check(CLI::IsMember({"none", "step", "sine"}));
   auto* estimators_opt = app.add_option("--estimators", estimators,
                                         "estimators to fly, comma separated (default: each file's [campaign] "
-                                        "list, else all three)")
+                                        "list, else all of them)")
                              ->delimiter(',')
-                             ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
+                             ->check(CLI::IsMember(std::vector<std::string>(windhover::estimation::kModeNames.begin(),
+                                                                             windhover::estimation::kModeNames.end())))
                              ->capture_default_str();
   auto* seeds_opt = app.add_option("--seeds", seeds,
                                    "seeds 1..N: the wind noise and the networks' initial weights (default: "
@@ -104,7 +105,7 @@ int main(int argc, char** argv) {
   std::string mass_handover;
   auto* handover_opt = app.add_option("--mass-handover", mass_handover,
                                       "on/off: bumpless Z-integrator hand-over when the trained mass "
-                                      "estimate takes over (default: each file's, on)")
+                                      "estimate takes over (default: each file's, off)")
                            ->check(CLI::IsMember({"on", "off"}));
   auto* esc_opt = app.add_option("--esc", esc, "ESC model: reversible or forward-only (see docs/model.md)")
                       ->check(CLI::IsMember({"reversible", "forward-only"}));

@@ -24,6 +24,8 @@ ESTIMATORS = ("nominal", "neuro", "oracle")
 
 
 def fly(flag=None, factor=None, handover="on"):
+    # The neuro rows with the Z-integrator hand-over (--mass-handover on); "off" is the
+    # paper's law, flown for the neuro column only (nominal and oracle never hand over).
     cmd = [args.campaign, "--payload", "none", "--seeds", str(args.seeds), "--mass-handover", handover, "--json"]
     if args.jobs:
         cmd += ["--jobs", str(args.jobs)]
@@ -47,7 +49,8 @@ def cell(v):
 heavy = fly("mass", 1.2)
 paper_law = fly("mass", 1.2, handover="off")
 print("True mass 1.2 × 0.52 kg = 0.624 kg, firmware believes 0.52 kg; no payload, no wind; MSE_T [m]"
-      " (neuro: mean ± sd over seeds 1..%d; *paper's law*: `--mass-handover off`)." % args.seeds)
+      " (neuro: `--mass-handover on`, mean ± sd over seeds 1..%d; *paper's law*: neuro with"
+      " `--mass-handover off`, the default)." % args.seeds)
 print()
 print("| trajectory | nominal | neuro | oracle | neuro < nominal | neuro, paper's law |")
 print("|---|---:|---:|---:|---|---:|")
@@ -60,8 +63,8 @@ for traj, v in heavy.items():
 print()
 print("Neuro beats nominal in every row: %s." % ("yes" if all_better else "NO"))
 print()
-print("MSE_T [m], mean over the six trajectories (neuro: each trajectory's mean over seeds 1..%d);"
-      " no payload, no wind." % args.seeds)
+print("MSE_T [m], mean over the six trajectories (neuro: `--mass-handover on`, each trajectory's mean over"
+      " seeds 1..%d); no payload, no wind." % args.seeds)
 print()
 print("| true plant | nominal | neuro | oracle |")
 print("|---|---:|---:|---:|")

@@ -30,9 +30,11 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->check(CLI::IsMember({"none", "step", "sine"}))
       ->capture_default_str();
   app.add_option("--estimator", f.estimator,
-                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators) "
-                 "or oracle (true values from the plant)")
-      ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
+                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators), "
+                 "dob (a disturbance observer per axis), rls (recursive least squares with "
+                 "forgetting) or oracle (true values from the plant); docs/estimators.md")
+      ->check(CLI::IsMember(std::vector<std::string>(estimation::kModeNames.begin(),
+                                                     estimation::kModeNames.end())))
       ->capture_default_str();
   app.add_option("--esc", f.esc,
                  "ESC model: reversible (the paper's unconstrained u1..u4) or forward-only")
@@ -45,7 +47,8 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->capture_default_str();
   app.add_option("--mass-handover", f.mass_handover,
                  "on: the Z integrator is handed over bumplessly when the trained mass estimate "
-                 "takes over from the nominal mass (or gives back); off: the paper's law as printed")
+                 "takes over from the nominal mass (or gives back), for a vehicle whose mass is "
+                 "not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",

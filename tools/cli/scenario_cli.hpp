@@ -20,7 +20,7 @@ struct ScenarioFlags {
   std::string esc = "reversible";
   std::uint64_t seed = 1;
   double duration_s = 15.0;
-  std::string mass_handover = "on";
+  std::string mass_handover = "off";
   std::string scenario_file;            ///< --scenario FILE (docs/scenario-format.md)
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
   std::map<std::string, const CLI::Option*> options{};  ///< to tell given flags from defaults

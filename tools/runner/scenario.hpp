@@ -25,7 +25,7 @@ struct EstimatorSettings {
   std::optional<double> mass_min_kg, mass_max_kg, mass_step_kg;
   std::optional<double> dist_max_mps2, dist_step_mps2;
   std::optional<int> collect_ticks, batch_units_per_tick;
-  bool mass_handover = true;  ///< app::FlightConfig::mass_handover
+  bool mass_handover = false;  ///< app::FlightConfig::mass_handover
 };
 
 struct Scenario {
