@@ -25,8 +25,8 @@ BankConfig bank() { return BankConfig{}; }
 /// and thrust u1 that holds it at hover: Zdd = c b u1 / m_true - g.
 PeriodData hover(const BankConfig& b, Real m_true, Real m_est, Real dist_x, Real dist_y) {
   PeriodData p;
-  p.u1_rad2ps2 = m_est * b.gravity_mps2 / b.thrust_coeff;  // what (18) commands with m_est
-  p.acc_mps2[2] = b.thrust_coeff * p.u1_rad2ps2 / m_true - b.gravity_mps2;
+  p.u1_rad2ps2 = m_est * windhover::control::kGravity_mps2 / b.vehicle.thrust_coeff_Ns2;  // what (18) commands with m_est
+  p.acc_mps2[2] = b.vehicle.thrust_coeff_Ns2 * p.u1_rad2ps2 / m_true - windhover::control::kGravity_mps2;
   p.acc_mps2[0] = -dist_x;
   p.acc_mps2[1] = -dist_y;
   p.mass_est_kg = m_est;
@@ -62,10 +62,10 @@ TEST(DisturbanceObserver, FirstOrderResponseToAStepDisturbance) {
   EXPECT_NEAR(d.gain(0), a, kTol);
   // A 5 m/s^2 step on X: after k samples the estimate is 5 (1 - (1 - a)^k), as Q(s) = w/(s+w).
   for (int k = 1; k <= 40; ++k) {
-    const BaselineEstimates e = d.step(hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 5, -3));
+    const BaselineEstimates e = d.step(hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 5, -3));
     EXPECT_NEAR(e.dist_x_mps2, 5.0 * (1.0 - std::pow(1.0 - a, k)), 1e-3) << k;
     EXPECT_NEAR(e.dist_y_mps2, -3.0 * (1.0 - std::pow(1.0 - a, k)), 1e-3) << k;
-    EXPECT_NEAR(e.mass_kg, b.nominal_mass_kg, kTol) << k;  // no vertical disturbance
+    EXPECT_NEAR(e.mass_kg, b.nominal_mass_kg(), kTol) << k;  // no vertical disturbance
   }
   EXPECT_EQ(d.counters().dist_x.samples, 40u);
   EXPECT_EQ(d.counters().dist_x.rate_limited, 0u);
@@ -75,15 +75,15 @@ TEST(DisturbanceObserver, ReadsATripledMassThroughTheZChannel) {
   const BankConfig b = bank();
   DisturbanceObserver d;
   d.configure(b, dob_rule());
-  const Real m_true = 3 * b.nominal_mass_kg;
-  Real m_est = b.nominal_mass_kg;
+  const Real m_true = 3 * b.nominal_mass_kg();
+  Real m_est = b.nominal_mass_kg();
   // The closed loop: the thrust of each period is what (18) commands with the last estimate.
   const double a = static_cast<double>(d.gain(2));
   for (int k = 1; k <= 300; ++k) {
     m_est = d.step(hover(b, m_true, m_est, 0, 0)).mass_kg;
     // rho = m_nom / m - 1 = -2/3 whatever the thrust: a first-order step in 1 / m.
     const double rho = -2.0 / 3.0 * (1.0 - std::pow(1.0 - a, k));
-    EXPECT_NEAR(m_est, static_cast<double>(b.nominal_mass_kg) / (1.0 + rho), 1e-3) << k;
+    EXPECT_NEAR(m_est, static_cast<double>(b.nominal_mass_kg()) / (1.0 + rho), 1e-3) << k;
   }
   EXPECT_NEAR(m_est, m_true, 1e-3);
   EXPECT_EQ(d.counters().mass.samples, 300u);
@@ -94,11 +94,11 @@ TEST(DisturbanceObserver, DropsWhatTheParameterModelsDropAndHoldsTheEstimate) {
   const BankConfig b = bank();
   DisturbanceObserver d;
   d.configure(b, dob_rule());
-  for (int k = 0; k < 50; ++k) (void)d.step(hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 2, 0));
+  for (int k = 0; k < 50; ++k) (void)d.step(hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 2, 0));
   const BaselineEstimates before = d.hold();
   EXPECT_EQ(d.counters().held_ticks, 1u);
 
-  PeriodData nan = hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 2, 0);
+  PeriodData nan = hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 2, 0);
   nan.acc_mps2[0] = std::numeric_limits<Real>::quiet_NaN();
   nan.acc_mps2[2] = std::numeric_limits<Real>::quiet_NaN();
   BaselineEstimates e = d.step(nan);
@@ -107,14 +107,14 @@ TEST(DisturbanceObserver, DropsWhatTheParameterModelsDropAndHoldsTheEstimate) {
   EXPECT_EQ(d.counters().dist_x.non_finite_targets, 1u);
   EXPECT_GE(d.counters().mass.singular + d.counters().mass.non_finite_targets, 1u);
 
-  PeriodData no_thrust = hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 2, 0);
+  PeriodData no_thrust = hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 2, 0);
   no_thrust.u1_rad2ps2 = 0;
   e = d.step(no_thrust);  // no mass from it (X and Y still learn: no thrust, no tilt force)
   EXPECT_EQ(e.mass_kg, before.mass_kg);
   EXPECT_EQ(d.counters().mass.singular, 2u);
 
   const Real x_before = e.dist_x_mps2;
-  PeriodData gust = hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 100, 0);  // |dist| > 40
+  PeriodData gust = hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 100, 0);  // |dist| > 40
   e = d.step(gust);
   EXPECT_EQ(e.dist_x_mps2, x_before);
   EXPECT_EQ(d.counters().dist_x.implausible, 1u);
@@ -128,13 +128,13 @@ TEST(DisturbanceObserver, EstimatesAreRateLimitedAndBounded) {
   DisturbanceObserver d;
   d.configure(b, fast);
   EXPECT_EQ(d.gain(0), Real(1));
-  BaselineEstimates e = d.step(hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 35, 0));
+  BaselineEstimates e = d.step(hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 35, 0));
   EXPECT_NEAR(e.dist_x_mps2, b.dist_step_mps2, kTol);  // 10 m/s^2 per tick
   EXPECT_EQ(d.counters().dist_x.rate_limited, 1u);
   // A very heavy vehicle: the mass estimate climbs by mass_step_kg per tick to mass_max_kg.
-  Real m = b.nominal_mass_kg;
+  Real m = b.nominal_mass_kg();
   for (int k = 0; k < 10; ++k) m = d.step(hover(b, Real(2.0), m, 0, 0)).mass_kg;
-  EXPECT_LE(m, b.mass_max_kg);
+  EXPECT_LE(m, b.mass_max_kg());
   EXPECT_GE(d.counters().mass.rate_limited, 1u);
 }
 
@@ -142,9 +142,9 @@ TEST(DisturbanceObserver, AnUnconfiguredBandwidthLeavesTheAxisAtItsPrior) {
   const BankConfig b = bank();
   DisturbanceObserver d;
   d.configure(b, DobConfig{});  // bandwidth 0, Ts 0
-  const BaselineEstimates e = d.step(hover(b, 3 * b.nominal_mass_kg, b.nominal_mass_kg, 5, 5));
+  const BaselineEstimates e = d.step(hover(b, 3 * b.nominal_mass_kg(), b.nominal_mass_kg(), 5, 5));
   EXPECT_EQ(e.dist_x_mps2, Real(0));
-  EXPECT_NEAR(e.mass_kg, b.nominal_mass_kg, kTol);
+  EXPECT_NEAR(e.mass_kg, b.nominal_mass_kg(), kTol);
 }
 
 TEST(RlsForgetting, MemoryOfTheNeuralWindows) {
@@ -159,8 +159,8 @@ TEST(RlsEstimator, ConvergesToATripledMassAndAConstantDisturbance) {
   const BankConfig b = bank();
   RlsEstimator r;
   r.configure(b, RlsConfig{});
-  const Real m_true = 3 * b.nominal_mass_kg;
-  Real m = b.nominal_mass_kg;
+  const Real m_true = 3 * b.nominal_mass_kg();
+  Real m = b.nominal_mass_kg();
   BaselineEstimates e{};
   for (int k = 0; k < 100; ++k) {
     e = r.step(hover(b, m_true, m, 4, -6));
@@ -179,7 +179,7 @@ TEST(RlsEstimator, FirstSampleGainIsAboutOne) {
   RlsEstimator r;
   r.configure(b, RlsConfig{});
   // P0 = (2 dist_max)^2 = 6400 against lambda 0.875: k = 6400 / 6400.875.
-  const BaselineEstimates e = r.step(hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 3, 0));
+  const BaselineEstimates e = r.step(hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 3, 0));
   EXPECT_NEAR(e.dist_x_mps2, 3.0 * 6400.0 / 6400.875, 1e-3);
 }
 
@@ -222,7 +222,7 @@ TEST(EstimatorSlot, BaselineModesFeedTheirEstimatesAndHoldWithoutAPeriod) {
   const BankConfig b = bank();
   for (Mode mode : {Mode::kDob, Mode::kRls}) {
     EstimatorSlot slot(mode, b, dob_rule(), RlsConfig{});
-    const PeriodData p = hover(b, b.nominal_mass_kg, b.nominal_mass_kg, 6, 0);
+    const PeriodData p = hover(b, b.nominal_mass_kg(), b.nominal_mass_kg(), 6, 0);
     Estimates e{};
     for (int k = 0; k < 100; ++k) e = slot.current(&p);
     EXPECT_NEAR(e.dist_x_mps2, 6.0, 1e-3) << name(mode);
