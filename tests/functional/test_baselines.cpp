@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tools/campaign/campaign.hpp"
+#include "tools/runner/summary.hpp"
 
 namespace {
 
@@ -113,6 +114,33 @@ TEST(BaselinePayloadStep, BothBaselinesBeatNominalOnZ) {
       EXPECT_LT(b.stats.mean[kMseZ], 0.5 * nom.stats.mean[kMseZ]) << where;
       EXPECT_LT(b.stats.mean[kMseT], nom.stats.mean[kMseT]) << where;
     }
+  }
+}
+
+// One flight of each baseline reports its counters in the run's JSON (windhover-sim --json):
+// every commanded period is a sample or a counted drop, nothing was reset.
+TEST(BaselineCounters, EveryPeriodIsUsedOrCountedAndReachesTheJson) {
+  for (estimation::Mode m : {estimation::Mode::kDob, estimation::Mode::kRls}) {
+    tools::Scenario sc;
+    sc.estimator = m;
+    sc.payload = sitl::PayloadProfile::kStep;
+    sc.wind = sitl::WindProfile::kStep;
+    sc.seed = 3;
+    const tools::RunResult r = tools::run_scenario(sc);
+    const std::string where(estimation::name(m));
+    const estimation::BaselineCounters& c = r.baseline;
+    for (const estimation::BaselineChannelCounters* ch : {&c.mass, &c.dist_x, &c.dist_y}) {
+      // A snapshot without a commanded period before it (the first one) holds the estimates.
+      EXPECT_EQ(ch->samples + ch->singular + ch->implausible + ch->non_finite_targets + c.held_ticks,
+                r.fc.snapshots)
+          << where;
+      EXPECT_GT(ch->samples, r.fc.snapshots * 9 / 10) << where;  // mass: the start-up transient drops ~50
+      EXPECT_EQ(ch->resets_non_finite, 0u) << where;
+    }
+    const nlohmann::json j = tools::run_json(sc, r);
+    ASSERT_TRUE(j.contains("estimators")) << where;
+    EXPECT_EQ(j["estimators"]["mass"]["samples"], c.mass.samples) << where;
+    EXPECT_EQ(j["estimators"]["dist_x"]["dropped_implausible"], c.dist_x.implausible) << where;
   }
 }
 
