@@ -45,12 +45,16 @@ inline constexpr std::array<std::string_view, kStageCount> kStageNames = {
   return kStageNames[static_cast<std::size_t>(s)];
 }
 
+/// Probes are never deleted through this interface: the protected, non-virtual destructor keeps
+/// a deleting destructor (and with it operator delete) out of a bare-metal image (as CanPort).
 class StageProbe {
  public:
-  virtual ~StageProbe() = default;
   virtual void begin_tick() noexcept = 0;
   virtual void enter(Stage stage) noexcept = 0;
   virtual void end_tick() noexcept = 0;
+
+ protected:
+  ~StageProbe() = default;
 };
 
 /// The boundary call the firmware makes: nothing without a probe.

@@ -8,15 +8,16 @@ set_tests_properties(wcet.host_json PROPERTIES LABELS "wcet" TIMEOUT 300)
 # every tick stays within the configuration's budget [instructions per tick]: the measured worst
 # tick of the stream plus about 5 % (docs/timing.md). The paper's configuration (neuro) is far
 # above the 480 000 target (docs/timing.md says why).
-set(WCET_IMAGE_DIR ${CMAKE_BINARY_DIR}/cortex-m7-wcet)
-set(WCET_IMAGE ${WCET_IMAGE_DIR}/bin/windhover-wcet-image.elf)
-add_test(NAME wcet.image_build COMMAND ${PROJECT_SOURCE_DIR}/tools/wcet/build-image.sh ${WCET_IMAGE_DIR})
+# The image is built in the cortex-m7 preset's tree (tools/test.sh builds that tree first; the
+# fixture configures and builds it when it is missing or stale).
+set(WCET_IMAGE ${PROJECT_SOURCE_DIR}/build-cortex-m7/bin/windhover-wcet-image.elf)
+add_test(NAME wcet.image_build COMMAND ${PROJECT_SOURCE_DIR}/tools/wcet/build-image.sh)
 set_tests_properties(wcet.image_build PROPERTIES LABELS "wcet;image" TIMEOUT 1200 FIXTURES_SETUP wcet_image)
 add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;16000" "oracle;16000" "neuro;6600000")
+foreach(cfg IN ITEMS "nominal;11500" "oracle;11500" "neuro;6300000")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}

@@ -40,6 +40,10 @@ std::string describe(const TickPhase& p);
 /// Counts stage entries per tick (the probe the timing probes derive from).
 class CountingProbe : public hal::StageProbe {
  public:
+  CountingProbe() = default;
+  CountingProbe(const CountingProbe&) = default;
+  CountingProbe& operator=(const CountingProbe&) = default;
+  virtual ~CountingProbe() = default;
   void begin_tick() noexcept override { entries.fill(0); }
   void enter(hal::Stage s) noexcept override { ++entries[static_cast<std::size_t>(s)]; }
   void end_tick() noexcept override {}

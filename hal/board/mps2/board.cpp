@@ -53,7 +53,12 @@ volatile std::uint32_t g_systicks = 0;
 Uart g_uart0;
 
 // Semihosting operations (Arm semihosting specification).
+constexpr std::uint32_t kSysOpen = 0x01;
+constexpr std::uint32_t kSysClose = 0x02;
 constexpr std::uint32_t kSysWrite0 = 0x04;
+constexpr std::uint32_t kSysWrite = 0x05;
+constexpr std::uint32_t kSysRead = 0x06;
+constexpr std::uint32_t kSysFlen = 0x0C;
 constexpr std::uint32_t kSysGetCmdline = 0x15;
 constexpr std::uint32_t kSysExitExtended = 0x20;
 constexpr std::uint32_t kAdpStoppedApplicationExit = 0x20026;
@@ -162,6 +167,33 @@ std::string_view command_line() noexcept {
 void exit(int code) noexcept {
   const std::uint32_t block[2] = {kAdpStoppedApplicationExit, static_cast<std::uint32_t>(code)};
   for (;;) semihost(kSysExitExtended, block);
+}
+
+std::int32_t open(const char* path, std::uint32_t mode) noexcept {
+  const std::uint32_t block[3] = {reinterpret_cast<std::uintptr_t>(path), mode,
+                                  static_cast<std::uint32_t>(std::strlen(path))};
+  return static_cast<std::int32_t>(semihost(kSysOpen, block));
+}
+
+// SYS_READ and SYS_WRITE return the number of bytes NOT transferred.
+bool read_all(std::int32_t handle, void* buf, std::uint32_t n) noexcept {
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(handle), reinterpret_cast<std::uintptr_t>(buf), n};
+  return semihost(kSysRead, block) == 0;
+}
+
+bool write(std::int32_t handle, const void* buf, std::uint32_t n) noexcept {
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(handle), reinterpret_cast<std::uintptr_t>(buf), n};
+  return semihost(kSysWrite, block) == 0;
+}
+
+std::int32_t length(std::int32_t handle) noexcept {
+  const std::uint32_t block[1] = {static_cast<std::uint32_t>(handle)};
+  return static_cast<std::int32_t>(semihost(kSysFlen, block));
+}
+
+void close(std::int32_t handle) noexcept {
+  const std::uint32_t block[1] = {static_cast<std::uint32_t>(handle)};
+  semihost(kSysClose, block);
 }
 
 }  // namespace semihosting

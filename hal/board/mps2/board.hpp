@@ -1,6 +1,7 @@
 // Board runtime for QEMU's mps2-an500 (Cortex-M7, double-precision FPU) and mps2-an386
 // (Cortex-M4F): start-up (vector table, FPU enable, .data/.bss, constructors), the CMSDK UART0
-// as a serial link, SysTick at 10 ms, semihosting for start-up and exit reports only.
+// as a serial link, SysTick at 10 ms, semihosting for start-up and exit reports (and host
+// files for timing programs: windhover-wcet-image).
 //
 // A library (windhover_board_mps2): the flight image links it, and so can any other program
 // for these boards (timing probes). The program defines `extern "C" int app_main()`; start-up
@@ -55,6 +56,19 @@ void write_u64(std::uint64_t value) noexcept;
 std::string_view command_line() noexcept;
 /// Ends the program: QEMU exits with code.
 [[noreturn]] void exit(int code) noexcept;
+
+/// Host files (timing and test programs; the flight image does not use them). QEMU opens
+/// paths relative to its working directory. A handle is >= 0; -1 is an error.
+inline constexpr std::uint32_t kOpenReadBinary = 1;   ///< "rb"
+inline constexpr std::uint32_t kOpenWriteBinary = 5;  ///< "wb"
+std::int32_t open(const char* path, std::uint32_t mode) noexcept;
+/// Reads exactly n bytes; false if fewer came.
+bool read_all(std::int32_t handle, void* buf, std::uint32_t n) noexcept;
+/// Writes exactly n bytes; false if fewer went.
+bool write(std::int32_t handle, const void* buf, std::uint32_t n) noexcept;
+/// The file's length in bytes, or -1.
+std::int32_t length(std::int32_t handle) noexcept;
+void close(std::int32_t handle) noexcept;
 }  // namespace semihosting
 
 }  // namespace windhover::board

@@ -16,18 +16,16 @@
 #include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "hal/stage_probe.hpp"
-#include "tools/wcet/target/runtime.hpp"
+#include "hal/board/mps2/board.hpp"
 
-namespace wb = windhover::wcet_target;
+namespace wb = windhover::board;
 namespace wh = windhover::hal;
 namespace wa = windhover::app;
 namespace we = windhover::estimation;
 
 namespace {
 
-namespace sh = windhover::wcet_target::semihosting;
-constexpr std::uint32_t kModeReadBinary = 1;   // "rb"
-constexpr std::uint32_t kModeWriteBinary = 5;  // "wb"
+namespace sh = windhover::board::semihosting;
 
 // ---- The stream --------------------------------------------------------------------------------
 constexpr std::size_t kStreamCapacity = 2u << 20;
@@ -195,7 +193,7 @@ extern "C" int app_main() {
   const char* stream_path = args;
   const char* record_path = space + 1;
 
-  const std::int32_t in = sh::open(stream_path, kModeReadBinary);
+  const std::int32_t in = sh::open(stream_path, sh::kOpenReadBinary);
   if (in < 0) return fail("cannot open the stream file");
   const std::int32_t len = sh::length(in);
   if (len < 32 || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
@@ -210,7 +208,7 @@ extern "C" int app_main() {
   const std::uint8_t* seeds = p;
   p += 4u * episodes;
 
-  const std::int32_t out = sh::open(record_path, kModeWriteBinary);
+  const std::int32_t out = sh::open(record_path, sh::kOpenWriteBinary);
   if (out < 0) return fail("cannot open the record file");
   // The probe's own cost: a tick with every stage entered once and no work between.
   CounterProbe& probe_cal = *new (g_probe_storage) CounterProbe();
