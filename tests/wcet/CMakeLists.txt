@@ -17,7 +17,7 @@ add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;11500" "oracle;11500" "neuro;6300000")
+foreach(cfg IN ITEMS "nominal;11500" "oracle;11500" "dob;12600" "rls;12800" "neuro;6300000")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}
