@@ -107,7 +107,8 @@ TEST_P(ReplayEveryEstimator, RecordedFlightReplaysWithZeroDivergences) {
 
 INSTANTIATE_TEST_SUITE_P(, ReplayEveryEstimator,
                          ::testing::Values(estimation::Mode::kNominal, estimation::Mode::kNeuro,
-                                           estimation::Mode::kOracle),
+                                           estimation::Mode::kOracle, estimation::Mode::kDob,
+                                           estimation::Mode::kRls),
                          [](const auto& p) { return std::string(estimation::name(p.param)); });
 
 // Index of the line holding the recorded RawCommand of tick k.

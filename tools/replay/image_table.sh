@@ -5,6 +5,7 @@
 # through the flight image in QEMU and through the host's flight task. Prints one Markdown
 # table row per estimator and target; the JSON reports stay in the output directory.
 # usage: tools/replay/image_table.sh [OUTDIR] [windhover-sim flags]
+#   ESTIMATORS="nominal neuro" (default: all five)
 #   TARGETS="cortex-m7 cortex-m4f" (default cortex-m7; cortex-m4f needs
 #   cmake --build --preset cortex-m4f)
 set -euo pipefail
@@ -15,7 +16,7 @@ mkdir -p "$out"
 bin="${BIN:-build/bin}"
 echo "| target | estimator | RawCommands compared | equal to the recording | first divergence | largest difference | image = host replay | host = recording | QEMU wall time |"
 echo "|---|---|---|---|---|---|---|---|---|"
-for estimator in nominal neuro oracle; do
+for estimator in ${ESTIMATORS:-nominal neuro oracle dob rls}; do
   trace="$out/$estimator.log"
   # shellcheck disable=SC2068
   "$bin/windhover-sim" --estimator "$estimator" --duration 15 --trace "$trace" "$@" > /dev/null
