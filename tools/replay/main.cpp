@@ -62,8 +62,9 @@ bool load_weights(windhover::app::FlightTask& task, void* ctx, std::string& erro
 int main(int argc, char** argv) {
   CLI::App app{"windhover-replay: replay a CAN trace (candump -l/-L format, e.g. windhover-sim --trace) "
                "through the firmware's flight task, offline and as fast as it runs, and compare every "
-               "RawCommand it sends with the recorded one. Exit 0: match; 1: divergence; 2: bad trace or "
-               "bad arguments. The scenario (trajectory, estimator, esc, seed) comes from the trace's "
+               "RawCommand it sends with the recorded one. Exit 0: match; 1: divergence; 2: bad input (a "
+               "malformed, missing or empty trace, bad arguments) or a --target image that cannot run. "
+               "The scenario (trajectory, estimator, esc, seed) comes from the trace's "
                "'# windhover-trace' header; flags given here override it."};
   std::string path;
   bool parse_only = false;
@@ -121,6 +122,13 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : kExitBadTrace;
+  }
+  // The header names the flight by the single flags; a scenario file (vehicle, gains, paths)
+  // would be silently dropped by the header merge below, so it is refused rather than ignored.
+  if (app.count("--scenario") != 0) {
+    std::fprintf(stderr, "%s: --scenario: not supported here; the scenario comes from the trace's header and "
+                         "the single flags (--trajectory, --estimator, ...)\n", kProgram);
+    return kExitBadTrace;
   }
   const bool on_image = target != "host";
   if (!on_image && (app.count("--image") != 0 || app.count("--qemu") != 0 || app.count("--tick-timeout") != 0)) {
