@@ -20,17 +20,18 @@ ap.add_argument("--seeds", type=int, default=10, help="seeds of the neuro rows (
 ap.add_argument("--jobs", type=int, default=None, help="flights in parallel (default: the campaign's)")
 args = ap.parse_args()
 
-ESTIMATORS = ("nominal", "neuro", "oracle")
+ESTIMATORS = ("nominal", "neuro", "dob", "rls", "oracle")
 
 
 def fly(flag=None, factor=None, handover="on"):
     # The neuro rows with the Z-integrator hand-over (--mass-handover on); "off" is the
     # paper's law, flown for the neuro column only (nominal and oracle never hand over).
-    cmd = [args.campaign, "--payload", "none", "--seeds", str(args.seeds), "--mass-handover", handover, "--json"]
+    cmd = [args.campaign, "--payload", "none", "--seeds", str(args.seeds), "--mass-handover", handover,
+           "--estimators", ",".join(ESTIMATORS), "--json"]
     if args.jobs:
         cmd += ["--jobs", str(args.jobs)]
     if handover == "off":
-        cmd += ["--estimators", "neuro"]
+        cmd[cmd.index("--estimators") + 1] = "neuro"
     if flag:
         cmd += ["--plant-%s-scale" % flag, str(factor)]
     out = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
@@ -52,22 +53,23 @@ print("True mass 1.2 × 0.52 kg = 0.624 kg, firmware believes 0.52 kg; no payloa
       " (neuro: `--mass-handover on`, mean ± sd over seeds 1..%d; *paper's law*: neuro with"
       " `--mass-handover off`, the default)." % args.seeds)
 print()
-print("| trajectory | nominal | neuro | oracle | neuro < nominal | neuro, paper's law |")
-print("|---|---:|---:|---:|---|---:|")
+print("| trajectory | nominal | neuro | dob | rls | oracle | neuro < nominal | neuro, paper's law |")
+print("|---|---:|---:|---:|---:|---:|---|---:|")
 all_better = True
 for traj, v in heavy.items():
     better = v["neuro"][0] < v["nominal"][0]
     all_better &= better
-    print("| %s | %s | %s | %s | %s | %s |" % (traj, cell(v["nominal"]), cell(v["neuro"]), cell(v["oracle"]),
-                                              "yes" if better else "**no**", cell(paper_law[traj]["neuro"])))
+    print("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        traj, cell(v["nominal"]), cell(v["neuro"]), cell(v["dob"]), cell(v["rls"]), cell(v["oracle"]),
+        "yes" if better else "**no**", cell(paper_law[traj]["neuro"])))
 print()
 print("Neuro beats nominal in every row: %s." % ("yes" if all_better else "NO"))
 print()
 print("MSE_T [m], mean over the six trajectories (neuro: `--mass-handover on`, each trajectory's mean over"
       " seeds 1..%d); no payload, no wind." % args.seeds)
 print()
-print("| true plant | nominal | neuro | oracle |")
-print("|---|---:|---:|---:|")
+print("| true plant | nominal | neuro | dob | rls | oracle |")
+print("|---|---:|---:|---:|---:|---:|")
 cases = [(None, 1.0, "as believed (Table 1)")]
 for flag, what in (("mass", "mass"), ("inertia", "inertia Ix, Iy, Iz"), ("thrust", "thrust coefficient b")):
     for f in (0.8, 1.2):
@@ -75,5 +77,5 @@ for flag, what in (("mass", "mass"), ("inertia", "inertia Ix, Iy, Iz"), ("thrust
 for flag, f, label in cases:
     t = heavy if (flag, f) == ("mass", 1.2) else fly(flag, f)
     means = [sum(v[e][0] for v in t.values()) / len(t) for e in ESTIMATORS]
-    print("| %s | %.4f | %.4f | %.4f |" % ((label,) + tuple(means)))
+    print("| %s | %.4f | %.4f | %.4f | %.4f | %.4f |" % ((label,) + tuple(means)))
 sys.exit(0)
