@@ -113,12 +113,17 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
   e.dist_y_ready = dist_y_.ready();
 
   // ... then teach the element of the period that just ended (Pseudocode 1).
+  // With a shared trial budget, each network gets what the earlier ones left (at least one).
+  int left = cfg_.online_trials_per_tick;
+  const auto budget = [&left]() noexcept { return left > 0 ? left : (left == 0 ? 0 : 1); };
   hal::enter_stage(probe_, hal::Stage::kMassLearn);
-  mass_.learn(mass_target(p, limits_), mass_trainer_);
+  const int t_mass = mass_.learn(mass_target(p, limits_), mass_trainer_, budget());
+  if (left > 0) left = left - t_mass > 0 ? left - t_mass : -1;
   hal::enter_stage(probe_, hal::Stage::kDistXLearn);
-  dist_x_.learn(dist_x_target(p, limits_), dist_trainer_);
+  const int t_x = dist_x_.learn(dist_x_target(p, limits_), dist_trainer_, budget());
+  if (left > 0) left = left - t_x > 0 ? left - t_x : -1;
   hal::enter_stage(probe_, hal::Stage::kDistYLearn);
-  dist_y_.learn(dist_y_target(p, limits_), dist_trainer_);
+  dist_y_.learn(dist_y_target(p, limits_), dist_trainer_, budget());
 
   schedule_batch();
   ++tick_;
@@ -129,13 +134,13 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
 void EstimatorBank::schedule_batch() noexcept {
   if (batch_owner_ < 0) {
     if (mass_.awaiting_batch()) {
-      mass_.start_batch(batch_);
+      mass_.start_batch(batch_, cfg_.batch_schedule);
       batch_owner_ = 0;
     } else if (dist_x_.awaiting_batch()) {
-      dist_x_.start_batch(batch_);
+      dist_x_.start_batch(batch_, cfg_.batch_schedule);
       batch_owner_ = 1;
     } else if (dist_y_.awaiting_batch()) {
-      dist_y_.start_batch(batch_);
+      dist_y_.start_batch(batch_, cfg_.batch_schedule);
       batch_owner_ = 2;
     }
   }

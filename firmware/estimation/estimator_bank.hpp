@@ -45,6 +45,12 @@ struct BankConfig {
   Real dist_step_mps2 = Real(10.0);  ///< rate limit per tick
   int collect_ticks = 200;
   int batch_units_per_tick = 4;
+  /// How the offline training's work is cut (nn::BatchSchedule; the default: 50-row units,
+  /// one unit for the whole solve) and how many online mu trials one tick may make in all
+  /// (mass, then X, then Y; each network at least one; 0: no shared bound, each network up to
+  /// lm.max_trials). docs/timing.md measures what they do to the worst tick.
+  nn::BatchSchedule batch_schedule{};
+  int online_trials_per_tick = 0;
   nn::LmConfig lm{};
   std::uint64_t seed = 1;
 };

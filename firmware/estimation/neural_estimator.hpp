@@ -116,13 +116,15 @@ class NeuralEstimator {
 
   /// Teaches the element {target, inputs of the last estimate()} (Pseudocode 1): stored for
   /// the offline training while collecting, one online LM iteration once the network runs.
+  /// max_trials > 0 bounds this iteration's mu trials below cfg.lm.max_trials (the bank's
+  /// shared trial budget). Returns the mu trials made (0 without an online iteration).
   template <typename WindowTrainer>
-  void learn(const Target& t, WindowTrainer& trainer) noexcept {
+  int learn(const Target& t, WindowTrainer& trainer, int max_trials = 0) noexcept {
     switch (t.status) {
       case TargetStatus::kValid: break;
-      case TargetStatus::kSingular: ++cnt_.singular; return;
-      case TargetStatus::kImplausible: ++cnt_.implausible; return;
-      case TargetStatus::kNonFinite: ++cnt_.non_finite_targets; return;
+      case TargetStatus::kSingular: ++cnt_.singular; return 0;
+      case TargetStatus::kImplausible: ++cnt_.implausible; return 0;
+      case TargetStatus::kNonFinite: ++cnt_.non_finite_targets; return 0;
     }
     ++cnt_.samples;
     const SampleT s{x_, cfg_.target_range.to_unit(t.value)};
@@ -133,17 +135,19 @@ class NeuralEstimator {
           n_data_ >= cfg_.min_samples) {
         phase_ = EstimatorPhase::kAwaitBatch;
       }
-      return;
+      return 0;
     }
-    if (phase_ != EstimatorPhase::kOnline) return;
+    if (phase_ != EstimatorPhase::kOnline) return 0;
     ++cnt_.online_steps;
-    const auto r = trainer.iterate(net_, window_.data(), n_window_, cfg_.lm);
+    nn::LmConfig lm = cfg_.lm;
+    if (max_trials > 0 && max_trials < lm.max_trials) lm.max_trials = max_trials;
+    const auto r = trainer.iterate(net_, window_.data(), n_window_, lm);
     cnt_.online_trials += static_cast<std::uint32_t>(r.trials);
     switch (r.outcome) {
       case nn::LmOutcome::kImproved: ++cnt_.online_improved; break;
       case nn::LmOutcome::kNoImprovement: break;
-      case nn::LmOutcome::kMuLimit: ++cnt_.resets_mu_limit; reset(); return;
-      case nn::LmOutcome::kNonFinite: ++cnt_.resets_non_finite; reset(); return;
+      case nn::LmOutcome::kMuLimit: ++cnt_.resets_mu_limit; reset(); return r.trials;
+      case nn::LmOutcome::kNonFinite: ++cnt_.resets_non_finite; reset(); return r.trials;
     }
     const Real rms = std::sqrt(r.sse_after / static_cast<Real>(n_window_));
     diverging_ticks_ = rms > cfg_.diverge_rms ? diverging_ticks_ + 1 : 0;
@@ -151,14 +155,15 @@ class NeuralEstimator {
       ++cnt_.resets_divergence;
       reset();
     }
+    return r.trials;
   }
 
   [[nodiscard]] bool awaiting_batch() const noexcept { return phase_ == EstimatorPhase::kAwaitBatch; }
 
   /// Hands the offline data set to the (shared) batch trainer.
   template <typename BatchTrainer>
-  void start_batch(BatchTrainer& batch) noexcept {
-    batch.start(net_, data_.data(), n_data_, cfg_.lm);
+  void start_batch(BatchTrainer& batch, const nn::BatchSchedule& schedule = nn::BatchSchedule{}) noexcept {
+    batch.start(net_, data_.data(), n_data_, cfg_.lm, schedule);
     phase_ = EstimatorPhase::kBatch;
   }
 

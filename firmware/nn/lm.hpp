@@ -18,7 +18,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "firmware/nn/sample.hpp"
 
@@ -39,6 +41,20 @@ enum class LmOutcome : std::uint8_t {
   kNoImprovement,  ///< no trial within the work bound lowered it; weights unchanged
   kMuLimit,        ///< mu exceeded mu_max: the error surface gives no descent (diverged)
   kNonFinite,      ///< a non-finite error or step: weights unchanged
+};
+
+/// How the batch trainer cuts its work into units (each unit bounded; work(1) does one).
+/// The default (all 0) is the coarse cut: R rows per accumulate or trial unit (a blocked
+/// rank-R update of J'J) and the whole factorisation and solve (Eigen's LDLT) as one unit.
+/// The fine cut (any field > 0) goes row by row and factors with a resumable LDL' in column
+/// blocks; its sums run in a fixed order that does not depend on the cut, so every fine cut
+/// gives the same weights (they differ from the coarse cut's in the last digits: another
+/// summation order and factorisation). docs/timing.md measures both.
+struct BatchSchedule {
+  int accumulate_rows = 0;  ///< rows per accumulate unit (1..R); 0: R, blocked
+  int trial_rows = 0;       ///< rows per trial unit (1..R); 0: R
+  int factor_macs = 0;      ///< multiply-adds per factorisation unit; 0: one unit (Eigen LDLT)
+  [[nodiscard]] bool fine() const noexcept { return accumulate_rows > 0 || trial_rows > 0 || factor_macs > 0; }
 };
 
 template <typename Net>
@@ -167,11 +183,18 @@ class BatchTrainer {
     LmOutcome last = LmOutcome::kNoImprovement;
   };
 
-  void start(Net& net, const SampleT* data, int n, const LmConfig& cfg) noexcept {
+  void start(Net& net, const SampleT* data, int n, const LmConfig& cfg,
+             const BatchSchedule& schedule = BatchSchedule{}) noexcept {
     net_ = &net;
     data_ = data;
     n_ = n;
     cfg_ = cfg;
+    fine_ = schedule.fine();
+    col_ = 0;
+    solve_started_ = false;
+    acc_rows_ = clamp_rows(schedule.accumulate_rows);
+    trial_rows_ = clamp_rows(schedule.trial_rows);
+    factor_macs_ = schedule.factor_macs > 0 ? schedule.factor_macs : P * P * P;
     mu_ = static_cast<S>(cfg.mu_init);
     stats_ = Stats{};
     begin_epoch();
@@ -190,8 +213,11 @@ class BatchTrainer {
   void reset() noexcept { phase_ = Phase::kIdle; }
 
  private:
+  static int clamp_rows(int rows) noexcept { return rows <= 0 || rows > R ? R : rows; }
+
   void begin_epoch() noexcept {
     diag_stale_ = true;
+    mirrored_ = false;
     H_.setZero();
     g_.setZero();
     sse_ = 0;
@@ -200,9 +226,9 @@ class BatchTrainer {
 
   void unit() noexcept {
     switch (phase_) {
-      case Phase::kAccumulate: accumulate_chunk(); break;
-      case Phase::kSolve: solve(); break;
-      case Phase::kTrial: trial_chunk(); break;
+      case Phase::kAccumulate: fine_ ? accumulate_rows() : accumulate_chunk(); break;
+      case Phase::kSolve: fine_ ? solve_part() : solve(); break;
+      case Phase::kTrial: fine_ ? trial_rows() : trial_chunk(); break;
       case Phase::kIdle:
       case Phase::kDone: break;
     }
@@ -221,6 +247,55 @@ class BatchTrainer {
     sse_ += ec_.squaredNorm();
     row_ += rows;
     if (row_ < n_) return;
+    end_accumulate();
+  }
+
+  /// Fine cut: acc_rows_ rows of J'J's lower triangle, J'e and the error. Every element sums
+  /// its rows in row order (four rows per pass through H to keep H's element in a register),
+  /// so the result does not depend on how many rows a unit takes.
+  void accumulate_rows() noexcept {
+    const int rows = (n_ - row_) < acc_rows_ ? (n_ - row_) : acc_rows_;
+    for (int r = 0; r < rows; ++r) {
+      const SampleT& s = data_[row_ + r];
+      ec_(r) = net_->forward_with_gradient(s.x, Jc_.row(r).transpose()) - s.target;
+    }
+    S* h = H_.data();
+    const S* jc = Jc_.data();  // Jc_(r, i) at r + i R
+    int r = 0;
+    for (; r + 4 <= rows; r += 4) {
+      for (int c = 0; c < P; ++c) {
+        const S* a = jc + static_cast<std::ptrdiff_t>(c) * R + r;
+        const S a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+        S* col = h + static_cast<std::ptrdiff_t>(c) * P;
+        for (int i = c; i < P; ++i) {
+          const S* b = jc + static_cast<std::ptrdiff_t>(i) * R + r;
+          S v = col[i];
+          v += b[0] * a0;
+          v += b[1] * a1;
+          v += b[2] * a2;
+          v += b[3] * a3;
+          col[i] = v;
+        }
+      }
+    }
+    for (; r < rows; ++r) {
+      for (int c = 0; c < P; ++c) {
+        const S a0 = jc[static_cast<std::ptrdiff_t>(c) * R + r];
+        S* col = h + static_cast<std::ptrdiff_t>(c) * P;
+        for (int i = c; i < P; ++i) col[i] += jc[static_cast<std::ptrdiff_t>(i) * R + r] * a0;
+      }
+    }
+    for (int rr = 0; rr < rows; ++rr) {
+      const S e = ec_(rr);
+      for (int c = 0; c < P; ++c) g_(c) += Jc_(rr, c) * e;
+      sse_ += e * e;
+    }
+    row_ += rows;
+    if (row_ < n_) return;
+    end_accumulate();
+  }
+
+  void end_accumulate() noexcept {
     if (stats_.epochs == 0 && stats_.solves == 0) stats_.sse_initial = sse_;
     stats_.sse_final = sse_;
     if (!(sse_ == sse_) || !H_.allFinite()) {
@@ -256,11 +331,121 @@ class BatchTrainer {
     phase_ = Phase::kTrial;
   }
 
+  /// Fine cut: (J'J + mu I) dw = -J'e by a resumable LDL' (no pivoting: the matrix is
+  /// symmetric positive definite for mu > 0). J'J stays in the upper triangle (mirrored once
+  /// per epoch), the factor L (unit lower, strictly below the diagonal) and D overwrite the
+  /// lower one, so a retry with a larger mu refactors from the upper triangle. One unit does
+  /// steps (the mirror, one column each, the substitutions) until factor_macs_ multiply-adds
+  /// are spent, at least one step.
+  void solve_part() noexcept {
+    S* h = H_.data();
+    const auto at = [h](int i, int k) -> S& { return h[i + static_cast<std::ptrdiff_t>(k) * P]; };
+    if (!solve_started_) {
+      ++stats_.solves;
+      solve_started_ = true;
+    }
+    long budget = factor_macs_;
+    bool first = true;
+    while (true) {
+      long cost = 0;
+      if (!mirrored_) {
+        cost = static_cast<long>(P) * (P - 1) / 2;
+      } else if (col_ < P) {
+        cost = static_cast<long>(col_) * (P - col_) + 1;
+      } else {
+        cost = static_cast<long>(P) * (P - 1);
+      }
+      if (!first && cost > budget) return;
+      first = false;
+      budget -= cost;
+      if (!mirrored_) {
+        for (int c = 0; c < P; ++c)
+          for (int i = c + 1; i < P; ++i) at(c, i) = at(i, c);
+        mirrored_ = true;
+        if (diag_stale_) {
+          diag_ = H_.diagonal();
+          diag_stale_ = false;
+        }
+        continue;
+      }
+      if (col_ < P) {
+        const int jj = col_;
+        S dj = diag_(jj) + mu_;
+        for (int k = 0; k < jj; ++k) {
+          v_(k) = at(jj, k) * d_(k);
+          dj -= at(jj, k) * v_(k);
+        }
+        if (!(dj > S(0)) || !(dj < std::numeric_limits<S>::infinity())) {
+          reject_step();  // no usable factor: as a step that did not lower the error
+          return;
+        }
+        d_(jj) = dj;
+        for (int i = jj + 1; i < P; ++i) at(i, jj) = at(jj, i);
+        for (int k = 0; k < jj; ++k) {
+          const S vk = v_(k);
+          for (int i = jj + 1; i < P; ++i) at(i, jj) -= at(i, k) * vk;
+        }
+        for (int i = jj + 1; i < P; ++i) at(i, jj) /= dj;
+        ++col_;
+        continue;
+      }
+      // L D L' dw = -g: forward (column by column), diagonal, backward.
+      for (int i = 0; i < P; ++i) dw_(i) = -g_(i);
+      for (int k = 0; k < P; ++k) {
+        const S yk = dw_(k);
+        for (int i = k + 1; i < P; ++i) dw_(i) -= at(i, k) * yk;
+      }
+      for (int i = 0; i < P; ++i) dw_(i) /= d_(i);
+      for (int jj = P - 1; jj >= 0; --jj) {
+        S x = dw_(jj);
+        for (int i = jj + 1; i < P; ++i) x -= at(i, jj) * dw_(i);
+        dw_(jj) = x;
+      }
+      col_ = 0;
+      solve_started_ = false;
+      if (!dw_.allFinite()) {
+        finish(LmOutcome::kNonFinite);
+        return;
+      }
+      w0_ = net_->params();
+      net_->params() = w0_ + dw_;
+      trial_sse_ = 0;
+      row_ = 0;
+      phase_ = Phase::kTrial;
+      return;
+    }
+  }
+
+  /// Fine cut: trial_rows_ rows of the trial error, summed in row order.
+  void trial_rows() noexcept {
+    const int rows = (n_ - row_) < trial_rows_ ? (n_ - row_) : trial_rows_;
+    for (int r = 0; r < rows; ++r) {
+      const SampleT& s = data_[row_ + r];
+      const S e = net_->forward(s.x) - s.target;
+      trial_sse_ += e * e;
+    }
+    row_ += rows;
+    if (row_ < n_) return;
+    end_trial();
+  }
+
+  /// The factorisation failed: as a rejected step (larger mu, same J'J), weights unchanged.
+  void reject_step() noexcept {
+    col_ = 0;
+    solve_started_ = false;
+    mu_ *= static_cast<S>(cfg_.mu_inc);
+    if (mu_ > static_cast<S>(cfg_.mu_max)) finish(stats_.epochs > 0 ? LmOutcome::kImproved : LmOutcome::kMuLimit);
+  }
+
   void trial_chunk() noexcept {
     const int rows = (n_ - row_) < R ? (n_ - row_) : R;
     trial_sse_ += sum_squared_error(*net_, data_ + row_, rows);
     row_ += rows;
     if (row_ < n_) return;
+    end_trial();
+  }
+
+  void end_trial() noexcept {
     if (trial_sse_ < sse_) {
       ++stats_.epochs;
       stats_.sse_final = trial_sse_;
@@ -304,6 +489,16 @@ class BatchTrainer {
   Eigen::Matrix<S, P, 1> g_;
   Eigen::Matrix<S, R, P> Jc_;
   Eigen::Matrix<S, R, 1> ec_;
+  // Fine cut: D of the LDL' factor, L(j, k) D(k) of the column in work.
+  bool fine_ = false;
+  int acc_rows_ = R;
+  int trial_rows_ = R;
+  long factor_macs_ = 0;
+  int col_ = 0;
+  bool mirrored_ = false;
+  bool solve_started_ = false;
+  typename Net::Params d_;
+  typename Net::Params v_;
   typename Net::Params dw_;
   typename Net::Params w0_;
 };

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   long long callgrind_tick = -1;
   std::string episodes = "plain,stuck,reset";
   ww::TargetOptions topt;
+  ww::WorkSchedule sched;
 
   wt::add_scenario_flags(app, flags);
   app.add_option("--target", target, "host (monotonic clock) or cortex-m7 (the image in QEMU -icount)")
@@ -111,11 +112,26 @@ int main(int argc, char** argv) {
                  "host: run tick K alone under callgrind's collection, one dump per stage "
                  "(run inside valgrind --tool=callgrind --collect-atstart=no --instr-atstart=no; "
                  "tools/wcet/callgrind-tick.sh does it)");
+  app.add_option("--batch-units", sched.batch_units_per_tick,
+                 "offline training units per tick (0: the bank's default, 4)")
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--batch-rows", sched.batch.accumulate_rows,
+                 "rows per accumulate unit, 1..50, row by row (0: 50 rows, one blocked update)")
+      ->check(CLI::Range(0, 50));
+  app.add_option("--batch-trial-rows", sched.batch.trial_rows, "rows per trial-error unit, 1..50 (0: 50)")
+      ->check(CLI::Range(0, 50));
+  app.add_option("--batch-factor-macs", sched.batch.factor_macs,
+                 "multiply-adds per unit of a resumable LDL' factorisation (0: one unit, Eigen's LDLT)")
+      ->check(CLI::Range(0, 10'000'000));
+  app.add_option("--online-trials", sched.online_trials_per_tick,
+                 "online mu trials per tick for the three networks together, each at least one (0: no shared bound)")
+      ->check(CLI::Range(0, 100));
   ww::add_target_flags(app, topt);
   CLI11_PARSE(app, argc, argv);
 
   ww::StreamConfig scfg;
   scfg.scenario = wt::to_scenario(flags);
+  scfg.schedule = sched;
   scfg.min_ticks = ticks != 0 ? ticks : (target == "cortex-m7" ? 4500 : 100'000);
   scfg.cycle.clear();
   {

@@ -61,13 +61,16 @@ std::uint32_t frame_digest(const hal::CanFrame& f) noexcept {
 }
 
 app::FlightConfig episode_config(const StreamConfig& cfg, const Stream& s, std::size_t episode) {
-  return flight_config(episode_scenario(cfg, s.episode_seeds.at(episode)));
+  app::FlightConfig f = flight_config(episode_scenario(cfg, s.episode_seeds.at(episode)));
+  s.schedule.apply(f.estimators);
+  return f;
 }
 
 Stream record_stream(const StreamConfig& cfg) {
   Stream s;
   s.trajectory = cfg.scenario.trajectory.kind;
   s.estimator = cfg.scenario.estimator;
+  s.schedule = cfg.schedule;
   const double period_s = control::kTs_s;
   for (std::size_t e = 0; s.ticks.size() < cfg.min_ticks; ++e) {
     const Episode kind = cfg.cycle.empty() ? Episode::kPlain : cfg.cycle[e % cfg.cycle.size()];
@@ -79,7 +82,9 @@ Stream record_stream(const StreamConfig& cfg) {
     sitl::Plant& plant = rig.plant();
     sitl::EscBank escs(plant.config().vehicle);
     auto port = std::make_unique<CollectPort>();
-    auto fc = std::make_unique<app::FlightTask>(flight_config(sc), *port);
+    app::FlightConfig fcfg = flight_config(sc);
+    cfg.schedule.apply(fcfg.estimators);
+    auto fc = std::make_unique<app::FlightTask>(fcfg, *port);
     can::AliveCounter sensor_counter{};
     can::AliveCounter truth_counter{};
     bool alternating = false;
@@ -168,12 +173,16 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
     std::fwrite(b, 1, 4, f);
   };
   std::fwrite("WHST", 1, 4, f);
-  u32(1);
+  u32(2);
   u32(static_cast<std::uint32_t>(s.trajectory));
   u32(static_cast<std::uint32_t>(s.estimator));
   u32(static_cast<std::uint32_t>(s.ticks.size()));
   u32(static_cast<std::uint32_t>(s.frames.size()));
   u32(static_cast<std::uint32_t>(s.episodes.size()));
+  for (int v : {s.schedule.batch_units_per_tick, s.schedule.batch.accumulate_rows, s.schedule.batch.trial_rows,
+                s.schedule.batch.factor_macs, s.schedule.online_trials_per_tick}) {
+    u32(static_cast<std::uint32_t>(v));
+  }
   for (std::uint64_t seed : s.episode_seeds) u32(static_cast<std::uint32_t>(seed));
   for (std::size_t k = 0; k < s.ticks.size(); ++k) {
     const StreamTick& t = s.ticks[k];

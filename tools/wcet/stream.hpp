@@ -30,6 +30,19 @@ namespace windhover::tools::wcet {
 enum class Episode : std::uint8_t { kPlain, kStuck, kReset };
 std::string_view name(Episode e) noexcept;
 
+/// The estimators' work schedule (estimation::BankConfig), given to every flight task of the
+/// stream on the host and in the image. 0 keeps the bank's default.
+struct WorkSchedule {
+  int batch_units_per_tick = 0;
+  nn::BatchSchedule batch{};
+  int online_trials_per_tick = 0;
+  void apply(estimation::BankConfig& b) const noexcept {
+    if (batch_units_per_tick > 0) b.batch_units_per_tick = batch_units_per_tick;
+    b.batch_schedule = batch;
+    b.online_trials_per_tick = online_trials_per_tick;
+  }
+};
+
 struct StreamConfig {
   Scenario scenario{};                ///< the flight of every episode (seed + episode index)
   std::uint64_t min_ticks = 100'000;  ///< episodes are added until the stream is this long
@@ -37,6 +50,7 @@ struct StreamConfig {
   double stuck_from_s = 5.0;
   double reset_altitude_step_m = 0.3;  ///< A of the reset episode  ///< A of the reset episode
   std::uint64_t drop_every = 997;      ///< 0: never drop a snapshot
+  WorkSchedule schedule{};
 };
 
 /// One tick of the stream: the frames the flight task finds on its port before step().
@@ -56,6 +70,7 @@ struct Stream {
   /// The rotor commands the recording flight task sent, one word per tick (a checksum of the
   /// RawCommand bytes, 0 without one): a replay must reproduce them exactly.
   std::vector<std::uint32_t> command_digest;
+  WorkSchedule schedule{};
 };
 
 /// The flight configuration of episode i (what the recording and every replay construct).
@@ -66,8 +81,10 @@ Stream record_stream(const StreamConfig& cfg);
 /// FNV-1a of a frame's id and bytes (the command digest).
 std::uint32_t frame_digest(const hal::CanFrame& f) noexcept;
 
-/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 1,
-/// trajectory, estimator mode, ticks, frames, episodes, each episode's seed; then per tick
+/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 2,
+/// trajectory, estimator mode, ticks, frames, episodes, the work schedule (batch units per
+/// tick, accumulate rows, trial rows, factor multiply-adds, online trials per tick), each
+/// episode's seed; then per tick
 /// (count | episode_start << 16), the recorded command digest, and count frames of 16 bytes
 /// (id | extended << 31, len, 8 data bytes).
 bool write_stream_file(const Stream& s, const std::string& path, std::string& error);

@@ -28,7 +28,7 @@ namespace {
 namespace sh = windhover::board::semihosting;
 
 // ---- The stream --------------------------------------------------------------------------------
-constexpr std::size_t kStreamCapacity = 2u << 20;
+constexpr std::size_t kStreamCapacity = 3u << 20;
 alignas(4) std::uint8_t g_stream[kStreamCapacity];
 
 std::uint32_t word(const std::uint8_t* p) noexcept {
@@ -199,12 +199,19 @@ extern "C" int app_main() {
   if (len < 32 || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
   if (!sh::read_all(in, g_stream, static_cast<std::uint32_t>(len))) return fail("cannot read the stream file");
   sh::close(in);
-  if (std::memcmp(g_stream, "WHST", 4) != 0 || word(g_stream + 4) != 1) return fail("not a stream file (version 1)");
+  if (std::memcmp(g_stream, "WHST", 4) != 0 || word(g_stream + 4) != 2) return fail("not a stream file (version 2)");
   const auto traj = static_cast<windhover::trajectory::Kind>(word(g_stream + 8));
   const auto mode = static_cast<we::Mode>(word(g_stream + 12));
   const std::uint32_t ticks = word(g_stream + 16);
   const std::uint32_t episodes = word(g_stream + 24);
-  const std::uint8_t* p = g_stream + 28;
+  const auto sched = [](std::uint32_t v) noexcept { return static_cast<int>(v); };
+  const int units_per_tick = sched(word(g_stream + 28));
+  windhover::nn::BatchSchedule batch;
+  batch.accumulate_rows = sched(word(g_stream + 32));
+  batch.trial_rows = sched(word(g_stream + 36));
+  batch.factor_macs = sched(word(g_stream + 40));
+  const int online_trials = sched(word(g_stream + 44));
+  const std::uint8_t* p = g_stream + 48;
   const std::uint8_t* seeds = p;
   p += 4u * episodes;
 
@@ -236,6 +243,9 @@ extern "C" int app_main() {
       cfg.trajectory = traj;
       cfg.estimator = mode;
       cfg.estimators.seed = word(seeds + 4u * (episode < episodes ? episode : 0));
+      if (units_per_tick > 0) cfg.estimators.batch_units_per_tick = units_per_tick;
+      cfg.estimators.batch_schedule = batch;
+      cfg.estimators.online_trials_per_tick = online_trials;
       ++episode;
       fc = new (g_task_storage) wa::FlightTask(cfg, g_port);
       fc->set_stage_probe(&g_probe);
