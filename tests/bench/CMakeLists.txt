@@ -16,3 +16,8 @@ target_link_libraries(windhover_peer_bench PRIVATE windhover_estimation PkgConfi
 add_executable(windhover_replay_bench bench_replay.cpp)
 target_link_libraries(windhover_replay_bench PRIVATE windhover_replay benchmark::benchmark
   windhover_warnings)
+
+# Micro-benchmarks of the estimators' kernels and their growth with hidden size, window and
+# data set (docs/timing.md; tools/wcet/growth.sh makes the table and plot).
+add_executable(windhover_growth_bench bench_growth.cpp)
+target_link_libraries(windhover_growth_bench PRIVATE windhover_nn benchmark::benchmark windhover_warnings)

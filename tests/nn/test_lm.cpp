@@ -140,6 +140,41 @@ TEST(BatchTrainer, OneUnitPerCallAdvancesOnePhaseStep) {
   EXPECT_EQ(batch.phase(), Phase::kTrial);
 }
 
+// The fine cut (row by row, a resumable LDL' in column blocks) gives the same weights for
+// every cut, finishes, and fits as well as the coarse cut (same epochs, last digits apart).
+TEST(BatchTrainer, FineCutGivesTheSameWeightsForEveryCut) {
+  const auto samples = sine_samples(60);
+  LmConfig cfg;
+  cfg.max_epochs = 40;
+  auto train = [&](const windhover::nn::BatchSchedule& sch, int units, int& calls) {
+    Small net;
+    net.initialize(9);
+    BatchTrainer<Small, 16> batch;
+    batch.start(net, samples.data(), 60, cfg, sch);
+    calls = 0;
+    while (!batch.work(units)) {
+      ++calls;
+      EXPECT_LT(calls, 200000) << "fine training did not finish";
+      if (calls >= 200000) break;
+    }
+    EXPECT_DOUBLE_EQ(windhover::nn::sum_squared_error(net, samples.data(), 60), batch.stats().sse_final);
+    return std::make_pair(net.params(), batch.stats());
+  };
+  int c1 = 0, c2 = 0, c3 = 0, c0 = 0;
+  const auto [w1, s1] = train({1, 1, 50}, 1, c1);
+  const auto [w2, s2] = train({5, 7, 400}, 2, c2);
+  const auto [w3, s3] = train({16, 16, 1000000}, 3, c3);
+  EXPECT_EQ(w1, w2);
+  EXPECT_EQ(w1, w3);
+  EXPECT_EQ(s1.epochs, s3.epochs);
+  EXPECT_GT(c1, c2);
+  EXPECT_GT(c2, c3);
+  const auto [w0, s0] = train({}, 2, c0);
+  EXPECT_EQ(s0.epochs, s1.epochs);
+  EXPECT_NEAR(s1.sse_final, s0.sse_final, 1e-6 * s0.sse_initial);
+  EXPECT_LT(s1.sse_final, 0.05);
+}
+
 }  // namespace
 
 namespace {

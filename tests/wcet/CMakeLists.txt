@@ -25,3 +25,13 @@ foreach(cfg IN ITEMS "nominal;11500" "oracle;11500" "dob;12600" "rls;12800" "neu
   set_tests_properties(wcet.budget_${est} PROPERTIES LABELS "wcet;image" TIMEOUT 600
     FIXTURES_REQUIRED wcet_image)
 endforeach()
+# The fine cut (docs/timing.md): the offline training in 4-row accumulate units, 10-row trial
+# units, 20 000 multiply-adds of LDL' per unit, one unit per tick, at most 9 online mu trials per
+# tick. Its networks are ready only after 20-55 s, so the stream is two 60 s episodes (plain,
+# stuck); the budget is the 480 000-instruction target (measured worst 469 150).
+add_test(NAME wcet.budget_neuro_fine
+  COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 480000
+          --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 20000 --batch-units 1
+          --online-trials 9 --duration 60 --ticks 12000 --episodes plain,stuck)
+set_tests_properties(wcet.budget_neuro_fine PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)

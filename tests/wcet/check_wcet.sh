@@ -2,7 +2,8 @@
 # windhover-wcet checks (CTest):
 #   check_wcet.sh host-json WCET                  the host JSON has exactly the issue's keys
 #   check_wcet.sh repeatable WCET IMAGE           two cortex-m7 runs give identical counts
-#   check_wcet.sh budget WCET IMAGE ESTIMATOR N   every phase of every tick within N instructions
+#   check_wcet.sh budget WCET IMAGE ESTIMATOR N [FLAGS...]   every phase of every tick within N
+#                                                 instructions (FLAGS: more windhover-wcet flags)
 set -euo pipefail
 mode="$1"; wcet="$2"
 case "$mode" in
@@ -38,7 +39,7 @@ print("two runs identical:", a["ticks"], "ticks, max", a["max_instructions"], "i
 PY
     ;;
   budget)
-    image="$3"; estimator="$4"; budget="$5"
-    "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --budget "$budget" ;;
+    image="$3"; estimator="$4"; budget="$5"; shift 5
+    "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --budget "$budget" "$@" ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
