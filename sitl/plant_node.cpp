@@ -46,6 +46,15 @@ void PlantNode::receive() noexcept {
       ++cnt_.bad_commands;
       continue;
     }
+    const auto ahead = static_cast<std::uint8_t>((info.transfer_id - last_tid_) & 31u);
+    const bool expired = rf.timestamp_us >= last_tid_us_ + kEscTimeout_us;
+    if (have_tid_ && !expired && (ahead == 0 || ahead >= 16)) {
+      ++cnt_.stale_commands;
+      continue;
+    }
+    have_tid_ = true;
+    last_tid_ = info.transfer_id;
+    last_tid_us_ = rf.timestamp_us;
     escs_.command(cmd.cmd, cmd.count, rf.timestamp_us);
     ++cnt_.commands;
   }

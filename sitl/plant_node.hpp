@@ -17,6 +17,9 @@ struct PlantNodeCounters {
   std::uint64_t commands = 0;           ///< RawCommands accepted
   std::uint64_t bad_commands = 0;       ///< RawCommand frames that failed to decode
   std::uint64_t foreign_frames = 0;     ///< other frames seen (e.g. NodeStatus)
+  /// RawCommands dropped because their transfer ID was not newer than the last applied one
+  /// (a duplicate, or an older command overtaken by a newer one).
+  std::uint64_t stale_commands = 0;
   std::uint64_t send_failures = 0;
 };
 
@@ -27,7 +30,10 @@ class PlantNode {
 
   /// Sends the sensor frames (0x100..0x107) of the current tick, then the truth frames.
   void publish() noexcept;
-  /// Drains the port; RawCommands go to the ESCs, stamped with their receive time.
+  /// Drains the port; RawCommands go to the ESCs, stamped with their receive time. A command
+  /// whose transfer ID is not ahead of the last applied one (modulo 32, by less than half the
+  /// range) is a duplicate or overtaken and is dropped, unless the last one is older than the
+  /// ESC timeout (the sender may have restarted its transfer IDs).
   void receive() noexcept;
   /// Applies the ESC outputs at now_us and integrates one control period.
   void advance(std::uint64_t now_us) noexcept;
@@ -42,6 +48,9 @@ class PlantNode {
   bool publish_truth_;
   can::AliveCounter sensor_counter_{};
   can::AliveCounter truth_counter_{};
+  bool have_tid_ = false;
+  std::uint8_t last_tid_ = 0;
+  std::uint64_t last_tid_us_ = 0;
   PlantNodeCounters cnt_{};
 };
 

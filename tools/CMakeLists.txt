@@ -8,6 +8,7 @@ add_subdirectory(io)        # file formats: candump log, CSV log, weights file
 add_subdirectory(sim)       # windhover-sim
 add_subdirectory(pil)       # windhover-pil: processor-in-the-loop (firmware image in QEMU)
 add_subdirectory(campaign)  # campaign library and windhover-campaign
+add_subdirectory(faults)    # windhover-faults: the fault campaign
 add_subdirectory(train)     # windhover-train: estimator weights from recorded flights
 add_subdirectory(replay)    # windhover-replay: offline trace replay through the flight task
 add_subdirectory(wcet)      # windhover-wcet: worst-case timing of the flight task

@@ -1,6 +1,9 @@
 #include "firmware/app/flight_task.hpp"
 
+#include <cmath>
+
 #include "firmware/can/esc_scaling.hpp"
+#include "firmware/can/status_frame.hpp"
 
 namespace windhover::app {
 
@@ -27,12 +30,37 @@ estimation::DobConfig dob_config(const FlightConfig& c) noexcept {
 std::array<Real, 3> to_real(const std::array<double, 3>& v) noexcept {
   return {static_cast<Real>(v[0]), static_cast<Real>(v[1]), static_cast<Real>(v[2])};
 }
+std::array<double, 3> to_double(const std::array<Real, 3>& v) noexcept {
+  return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
+}
+
+bool finite(const control::ControlVector& u, const control::RotorSpeeds& w) noexcept {
+  for (const Real v : u) {
+    if (!std::isfinite(v)) return false;
+  }
+  for (const Real v : w) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+/// Protection resets of the neural estimators so far (the failsafe watches their rate).
+std::uint32_t network_resets(const estimation::EstimatorSlot& slot) noexcept {
+  if (slot.mode() != estimation::Mode::kNeuro) return 0;
+  const estimation::BankCounters b = slot.bank().snapshot_counters();
+  std::uint32_t n = 0;
+  for (const estimation::EstimatorCounters* c : {&b.mass, &b.dist_x, &b.dist_y}) {
+    n += static_cast<std::uint32_t>(c->resets_non_finite + c->resets_divergence + c->resets_mu_limit);
+  }
+  return n;
+}
 }  // namespace
 
 FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
     : cfg_(config),
       port_(port),
       estimator_(config.estimator, bank_config(config), dob_config(config)),
+      guard_(config.failsafe, static_cast<double>(control::kTs_s)),
       pid_x_(config.gains.x, control::kTs_s),
       pid_y_(config.gains.y, control::kTs_s),
       pid_z_(config.gains.z, control::kTs_s),
@@ -43,8 +71,8 @@ FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
 void FlightTask::drain_port() noexcept {
   hal::ReceivedFrame rf;
   while (port_.receive(rf)) {
-    can::RxStatus st = sensors_.on_frame(rf.frame);
-    if (st == can::RxStatus::kUnknownId) st = truth_.on_frame(rf.frame);
+    can::RxStatus st = sensors_.on_frame(rf);
+    if (st == can::RxStatus::kUnknownId) st = truth_.on_frame(rf);
     if (st == can::RxStatus::kUnknownId) {
       ++cnt_.foreign_frames;
     } else if (!can::accepted(st)) {
@@ -68,12 +96,31 @@ void FlightTask::step() noexcept {
   tel_.priming = false;
 
   can::SensorSample sample;
-  if (sensors_.take(sample)) {
+  const bool got = sensors_.take(sample);
+  if (got) {
     ++cnt_.snapshots;
-    control(sample);
   } else {
-    ++cnt_.missed_snapshots;  // no command: the ESCs time out if this persists
-    periods_.skip();
+    ++cnt_.missed_snapshots;
+  }
+  safety::TickObservation health;
+  health.estimator_resets_total = network_resets(estimator_);
+  health.estimates_finite = std::isfinite(tel_.estimates.mass_kg) &&
+                            std::isfinite(tel_.estimates.dist_x_mps2) &&
+                            std::isfinite(tel_.estimates.dist_y_mps2);
+  const safety::TickPlan plan =
+      guard_.plan(tick_, got ? &sample : nullptr, sensors_.counters(), health);
+  tel_.source = plan.source;
+  tel_.level = plan.level;
+  tel_.learned = false;
+  if (plan.source != safety::Source::kNone) {
+    control(plan);
+  } else {
+    periods_.skip();  // before the first snapshot: silence
+  }
+  if (plan.level_changed ||
+      (plan.level != safety::Level::kNominal && cfg_.failsafe_status_every_ticks != 0 &&
+       tick_ % cfg_.failsafe_status_every_ticks == 0)) {
+    send_failsafe_status();
   }
   hal::enter_stage(probe_, hal::Stage::kEncode);
   if (cfg_.status_every_ticks != 0 && tick_ % cfg_.status_every_ticks == 0) send_node_status();
@@ -81,32 +128,75 @@ void FlightTask::step() noexcept {
   if (probe_ != nullptr) probe_->end_tick();
 }
 
-void FlightTask::control(const can::SensorSample& sample) noexcept {
+void FlightTask::control(const safety::TickPlan& plan) noexcept {
+  const can::SensorSample& sample = plan.sample;
   const struct {
-    std::array<Real, 3> pos_m, acc_mps2, att_rad, rate_radps;
-  } s{to_real(sample.pos_m), to_real(sample.acc_mps2), to_real(sample.att_rad),
-      to_real(sample.rate_radps)};
+    std::array<Real, 3> pos_m, vel_mps, acc_mps2, att_rad, rate_radps;
+  } s{to_real(sample.pos_m), to_real(sample.vel_mps), to_real(sample.acc_mps2),
+      to_real(sample.att_rad), to_real(sample.rate_radps)};
   const std::array<Real, 3> ref =
       to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s)));
-  // The period [t_{i-1}, t_i] that just ended, if this task commanded it.
-  const estimation::PeriodData* period = periods_.end(s.acc_mps2, s.att_rad[0], s.att_rad[1]);
-  const estimation::Estimates est = estimator_.current(period);
+  // The period [t_{i-1}, t_i] that just ended, if this task observed and commanded it. Learning
+  // stops with the failsafe: from nominal data only, into trusted networks.
+  const bool learn = plan.learn && plan.level == safety::Level::kNominal;
+  const estimation::PeriodData* period =
+      learn ? periods_.end(s.acc_mps2, s.att_rad[0], s.att_rad[1]) : nullptr;
+  estimation::Estimates est = estimator_.current(period);
+  if (guard_.failsafe().nominal_estimates()) {
+    est = {cfg_.vehicle.mass_kg, Real(0.0), Real(0.0), false};  // the model's values
+  }
   tel_.learned = period != nullptr;
   // (18)-(20) use the attitude of the previous sample; the first sample has none, so it
   // primes the filters and the delay line and commands the rotors to zero.
   if (!primed_) prev_roll_pitch_rad_ = {s.att_rad[0], s.att_rad[1]};
 
+  control::AttitudeState att;
+  att.att_rad = s.att_rad;
+  att.rate_radps = s.rate_radps;
+  if (plan.rebase && primed_) {
+    // The derivative memory of the PIDs would hold an error of a tick this task did not
+    // observe (or predicted): rebuild it from this sample's own rates, so a prediction error
+    // or a gap does not enter the D terms as a kick (docs/failsafe.md).
+    const Real ts = control::kTs_s;
+    const std::array<Real, 3> ref_prev =
+        to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s - ts)));
+    control::Pid* pids[3] = {&pid_x_, &pid_y_, &pid_z_};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Real pos_prev = s.pos_m[i] - s.vel_mps[i] * ts + Real(0.5) * s.acc_mps2[i] * ts * ts;
+      pids[i]->set_previous_error(ref_prev[i] - pos_prev);
+    }
+    attitude_.rebase(att);
+  }
+
   hal::enter_stage(probe_, hal::Stage::kPositionLaw);
   control::PositionLawInput in;
-  in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0]);
-  in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1]);
-  in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2]);
+  const bool hold = plan.level == safety::Level::kHold || plan.level == safety::Level::kMotorStop;
+  if (hold) {
+    // Controlled descent: level attitude, horizontal velocity damped, vertical speed held.
+    // The vertical loop is a PI on the speed error on top of the z PID's integral, so a mass
+    // the estimates do not know (the payload) is still carried down at the set speed.
+    const Real k = cfg_.hold_velocity_gain_ps;
+    const Real vz_err = -cfg_.hold_descent_mps - s.vel_mps[2];
+    if (plan.integrate) {
+      hold_integral_mps2_ += cfg_.hold_velocity_integral_ps2 * control::kTs_s * vz_err;
+      const Real lim = control::kGravity_mps2;
+      hold_integral_mps2_ = hold_integral_mps2_ > lim ? lim : (hold_integral_mps2_ < -lim ? -lim : hold_integral_mps2_);
+    }
+    in.rx_mps2 = -k * s.vel_mps[0];
+    in.ry_mps2 = -k * s.vel_mps[1];
+    in.rz_mps2 = k * vz_err + hold_integral_mps2_ + pid_z_.integral();
+  } else {
+    in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0], plan.integrate);
+    in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1], plan.integrate);
+    in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2], plan.integrate);
+  }
   // Hand-over: while the estimate was the nominal mass, the Z integrator has learnt the weight
   // the controller did not know; when the trained network's estimate takes over (or a reset
   // hands back to the nominal value), the integrator is shifted so that (18) gives the same
   // collective as the previous source would, and from then on it carries only what the new
   // estimate misses: m_old (rZ + g) = m_new (rZ' + g).
-  if (cfg_.mass_handover && primed_ && est.mass_learned != mass_learned_ && est.mass_kg > Real(0.0)) {
+  if (cfg_.mass_handover && !hold && primed_ && est.mass_learned != mass_learned_ &&
+      est.mass_kg > Real(0.0)) {
     const Real rz_new =
         (in.rz_mps2 + control::kGravity_mps2) * (last_mass_kg_ / est.mass_kg) - control::kGravity_mps2;
     pid_z_.shift_integral(rz_new - in.rz_mps2);
@@ -116,8 +206,8 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   mass_learned_ = est.mass_learned;
   last_mass_kg_ = est.mass_kg;
   in.mass_est_kg = est.mass_kg;
-  in.dist_x_est_mps2 = est.dist_x_mps2;
-  in.dist_y_est_mps2 = est.dist_y_mps2;
+  in.dist_x_est_mps2 = hold ? Real(0.0) : est.dist_x_mps2;
+  in.dist_y_est_mps2 = hold ? Real(0.0) : est.dist_y_mps2;
   in.roll_prev_rad = prev_roll_pitch_rad_[0];
   in.pitch_prev_rad = prev_roll_pitch_rad_[1];
   const control::PositionLawOutput pos = position_law_.update(in);
@@ -126,11 +216,8 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   cnt_.pitch_guarded += pos.pitch_guarded ? 1u : 0u;
 
   hal::enter_stage(probe_, hal::Stage::kAttitude);
-  control::AttitudeState att;
-  att.att_rad = s.att_rad;
-  att.rate_radps = s.rate_radps;
-  const control::TorqueCommand tq =
-      attitude_.update({pos.roll_ref_rad, pos.pitch_ref_rad, cfg_.yaw_ref_rad}, att);
+  const control::TorqueCommand tq = attitude_.update(
+      {pos.roll_ref_rad, pos.pitch_ref_rad, cfg_.yaw_ref_rad}, att, plan.integrate);
 
   const control::ControlVector u = {pos.u1_rad2ps2, tq.u2, tq.u3, tq.u4};
   hal::enter_stage(probe_, hal::Stage::kMixer);
@@ -141,6 +228,12 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
     tel_.priming = true;
     primed_ = true;
   }
+  // Nothing non-finite leaves the firmware: the last good command goes out instead and the
+  // failsafe holds from the next tick.
+  const bool ok = finite(u, mixed.omega_radps);
+  if (!ok) mixed.omega_radps = last_good_omega_radps_;
+  if (plan.level == safety::Level::kMotorStop) mixed.omega_radps = {};
+  last_good_omega_radps_ = mixed.omega_radps;
   prev_roll_pitch_rad_ = {s.att_rad[0], s.att_rad[1]};
 
   tel_.reference_m = ref;
@@ -152,7 +245,11 @@ void FlightTask::control(const can::SensorSample& sample) noexcept {
   hal::enter_stage(probe_, hal::Stage::kEncode);
   if (send_rotor_command(mixed.omega_radps)) {
     periods_.begin(s.att_rad[0], s.att_rad[1], tel_.esc_cmd, est.mass_kg);
+  } else {
+    periods_.skip();
   }
+  guard_.commanded(to_double(tel_.accel_cmd_mps2), to_double(attitude_.last_acc_cmd_radps2()),
+                   tel_.commanded, ok);
 }
 
 bool FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept {
@@ -175,6 +272,25 @@ bool FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept 
   }
   tel_.commanded = true;
   return true;
+}
+
+void FlightTask::send_failsafe_status() noexcept {
+  const safety::Failsafe& fs = guard_.failsafe();
+  can::FcStatus st;
+  st.level = static_cast<std::uint8_t>(fs.level());
+  if (fs.logged() != 0) {
+    const safety::Transition& last = fs.transition(fs.logged() - 1);
+    st.reason = static_cast<std::uint8_t>(last.reason);
+    st.at_tick = static_cast<std::uint16_t>(last.tick & 0xFFFFu);
+  }
+  st.transitions = static_cast<std::uint16_t>(fs.transitions() > 0xFFFFu ? 0xFFFFu : fs.transitions());
+  const hal::CanFrame f = can::encode_fc_status(st, failsafe_counter_);
+  failsafe_counter_.advance();
+  if (port_.send(f) != hal::SendStatus::kOk) {
+    ++cnt_.send_failures;
+    return;
+  }
+  ++cnt_.status_frames;
 }
 
 void FlightTask::send_node_status() noexcept {

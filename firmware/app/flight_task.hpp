@@ -18,6 +18,7 @@
 #include "firmware/control/position_law.hpp"
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/safety/tick_guard.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "hal/can_port.hpp"
 #include "hal/stage_probe.hpp"
@@ -39,6 +40,11 @@ struct FlightConfig {
   /// value <-> trained network); false (the default) flies the paper's law as printed
   /// (docs/model.md, "Hand-over of the Z integrator").
   bool mass_handover = false;
+  safety::FailsafeLimits failsafe{};
+  std::uint32_t failsafe_status_every_ticks = 10;  ///< 0x120 period while engaged: 100 ms
+  Real hold_descent_mps = 1.0;      ///< hold: controlled descent speed [m/s]
+  Real hold_velocity_gain_ps = 2.0; ///< hold: velocity loop gain [1/s]
+  Real hold_velocity_integral_ps2 = 1.0;  ///< hold: vertical speed integral gain [1/s^2]
 };
 
 /// What the task computed in its last control sample (for logs and tests).
@@ -56,6 +62,8 @@ struct FlightTelemetry {
   std::array<std::int16_t, 4> esc_cmd{};
   estimation::Estimates estimates{};
   bool learned = false;  ///< the estimators were given the data of the last period
+  safety::Source source = safety::Source::kNone;  ///< what the tick controlled from
+  safety::Level level = safety::Level::kNominal;  ///< failsafe level flown this tick
 };
 
 struct FlightCounters {
@@ -70,6 +78,7 @@ struct FlightCounters {
   std::uint64_t clipped_commands = 0;  ///< ESC command values that had to be clipped
   std::uint64_t send_failures = 0;
   std::uint64_t mass_handovers = 0;    ///< Z integrator handed over (mass estimate's source changed)
+  std::uint64_t status_frames = 0;     ///< failsafe status frames (0x120) sent
 };
 
 class FlightTask {
@@ -84,6 +93,10 @@ class FlightTask {
   [[nodiscard]] const can::SensorReceiver& sensor_receiver() const noexcept { return sensors_; }
   [[nodiscard]] const estimation::EstimatorSlot& estimator() const noexcept { return estimator_; }
   [[nodiscard]] estimation::EstimatorSlot& estimator() noexcept { return estimator_; }
+  /// The failsafe and what each tick controlled from.
+  [[nodiscard]] const safety::TickGuard& guard() const noexcept { return guard_; }
+  /// The runtime reports a missed control deadline (counted by the failsafe).
+  void note_deadline_overrun() noexcept { guard_.note_overrun(); }
   /// Timing hook (windhover-wcet): the probe sees every stage boundary; null (the default)
   /// turns it off. The probe must outlive the task or be reset to null.
   void set_stage_probe(hal::StageProbe* probe) noexcept {
@@ -93,27 +106,32 @@ class FlightTask {
 
  private:
   void drain_port() noexcept;
-  void control(const can::SensorSample& sample) noexcept;
+  void control(const safety::TickPlan& plan) noexcept;
   /// true when the command went out.
   bool send_rotor_command(const control::RotorSpeeds& omega) noexcept;
   void send_node_status() noexcept;
+  void send_failsafe_status() noexcept;
 
   FlightConfig cfg_;
   hal::CanPort& port_;
   can::SensorReceiver sensors_;
   can::TruthReceiver truth_;
   estimation::EstimatorSlot estimator_;
+  safety::TickGuard guard_;
   control::Pid pid_x_, pid_y_, pid_z_;
   control::PositionLaw position_law_;
   control::AttitudeController attitude_;
   can::dronecan::TransferId esc_tid_{};
   can::dronecan::TransferId status_tid_{};
+  can::AliveCounter failsafe_counter_{};
+  control::RotorSpeeds last_good_omega_radps_{};
   std::array<Real, 2> prev_roll_pitch_rad_{};
   bool primed_ = false;
   bool mass_learned_ = false;   ///< last sample's mass estimate came from the network
   Real last_mass_kg_ = 0.0;     ///< the mass estimate the last sample used
   /// What the estimators learn from: the period that started at the last command.
   PeriodRecorder periods_;
+  Real hold_integral_mps2_ = 0.0;  ///< hold: vertical speed integral [m/s^2]
   std::uint64_t tick_ = 0;
   FlightTelemetry tel_{};
   FlightCounters cnt_{};

@@ -3,7 +3,8 @@
 add_library(windhover_can STATIC
   dronecan.cpp
   esc_scaling.cpp
-  sensor_frames.cpp)
+  sensor_frames.cpp
+  status_frame.cpp)
 target_link_libraries(windhover_can
   PUBLIC windhover_math windhover_hal_api
   PRIVATE windhover_firmware_flags windhover_warnings)

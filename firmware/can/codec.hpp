@@ -6,3 +6,4 @@
 #include "firmware/can/esc_scaling.hpp"    // rotor_speed_to_cmd, cmd_to_rotor_speed
 #include "firmware/can/sensor_frames.hpp"  // SensorSample, encoders, receivers
 #include "firmware/can/signal_table.hpp"   // kFrameSpecs, kSignals
+#include "firmware/can/status_frame.hpp"   // the failsafe status frame 0x120

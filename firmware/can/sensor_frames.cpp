@@ -99,9 +99,10 @@ std::size_t encode_truth_frames(const TruthSample& t, AliveCounter counter,
 // ---- FrameSetReceiver ---------------------------------------------------------------------------
 
 FrameSetReceiver::FrameSetReceiver(std::size_t first, std::size_t count,
-                                   std::uint8_t max_delta) noexcept
+                                   std::uint8_t max_delta, std::uint64_t max_set_span_us) noexcept
     : first_(first < kFrameCount ? first : kFrameCount),
-      count_(count > kMaxFrames ? kMaxFrames : count) {
+      count_(count > kMaxFrames ? kMaxFrames : count),
+      max_set_span_us_(max_set_span_us) {
   if (first_ + count_ > kFrameCount) count_ = kFrameCount - first_;
   for (Slot& s : slots_) s.check = E2eCounterCheck(max_delta);
 }
@@ -112,7 +113,31 @@ void FrameSetReceiver::resync() noexcept {
   has_pending_ = false;
 }
 
+RxStatus FrameSetReceiver::on_frame(const hal::ReceivedFrame& rf) noexcept {
+  return on_frame(rf.frame, rf.timestamp_us, true);
+}
+
 RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
+  return on_frame(frame, 0, false);
+}
+
+void FrameSetReceiver::start_cycle_if_new(std::size_t slot, std::uint8_t counter,
+                                          std::uint64_t rx_us, bool timed) noexcept {
+  if (set_mask_ == 0) return;
+  const bool within_span = rx_us >= set_start_us_ && rx_us - set_start_us_ <= max_set_span_us_;
+  if (timed && !within_span) {
+    abandon_partial_set();  // too long after the set's first frame: another cycle
+    return;
+  }
+  if ((set_mask_ & (1u << slot)) == 0) return;
+  // The set already holds this slot: a duplicate of that frame, or a frame of a later cycle
+  // (15 cycles on, the counter is the same again).
+  const bool duplicate = timed && counter == set_counter_;
+  if (!duplicate) abandon_partial_set();
+}
+
+RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx_us,
+                                    bool timed) noexcept {
   const std::size_t idx = frame_index(frame.id);
   if (frame.extended || frame.remote || frame.error || idx < first_ || idx >= first_ + count_) {
     ++counters_.unknown_id;
@@ -136,6 +161,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
     if (closes_set) abandon_partial_set();
     return RxStatus::kMalformed;
   }
+  start_cycle_if_new(slot, counter, rx_us, timed);
   Slot& s = slots_[slot];
   const E2eCounterCheck::Result r = s.check.check(counter);
   switch (r.status) {
@@ -156,6 +182,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
   if (set_mask_ == 0 || counter != set_counter_) {
     abandon_partial_set();
     set_counter_ = counter;
+    set_start_us_ = rx_us;
   }
   set_mask_ = static_cast<std::uint16_t>(set_mask_ | (1u << slot));
   if (closes_set) {
@@ -195,8 +222,8 @@ bool FrameSetReceiver::take_snapshot(Snapshot& out) noexcept {
 
 // ---- SensorReceiver / TruthReceiver -------------------------------------------------------------
 
-SensorReceiver::SensorReceiver(std::uint8_t max_delta) noexcept
-    : FrameSetReceiver(0, kSensorFrameCount, max_delta) {}
+SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us) noexcept
+    : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us) {}
 
 bool SensorReceiver::take(SensorSample& out) noexcept {
   std::uint16_t ignored = 0;
@@ -220,8 +247,8 @@ bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexce
   return true;
 }
 
-TruthReceiver::TruthReceiver(std::uint8_t max_delta) noexcept
-    : FrameSetReceiver(kSensorFrameCount, kTruthFrameCount, max_delta) {}
+TruthReceiver::TruthReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us) noexcept
+    : FrameSetReceiver(kSensorFrameCount, kTruthFrameCount, max_delta, max_set_span_us) {}
 
 bool TruthReceiver::take(TruthSample& out) noexcept {
   std::uint16_t ignored = 0;

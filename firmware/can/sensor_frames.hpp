@@ -5,7 +5,15 @@
 // counter value, 0x107 last; advance the counter once per snapshot. The truth pair has its own
 // counter stream. Receiver side (flight task): feed every received frame to on_frame(); a
 // snapshot is delivered by take() once 0x107 has been accepted and all 8 frames accepted since
-// the previous snapshot carry 0x107's counter value.
+// the previous snapshot carry 0x107's counter value and belong to the same cycle.
+//
+// Same cycle: the 4-bit alive counter repeats every 15 cycles, so equal counters alone do not
+// prove two frames were sent together (a lone 0x100 of cycle n and 0x101..0x107 of cycle n + 15
+// carry the same counter). The receiver therefore also uses the receive times: a set whose
+// frames arrived more than max_set_span_us apart is abandoned, and a frame of a slot the
+// partial set already holds starts a new cycle unless it is a duplicate (same counter, within
+// the span). Without receive times (on_frame(CanFrame)) such a repeated slot always starts a
+// new cycle: a duplicated frame then costs its set, an aliased one can never complete it.
 #pragma once
 
 #include <array>
@@ -16,6 +24,7 @@
 #include "firmware/can/signal_table.hpp"
 #include "firmware/math/guarded.hpp"
 #include "hal/can_frame.hpp"
+#include "hal/can_port.hpp"  // ReceivedFrame
 
 namespace windhover::can {
 
@@ -71,7 +80,8 @@ struct RxCounters {
   std::uint32_t malformed = 0;       ///< counter 15 or reserved bits set under a valid CRC
   std::uint32_t unknown_id = 0;      ///< other IDs, extended, remote and error frames
   /// Partial sets dropped [sets]: the closing frame came (accepted or rejected) while frames of
-  /// its set were missing, or frames of a new counter value began while a set was partial.
+  /// its set were missing, or frames of a new counter value or a new cycle began while a set
+  /// was partial.
   std::uint32_t incomplete_snapshot = 0;
   std::uint32_t snapshots = 0;            ///< complete sets [sets]
   std::uint32_t overwritten = 0;          ///< complete sets replaced before take() [sets]
@@ -84,7 +94,15 @@ class FrameSetReceiver {
  public:
   static constexpr std::size_t kMaxFrames = 8;
 
-  /// Checks one received frame and stores its values when accepted. Never fails hard.
+  /// Frames of one set are sent back to back; the alive counter repeats after 15 cycles
+  /// (150 ms at Ts = 10 ms). Frames further apart than this cannot be of one cycle; bus and
+  /// scheduling delays that spread one set stay far below it [us].
+  static constexpr std::uint64_t kDefaultMaxSetSpan_us = 100'000;
+
+  /// Checks one received frame (with its receive time) and stores its values when accepted.
+  /// Never fails hard.
+  RxStatus on_frame(const hal::ReceivedFrame& frame) noexcept;
+  /// The same without a receive time (see the file comment for what that costs).
   RxStatus on_frame(const hal::CanFrame& frame) noexcept;
   [[nodiscard]] const RxCounters& counters() const noexcept { return counters_; }
   /// Forgets counters' state and any partial or pending set (statistics are kept).
@@ -93,7 +111,8 @@ class FrameSetReceiver {
  protected:
   /// first/count select kFrameSpecs[first, first + count) (clamped to the table and to
   /// kMaxFrames); max_delta as E2eCounterCheck.
-  FrameSetReceiver(std::size_t first, std::size_t count, std::uint8_t max_delta) noexcept;
+  FrameSetReceiver(std::size_t first, std::size_t count, std::uint8_t max_delta,
+                   std::uint64_t max_set_span_us) noexcept;
 
   struct Slot {
     E2eCounterCheck check;
@@ -111,10 +130,16 @@ class FrameSetReceiver {
   bool take_snapshot(Snapshot& out) noexcept;
 
  private:
+  RxStatus on_frame(const hal::CanFrame& frame, std::uint64_t rx_us, bool timed) noexcept;
   void abandon_partial_set() noexcept;
+  /// Abandons the partial set when the frame for `slot` (counter, rx_us) cannot be of its cycle.
+  void start_cycle_if_new(std::size_t slot, std::uint8_t counter, std::uint64_t rx_us,
+                          bool timed) noexcept;
 
   std::size_t first_;
   std::size_t count_;
+  std::uint64_t max_set_span_us_;
+  std::uint64_t set_start_us_ = 0;  ///< receive time of the partial set's first frame
   std::array<Slot, kMaxFrames> slots_{};
   std::uint8_t set_counter_ = 0;
   std::uint16_t set_mask_ = 0;  ///< slots accepted with set_counter_ since the last close
@@ -125,7 +150,8 @@ class FrameSetReceiver {
 
 class SensorReceiver : public FrameSetReceiver {
  public:
-  explicit SensorReceiver(std::uint8_t max_delta = 2) noexcept;
+  explicit SensorReceiver(std::uint8_t max_delta = 2,
+                          std::uint64_t max_set_span_us = kDefaultMaxSetSpan_us) noexcept;
   /// Yields the latest complete snapshot once; false when there is none new.
   /// clipped_mask: bit 2*i / 2*i+1 = signal A / B of frame 0x100 + i flagged by the sender.
   bool take(SensorSample& out) noexcept;
@@ -134,7 +160,8 @@ class SensorReceiver : public FrameSetReceiver {
 
 class TruthReceiver : public FrameSetReceiver {
  public:
-  explicit TruthReceiver(std::uint8_t max_delta = 2) noexcept;
+  explicit TruthReceiver(std::uint8_t max_delta = 2,
+                         std::uint64_t max_set_span_us = kDefaultMaxSetSpan_us) noexcept;
   bool take(TruthSample& out) noexcept;
   bool take(TruthSample& out, std::uint16_t& clipped_mask) noexcept;
 };

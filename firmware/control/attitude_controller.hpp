@@ -30,14 +30,24 @@ struct TorqueCommand {
 class AttitudeController {
  public:
   AttitudeController(const VehicleParams& vehicle, const CascadeGains& gains, Real ts_s) noexcept;
-  TorqueCommand update(const AttitudeSetpoint& sp, const AttitudeState& state) noexcept;
+  /// integrate = false holds the PID integrators (predicted state).
+  TorqueCommand update(const AttitudeSetpoint& sp, const AttitudeState& state,
+                       bool integrate = true) noexcept;
   void reset() noexcept;
+  /// Rebuilds the PIDs' derivative memory as if the last setpoint had been compared with the
+  /// attitude one period before `state`, extrapolated back with its rates.
+  void rebase(const AttitudeState& state) noexcept;
+  /// The angular acceleration commands of the last update: roll, pitch, yaw [rad/s^2].
+  [[nodiscard]] const std::array<Real, 3>& last_acc_cmd_radps2() const noexcept { return acc_cmd_; }
 
  private:
   VehicleParams v_;
   Pid roll_;
   Pid pitch_;
   Pid yaw_;
+  std::array<Real, 3> acc_cmd_{};
+  AttitudeSetpoint last_sp_{};
+  Real ts_s_;
 };
 
 }  // namespace windhover::control

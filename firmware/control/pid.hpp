@@ -23,18 +23,25 @@ class Pid {
   constexpr Pid(PidGains gains, Real ts_s) : gains_(gains), ts_s_(ts_s) {}
 
   /// One sample of error e [units of the controlled variable]; returns the command.
-  constexpr Real update(Real error) noexcept {
+  /// integrate = false holds the integrator (a tick whose error is predicted, not measured).
+  constexpr Real update(Real error, bool integrate = true) noexcept {
     if (!primed_) {
       previous_error_ = error;
       primed_ = true;
     }
     const Real out = gains_.kp * error + integral_ +
                        gains_.kd * (error - previous_error_) / ts_s_;
-    integral_ += gains_.ki * ts_s_ * error;
+    if (integrate) integral_ += gains_.ki * ts_s_ * error;
     previous_error_ = error;
     return out;
   }
 
+  /// Replaces the error memory the derivative uses (e.g. rebuilt from a measured rate after a
+  /// tick without data); the integrator is untouched.
+  constexpr void set_previous_error(Real error) noexcept {
+    previous_error_ = error;
+    primed_ = true;
+  }
   constexpr void reset() noexcept {
     integral_ = 0.0;
     previous_error_ = 0.0;

@@ -5,9 +5,10 @@ windhover_test(windhover_can_tests
     test_esc_scaling.cpp
     test_e2e.cpp
     test_sensor_frames.cpp
+    test_status_frame.cpp
     test_candump_log.cpp
     test_dbc.cpp
-  LIBS windhover_can windhover_candump
+  LIBS windhover_can windhover_candump windhover_safety
   LABELS unit)
 # test_dbc.cpp reads docs/windhover.dbc from the source tree.
 target_compile_definitions(windhover_can_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

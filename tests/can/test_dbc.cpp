@@ -12,6 +12,8 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/signal_table.hpp"
+#include "firmware/can/status_frame.hpp"
+#include "firmware/safety/failsafe.hpp"
 
 #ifndef WINDHOVER_SOURCE_DIR
 #error "WINDHOVER_SOURCE_DIR must point at the repository root"
@@ -146,6 +148,7 @@ TEST(Dbc, FramesMatchTheCodecTable) {
   std::size_t std_messages = 0;
   for (const DbcMessage& m : dbc.messages) {
     if (m.id & 0x80000000u) continue;  // extended: DroneCAN, checked below
+    if (m.id == kIdFcStatus) continue;  // the flight controller's status frame, checked below
     ++std_messages;
     const std::size_t idx = frame_index(static_cast<std::uint32_t>(m.id));
     ASSERT_LT(idx, kFrameCount) << "DBC message " << m.id << " is not in the codec table";
@@ -183,10 +186,45 @@ TEST(Dbc, FramesMatchTheCodecTable) {
   // Same order as the table: the snapshot order on the bus.
   std::size_t i = 0;
   for (const DbcMessage& m : dbc.messages) {
-    if (m.id & 0x80000000u) continue;
+    if (m.id & 0x80000000u || m.id == kIdFcStatus) continue;
     ASSERT_LT(i, kFrameCount);
     EXPECT_EQ(m.id, kFrameSpecs[i++].id);
   }
+}
+
+TEST(Dbc, FailsafeStatusFrameMatchesItsCodec) {
+  const Dbc& dbc = project_dbc();
+  const DbcMessage* msg = nullptr;
+  for (const DbcMessage& m : dbc.messages) {
+    if (m.id == kIdFcStatus) msg = &m;
+  }
+  ASSERT_NE(msg, nullptr) << "0x120 missing from the DBC";
+  EXPECT_EQ(msg->name, "FC_FAILSAFE_STATUS");
+  EXPECT_EQ(msg->dlc, 8);
+  EXPECT_EQ(msg->sender, "FC");
+  ASSERT_EQ(msg->signals.size(), kFcStatusSignals.size());
+  for (std::size_t k = 0; k < kFcStatusSignals.size(); ++k) {
+    const DbcSignal& s = msg->signals[k];
+    const StatusSignal& spec = kFcStatusSignals[k];
+    SCOPED_TRACE(s.name);
+    EXPECT_EQ(s.name, spec.name);
+    EXPECT_EQ(s.start, spec.start_bit);
+    EXPECT_EQ(s.length, spec.length);
+    EXPECT_EQ(s.byte_order, 1);
+    EXPECT_FALSE(s.is_signed);
+    EXPECT_EQ(s.factor, 1.0);
+    EXPECT_EQ(s.unit, spec.unit);
+  }
+  EXPECT_EQ(msg->signals[2].max, 3.0);  // motor_stop
+  EXPECT_EQ(msg->signals[3].max, static_cast<double>(windhover::safety::kReasonCount - 1));
+  EXPECT_TRUE(dbc.message_comments.count(kIdFcStatus));
+  // The codec puts each field where the DBC says: a frame with only one field set.
+  FcStatus st;
+  st.transitions = 0xABCD;
+  const auto f = encode_fc_status(st, AliveCounter(0));
+  const auto at = static_cast<std::size_t>(msg->signals[4].start / 8);
+  EXPECT_EQ(f.data[at], 0xCD);
+  EXPECT_EQ(f.data[at + 1], 0xAB);
 }
 
 TEST(Dbc, DroneCanFramesAreListedWithAComment) {

@@ -366,3 +366,76 @@ TEST(TruthFrames, MassSaturatesAndFlags) {
   EXPECT_DOUBLE_EQ(out.mass_kg, 8388607 * 1e-6);
   EXPECT_DOUBLE_EQ(out.dist_mps2[2], 0.0);
 }
+
+// ---- Sets across the 15-cycle counter wrap ---------------------------------------------------
+
+namespace {
+constexpr std::uint64_t kTs_us = 10'000;
+
+windhover::hal::ReceivedFrame at(const CanFrame& f, std::uint64_t rx_us) { return {f, rx_us}; }
+}  // namespace
+
+// The sequence that once delivered stale pos_x/pos_y: of the set with counter 5 only 0x100
+// arrives, 15 cycles are lost entirely, then the next set with counter 5 arrives whole. Its
+// 0x100 is refused as a repeat; the old 0x100 must not complete the set.
+TEST(SensorReceiverWrapTest, LoneFrameFifteenCyclesOldNeverCompletesASet) {
+  for (const bool timed : {true, false}) {
+    SensorReceiver rx;
+    SensorSample out;
+    const auto first = encode(make_sample(0.1), 4);
+    for (const CanFrame& f : first) timed ? rx.on_frame(at(f, 0)) : rx.on_frame(f);
+    ASSERT_TRUE(rx.take(out));
+    const auto old_set = encode(make_sample(0.2), 5);  // cycle 1
+    timed ? rx.on_frame(at(old_set[0], kTs_us)) : rx.on_frame(old_set[0]);
+    const auto fresh = encode(make_sample(0.9), 5);    // cycle 16: same counter
+    for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+      const RxStatus st = timed ? rx.on_frame(at(fresh[i], 16 * kTs_us)) : rx.on_frame(fresh[i]);
+      EXPECT_EQ(st, i == 0 ? RxStatus::kRepeated : RxStatus::kOk) << timed << " " << i;
+    }
+    EXPECT_FALSE(rx.take(out)) << "stale 0x100 of cycle 1 delivered with cycle 16 (timed " << timed
+                               << "): pos_x " << out.pos_m[0];
+    // Dropped twice: the lone 0x100 when cycle 16 began, then 0x101..0x107 closed incomplete.
+    EXPECT_EQ(rx.counters().incomplete_snapshot, 2u);
+    // The next cycle is whole again and is delivered, fresh in every field.
+    const auto next = encode(make_sample(1.0), 6);
+    for (const CanFrame& f : next) timed ? rx.on_frame(at(f, 17 * kTs_us)) : rx.on_frame(f);
+    ASSERT_TRUE(rx.take(out));
+    EXPECT_NEAR(out.pos_m[0], make_sample(1.0).pos_m[0], 1e-3);
+    EXPECT_NEAR(out.pos_m[1], make_sample(1.0).pos_m[1], 1e-3);
+  }
+}
+
+// The same aliasing when the new cycle's 0x100 is lost too: only the receive times can tell.
+TEST(SensorReceiverWrapTest, SetSpanningMoreThanTheMaxSpanIsAbandoned) {
+  SensorReceiver rx;
+  SensorSample out;
+  const auto first = encode(make_sample(0.1), 4);
+  for (const CanFrame& f : first) rx.on_frame(at(f, 0));
+  ASSERT_TRUE(rx.take(out));
+  rx.on_frame(at(encode(make_sample(0.2), 5)[0], kTs_us));
+  const auto fresh = encode(make_sample(0.9), 5);
+  for (std::size_t i = 1; i < kSensorFrameCount; ++i) rx.on_frame(at(fresh[i], 16 * kTs_us));
+  EXPECT_FALSE(rx.take(out));
+  EXPECT_EQ(rx.counters().incomplete_snapshot, 2u);
+  // Within the span a set straddling two receive batches is still one cycle.
+  const auto next = encode(make_sample(1.0), 6);
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    rx.on_frame(at(next[i], 17 * kTs_us + (i < 4 ? 0 : SensorReceiver::kDefaultMaxSetSpan_us)));
+  }
+  EXPECT_TRUE(rx.take(out));
+}
+
+// With receive times a duplicated frame is recognised as such and costs nothing.
+TEST(SensorReceiverWrapTest, DuplicateWithinTheSpanKeepsTheSet) {
+  SensorReceiver rx;
+  SensorSample out;
+  const auto f = encode(make_sample(0.3), 2);
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    rx.on_frame(at(f[i], 100));
+    if (i == 3) {
+      EXPECT_EQ(rx.on_frame(at(f[i], 101)), RxStatus::kRepeated);
+    }
+  }
+  EXPECT_TRUE(rx.take(out));
+  EXPECT_EQ(rx.counters().incomplete_snapshot, 0u);
+}

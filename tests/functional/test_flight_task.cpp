@@ -67,7 +67,9 @@ TEST_F(FlightTaskOnBus, FirstSnapshotPrimesWithZeroCommandThenFlies) {
   EXPECT_EQ(fc_.counters().snapshots, 2u);
 }
 
-TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsCommand) {
+// A tick whose snapshot is refused still commands the rotors, from the predicted state
+// (docs/failsafe.md); it does not learn and does not integrate.
+TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsSnapshotNotItsCommand) {
   send(frames(0));
   fc_.step();
   commands_seen();
@@ -75,7 +77,9 @@ TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsCommand) {
   bad[3].data[5] ^= 0x10;  // one bit of SENS_ACC_XY's payload
   send(bad);
   fc_.step();
-  EXPECT_EQ(commands_seen(), 0);
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kPredicted);
+  EXPECT_FALSE(fc_.telemetry().learned);
   EXPECT_EQ(fc_.counters().rejected_frames, 1u);
   EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
   // The next good snapshot (counter jumped by 2: "some lost") flies again.
@@ -93,7 +97,8 @@ TEST_F(FlightTaskOnBus, RepeatedSnapshotIsRejectedAsStale) {
   commands_seen();
   send(frames(1));  // the same counter again: a stale or replayed snapshot
   fc_.step();
-  EXPECT_EQ(commands_seen(), 0);
+  EXPECT_EQ(commands_seen(), 1);  // predicted
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kPredicted);
   EXPECT_EQ(fc_.counters().rejected_frames, 8u);
   EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
 }

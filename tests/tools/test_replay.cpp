@@ -271,15 +271,16 @@ TEST(Replay, AnomaliesMeetTheLiveReceiversAndAreListed) {
   EXPECT_EQ(r.refused[0].id, 0x103u);
   EXPECT_EQ(r.refused[1].tick, 80u);
   EXPECT_EQ(r.refused[1].reason, "repeated");
-  // The corrupt frame and the missing one each cost a snapshot, hence a command: the live
-  // firmware would not have commanded those ticks either.
+  // The corrupt frame and the missing one each cost a snapshot; the firmware commands those
+  // ticks from its prediction (docs/failsafe.md), so the replayed command differs from the
+  // recorded one there.
   EXPECT_EQ(r.incomplete_snapshots, 2u);
   EXPECT_EQ(r.fc.missed_snapshots, 2u);
   ASSERT_TRUE(r.first_divergence);
   EXPECT_EQ(r.first_divergence->tick, 50u);
-  EXPECT_EQ(r.first_divergence->field, "frame");
+  EXPECT_EQ(r.first_divergence->field, "cmd[0]");
   EXPECT_TRUE(r.first_divergence->recorded_present);
-  EXPECT_FALSE(r.first_divergence->replayed_present);
+  EXPECT_TRUE(r.first_divergence->replayed_present);
   // A frame stamped before the one before it (tick 200's 0x1F1 moved after tick 201's 0x100)
   // is counted and delivered where it stands: the truth pair still completes, and the nominal
   // estimator does not use it, so the commands match.

@@ -27,4 +27,15 @@ class DriverEnv {
   [[nodiscard]] std::uint64_t now_us() const noexcept { return clock().now_us(); }
 };
 
+/// Told when a driver's flight runs, in flight time, so that what keys on flight time (the
+/// windows of injected faults, --fault) follows the flight and not the process's start.
+class FlightTimeListener {
+ public:
+  virtual ~FlightTimeListener() = default;
+  /// Realtime: flight time 0 is origin_us on the driver's clock.
+  virtual void armed(std::uint64_t origin_us) noexcept = 0;
+  /// Lockstep: the control step of tick `tick` (flight time tick * Ts) is about to run.
+  virtual void before_step(std::uint64_t tick) noexcept = 0;
+};
+
 }  // namespace windhover::tools

@@ -23,7 +23,7 @@ void FcDriver::on_frame(const hal::ReceivedFrame& rf) noexcept {
   w_.last_frame_us = rf.timestamp_us;
   if (rf.frame.error && errors_ != nullptr) errors_->on_error_frame(rf.frame);
   const std::uint32_t before = w_.sensors.counters().snapshots;
-  if (w_.sensors.on_frame(rf.frame) == can::RxStatus::kUnknownId) w_.truth.on_frame(rf.frame);
+  if (w_.sensors.on_frame(rf) == can::RxStatus::kUnknownId) w_.truth.on_frame(rf);
   if (w_.sensors.counters().snapshots != before) w_.sensor_complete_us = rf.timestamp_us;
 }
 
@@ -93,6 +93,7 @@ FcExit FcDriver::run_lockstep(const FcDriverSettings& s, app::FlightTask& fc, Fc
       truth_seen = true;
     }
     w_.consume();
+    if (listener_ != nullptr) listener_->before_step(res.steps);
     fc.step();
     ++res.steps;
   }
@@ -108,6 +109,7 @@ FcExit FcDriver::run_realtime(const FcDriverSettings& s, app::FlightTask& fc, Fc
   const std::uint64_t T = control::kTs_us;
   const std::uint64_t idle_us = s.idle_exit_s > 0 ? static_cast<std::uint64_t>(to_us(s.idle_exit_s)) : 0;
   std::uint64_t deadline = w_.sensor_complete_us + s.phase_us;
+  if (listener_ != nullptr) listener_->armed(deadline);  // flight time 0 at the first step
   for (;;) {
     if (!env_.sleep_until_us(deadline)) return FcExit::kSignal;
     const std::uint64_t woke = env_.now_us();
@@ -117,7 +119,10 @@ FcExit FcDriver::run_realtime(const FcDriverSettings& s, app::FlightTask& fc, Fc
     fc.step();
     ++res.steps;
     const std::uint64_t done = env_.now_us();
-    if (done > deadline + T) ++res.overruns;
+    if (done > deadline + T) {
+      ++res.overruns;
+      fc.note_deadline_overrun();  // counted by the failsafe
+    }
     deadline += T;
     if (idle_us != 0 && done > w_.last_frame_us + idle_us) return FcExit::kIdle;
   }

@@ -56,7 +56,12 @@ class FcDriver {
   /// The port the flight task must be built on: frames pass the driver's watcher first.
   [[nodiscard]] QueuedPort& port() noexcept { return q_; }
 
+  /// Told the flight time of the steps; may be null (the default).
+  void set_flight_time_listener(FlightTimeListener* l) noexcept { listener_ = l; }
+
   FcExit run_lockstep(const FcDriverSettings& s, app::FlightTask& fc, FcLockstepResult& res);
+  /// A step that ends after the next deadline is an overrun: counted here and reported to the
+  /// flight task's failsafe.
   FcExit run_realtime(const FcDriverSettings& s, app::FlightTask& fc, FcRealtimeResult& res);
 
  private:
@@ -87,6 +92,7 @@ class FcDriver {
   DriverEnv& env_;
   BusErrorReporter* errors_;
   SetWatcher w_;
+  FlightTimeListener* listener_ = nullptr;
 };
 
 }  // namespace windhover::tools

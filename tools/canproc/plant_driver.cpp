@@ -196,6 +196,7 @@ PlantOutcome PlantDriver::run_realtime(const PlantDriverSettings& s, PlantFlight
     if (env_.now_us() >= give_up) return PlantOutcome::kNoFc;
   }
   std::uint64_t have = w_.raw_commands - 1;  // tick 0's command is in
+  if (listener_ != nullptr) listener_->armed(t0);  // flight time 0 at tick 0
   for (std::uint64_t k = 0;; ++k) {
     const std::uint64_t tk = t0 + k * T;
     if (k > 0) {

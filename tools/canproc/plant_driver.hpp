@@ -108,6 +108,8 @@ class PlantDriver {
   PlantOutcome run_lockstep(const PlantDriverSettings& s, PlantFlight& f, hal::SimClock& clock,
                             PlantLockstepStats& st);
   PlantOutcome run_realtime(const PlantDriverSettings& s, PlantFlight& f, PlantRealtimeStats& st);
+  /// Told the flight time (realtime: when tick 0 is); may be null (the default).
+  void set_flight_time_listener(FlightTimeListener* l) noexcept { listener_ = l; }
   /// Keeps reading (so a log gets the last frames) until the bus is quiet for linger_us.
   void linger(std::int64_t linger_us);
 
@@ -122,6 +124,7 @@ class PlantDriver {
   const char* program_;
   std::FILE* diag_;
   BusWatch w_;
+  FlightTimeListener* listener_ = nullptr;
 };
 
 }  // namespace windhover::tools

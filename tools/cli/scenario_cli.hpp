@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tools/runner/scenario.hpp"
 
@@ -25,14 +26,15 @@ struct ScenarioFlags {
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
   std::map<std::string, const CLI::Option*> options{};  ///< to tell given flags from defaults
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
+  std::vector<std::string> faults;  ///< --fault SPEC, repeatable (sitl/fault_spec.hpp)
 };
 
 /// --plant-mass-scale --plant-inertia-scale --plant-thrust-scale --plant-drag-scale
 /// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
 
-/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration and the
-/// plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
+/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration --fault and
+/// the plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
 /// exits non-zero). A bad scenario file is reported the same way, naming the file, line and key.
 void add_scenario_flags(CLI::App& app, ScenarioFlags& flags);
 

@@ -19,6 +19,8 @@
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/io/weights_file.hpp"
 #include "tools/runner/scenario.hpp"
+#include "tools/canproc/fault_link.hpp"
+#include "tools/runner/failsafe_summary.hpp"
 
 namespace wt = windhover::tools;
 using windhover::app::FlightTask;
@@ -34,7 +36,8 @@ nlohmann::json flight_counters_json(const windhover::app::FlightCounters& c) {
           {"rejected_frames", c.rejected_frames}, {"foreign_frames", c.foreign_frames},
           {"tilt_singular", c.tilt_singular},   {"roll_guarded", c.roll_guarded},
           {"pitch_guarded", c.pitch_guarded},   {"saturated_rotors", c.saturated_rotors},
-          {"clipped_commands", c.clipped_commands}, {"send_failures", c.send_failures}};
+          {"clipped_commands", c.clipped_commands}, {"send_failures", c.send_failures},
+          {"status_frames", c.status_frames}};
 }
 
 struct Settings {
@@ -110,7 +113,12 @@ int main(int argc, char** argv) {
   wt::SocketEnv env(*bus.port);
   wt::BusErrorReporter errors(kProgram, s.proc.iface);
   wt::FcDriver driver(*bus.port, env, &errors);
-  FlightTask fc(cfg, driver.port());
+  // The driver's watcher sees the frames as they arrived; the flight task sees them through
+  // the faults (--fault).
+  wt::FaultLink faults(driver.port(), scenario.faults, scenario.seed, realtime ? &env.clock() : nullptr,
+                       windhover::sitl::LinkDirection::kToPlant);
+  driver.set_flight_time_listener(&faults);
+  FlightTask fc(cfg, faults.port());
   if (!s.weights_path.empty()) {
     std::string error;
     if (!wt::apply_weights(weights, fc.estimator().bank(), error)) {
@@ -145,6 +153,11 @@ int main(int argc, char** argv) {
   j["exit"] = wt::to_string(why);
   j["steps"] = steps;
   j["flight"] = flight_counters_json(fc.counters());
+  j["failsafe"] = wt::failsafe_json(fc.guard().failsafe(), fc.guard().counters());
+  if (!scenario.faults.empty()) {
+    j["faults"] = wt::fault_specs_json(scenario.faults);
+    j["fault_counters"] = wt::faults_json(faults.counters());
+  }
   j["port"] = wt::port_json(port.stats());
   j["queue_overflows"] = driver.port().overflows();
   if (bus.log) j["log_lines"] = bus.log->lines();

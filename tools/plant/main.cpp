@@ -19,6 +19,7 @@
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/plant_node.hpp"
 #include "tools/canproc/bus_setup.hpp"
+#include "tools/canproc/fault_link.hpp"
 #include "tools/canproc/plant_driver.hpp"
 #include "tools/canproc/socket_process.hpp"
 #include "tools/cli/scenario_cli.hpp"
@@ -94,7 +95,12 @@ int main(int argc, char** argv) {
   windhover::hal::SimClock sim_clock;
   wt::PlantDriver driver(*bus.port, env, &errors, kProgram, realtime ? nullptr : &sim_clock);
   wt::PlantRig rig(scenario);
-  windhover::sitl::PlantNode node(rig.plant(), driver.port(), /*publish_truth=*/true);
+  // --fault: on the rotor commands this process receives (windhover-fc faults the sensor frames).
+  wt::FaultLink faults(driver.port(), scenario.faults, scenario.seed,
+                       realtime ? &env.clock() : static_cast<const windhover::hal::Clock*>(&sim_clock),
+                       windhover::sitl::LinkDirection::kToFlightController);
+  driver.set_flight_time_listener(&faults);
+  windhover::sitl::PlantNode node(rig.plant(), faults.port(), /*publish_truth=*/true);
   wt::PlantFlight flight(scenario, rig.plant(), node);
 
   nlohmann::json j = wt::scenario_json(scenario);
@@ -136,12 +142,14 @@ int main(int argc, char** argv) {
                    {"sensor_clipped_fields", pc.clipped_fields},
                    {"esc_commands", pc.commands},
                    {"bad_commands", pc.bad_commands},
+                   {"stale_commands", pc.stale_commands},
                    {"foreign_frames", pc.foreign_frames},
                    {"send_failures", pc.send_failures},
                    {"queue_overflows", driver.port().overflows()}};
   j["esc"] = flight.esc_json(realtime ? "monotonic" : "simulated");
   j["fc_heartbeat"] = driver.heartbeat_json();
   j["port"] = wt::port_json(port.stats());
+  if (!scenario.faults.empty()) j["fault_counters"] = wt::faults_json(faults.counters());
   if (bus.log) j["log_lines"] = bus.log->lines();
 
   if (s.proc.json) {

@@ -397,8 +397,9 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
         continue;
       }
       const hal::CanFrame& f = it.r->rec.frame;
-      can::RxStatus st = sensors.on_frame(f);
-      if (st == can::RxStatus::kUnknownId) st = truth.on_frame(f);
+      const hal::ReceivedFrame timed{f, it.r->rec.timestamp_us};  // as the flight task sees it
+      can::RxStatus st = sensors.on_frame(timed);
+      if (st == can::RxStatus::kUnknownId) st = truth.on_frame(timed);
       if (st == can::RxStatus::kUnknownId) {
         ++rep.foreign_frames;
       } else if (!can::accepted(st)) {

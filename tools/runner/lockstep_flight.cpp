@@ -2,8 +2,11 @@
 
 #include <cmath>
 
-#include "firmware/control/period.hpp"
 #include <memory>
+
+#include "firmware/can/dronecan.hpp"
+#include "firmware/can/status_frame.hpp"
+#include "firmware/control/period.hpp"
 
 namespace windhover::tools {
 
@@ -14,9 +17,43 @@ LockstepFlight::LockstepFlight(const Scenario& sc)
       bus_(clock_),
       plant_port_(bus_.attach()),
       fc_port_(bus_.attach()),
+      injector_(sc.faults, sc.seed),
+      fc_link_(*fc_port_, injector_, clock_, sitl::LinkDirection::kToPlant),
+      auditor_(fc_link_, sc.vehicle.reversible_rotors),
       rig_(sc),
       node_(rig_.plant(), *plant_port_, /*publish_truth=*/true),
-      fc_(flight_config(sc), *fc_port_) {}
+      fc_(flight_config(sc), auditor_) {}
+
+hal::SendStatus CommandAuditor::send(const hal::CanFrame& frame) noexcept {
+  check(frame);
+  return inner_.send(frame);
+}
+
+void CommandAuditor::check(const hal::CanFrame& frame) noexcept {
+  can::dronecan::RawCommand cmd;
+  can::dronecan::TransferInfo info;
+  if (frame.extended &&
+      can::dronecan::decode_raw_command(frame, cmd, info) == can::dronecan::Status::kOk) {
+    ++audit_.commands;
+    bool ok = cmd.count == 4;
+    for (std::size_t i = 0; i < cmd.count && i < cmd.cmd.size(); ++i) {
+      const int c = cmd.cmd[i];
+      if (c > 8191 || c < -8191 || (!reversible_ && c < 0)) ok = false;
+    }
+    if (!ok) ++audit_.out_of_range;
+    return;
+  }
+  can::FcStatus st;
+  std::uint8_t counter = 0;
+  if (can::decode_fc_status(frame, st, counter) == can::RxStatus::kOkFirst) {
+    ++audit_.status_frames;
+    if (st.level > 3) ++audit_.out_of_range;
+    return;
+  }
+  can::dronecan::NodeStatus ns;
+  if (can::dronecan::decode_node_status(frame, ns, info) == can::dronecan::Status::kOk) return;
+  ++audit_.out_of_range;  // the flight task sent something nobody can decode
+}
 
 RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_observer) {
   if (ran_) return result_;
@@ -42,6 +79,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
     fc_.step();
     rec.fc = &fc_.telemetry();
     if (observer != nullptr) observer->on_tick(rec);
+    fc_link_.flush();  // delayed commands whose time has come
     node_.receive();
     node_.advance(clock_.now_us());
   }
@@ -58,6 +96,11 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
        {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
     result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
   }
+  result_.failsafe = fc_.guard().failsafe();
+  result_.guard = fc_.guard().counters();
+  result_.faults = injector_.counters();
+  result_.audit = auditor_.audit();
+  result_.audit.non_finite_outputs = fc_.guard().counters().non_finite_outputs;
   result_.baseline = fc_.estimator().baseline_counters();
   for (const estimation::BaselineChannelCounters* c :
        {&result_.baseline.mass, &result_.baseline.dist_x, &result_.baseline.dist_y}) {

@@ -13,6 +13,7 @@
 #include "firmware/app/flight_task.hpp"
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
+#include "sitl/fault_injector.hpp"
 #include "sitl/plant.hpp"
 #include "sitl/plant_node.hpp"
 #include "tools/runner/metrics.hpp"
@@ -37,6 +38,15 @@ class RunObserver {
   virtual void on_tick(const TickRecord& record) = 0;
 };
 
+/// Every frame the flight task sent, checked: RawCommands must decode and stay within the
+/// ESC's range (|cmd| <= 8191, >= 0 for forward-only ESCs), status frames must decode.
+struct CommandAudit {
+  std::uint64_t commands = 0;
+  std::uint64_t out_of_range = 0;   ///< commands outside the range, or undecodable frames
+  std::uint64_t status_frames = 0;
+  std::uint64_t non_finite_outputs = 0;  ///< control outputs the firmware replaced (never sent)
+};
+
 struct RunResult {
   Metrics metrics{};
   app::FlightCounters fc{};
@@ -48,6 +58,26 @@ struct RunResult {
   estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
   estimation::BaselineCounters baseline{};  ///< the classic baselines (dob, rls mode)
   std::uint64_t estimator_resets = 0;     ///< networks (or baseline states) reset by the protection layer
+  safety::Failsafe failsafe{};            ///< the flight task's failsafe at the end
+  safety::GuardCounters guard{};          ///< fresh / late / predicted ticks
+  sitl::FaultCounters faults{};
+  CommandAudit audit{};                   ///< what the flight task put on the bus
+};
+
+/// The flight task's port, audited: every frame it sends is checked before anything (faults,
+/// bus) can touch it.
+class CommandAuditor final : public hal::CanPort {
+ public:
+  CommandAuditor(hal::CanPort& inner, bool reversible) noexcept : inner_(inner), reversible_(reversible) {}
+  hal::SendStatus send(const hal::CanFrame& frame) noexcept override;
+  bool receive(hal::ReceivedFrame& out) noexcept override { return inner_.receive(out); }
+  [[nodiscard]] const CommandAudit& audit() const noexcept { return audit_; }
+
+ private:
+  void check(const hal::CanFrame& frame) noexcept;
+  hal::CanPort& inner_;
+  bool reversible_;
+  CommandAudit audit_{};
 };
 
 /// One lockstep flight whose flight task can be reached before the run (e.g. to load
@@ -74,6 +104,9 @@ class LockstepFlight {
   hal::MemoryBus bus_;
   hal::MemoryBus::Port* plant_port_;
   hal::MemoryBus::Port* fc_port_;
+  sitl::FaultInjector injector_;
+  sitl::FaultyPort fc_link_;  ///< the flight task's side of the bus, through the faults
+  CommandAuditor auditor_;
   PlantRig rig_;
   sitl::PlantNode node_;
   app::FlightTask fc_;

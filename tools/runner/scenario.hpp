@@ -7,12 +7,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "firmware/app/flight_task.hpp"
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/estimator_slot.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/airframe.hpp"
+#include "sitl/fault_spec.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/plant.hpp"  // SensorNoise
 #include "sitl/wind_profile.hpp"
@@ -40,6 +42,7 @@ struct Scenario {
   control::CascadeGains gains{};     ///< Table 2
   EstimatorSettings estimator_settings{};
   sitl::SensorNoise sensor_noise{};  ///< its seed is ignored: derived from Scenario::seed
+  std::vector<sitl::FaultSpec> faults;  ///< injected on the flight task's link (seeded by seed)
 };
 
 /// The plant's airframe equal to a believed vehicle (the default true plant of a scenario).

@@ -32,6 +32,7 @@ nlohmann::json scenario_json(const Scenario& sc) {
   j["seed"] = sc.seed;
   j["duration_s"] = sc.duration_s;
   j["plant"] = plant_json(sc);
+  if (!sc.faults.empty()) j["faults"] = fault_specs_json(sc.faults);
   return j;
 }
 
@@ -100,11 +101,17 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"mass_handovers", r.fc.mass_handovers},
       {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
-      {"rx_overflows", r.rx_overflows}};
+      {"rx_overflows", r.rx_overflows},      {"stale_commands", r.plant.stale_commands}};
   if (sc.estimator == estimation::Mode::kNeuro) j["estimators"] = estimators_json(r.estimators);
   if (sc.estimator == estimation::Mode::kDob || sc.estimator == estimation::Mode::kRls) {
     j["estimators"] = baseline_json(r.baseline);
   }
+  j["failsafe"] = failsafe_json(r.failsafe, r.guard);
+  j["command_audit"] = {{"commands", r.audit.commands},
+                        {"out_of_range", r.audit.out_of_range},
+                        {"status_frames", r.audit.status_frames},
+                        {"non_finite_outputs", r.audit.non_finite_outputs}};
+  if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
   return j;
 }
 

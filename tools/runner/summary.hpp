@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "tools/runner/failsafe_summary.hpp"
 #include "tools/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {

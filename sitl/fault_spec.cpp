@@ -1,0 +1,178 @@
+#include "sitl/fault_spec.hpp"
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+
+#include "firmware/can/signal_table.hpp"
+
+namespace windhover::sitl {
+namespace {
+
+// The measured signals in snapshot order: A and B of 0x100..0x106, then A of 0x107 (the tick is
+// not a measurement).
+constexpr std::array<std::string_view, kSensorSignalCount> kSignalNames = [] {
+  std::array<std::string_view, kSensorSignalCount> n{};
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < can::kSensorFrameCount; ++i) {
+    n[k++] = can::kFrameSpecs[i].a.name;
+    if (k < kSensorSignalCount) n[k++] = can::kFrameSpecs[i].b.name;
+  }
+  return n;
+}();
+
+bool parse_number(std::string_view text, double& out) {
+  if (text.empty() || text.size() > 64) return false;
+  const char c0 = text.front();
+  if (!(c0 == '-' || c0 == '+' || c0 == '.' || (c0 >= '0' && c0 <= '9'))) return false;
+  const std::string s(text);
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
+  out = v;
+  return true;
+}
+
+std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+
+struct KindName {
+  FaultKind kind;
+  std::string_view name;
+  int args;  // ':'-separated arguments after the name
+};
+constexpr std::array<KindName, 9> kKinds{{
+    {FaultKind::kDrop, "drop", 1},
+    {FaultKind::kBurst, "burst", 0},
+    {FaultKind::kDelay, "delay", 1},
+    {FaultKind::kDuplicate, "duplicate", 1},
+    {FaultKind::kReorder, "reorder", 1},
+    {FaultKind::kBitflip, "bitflip", 1},
+    {FaultKind::kFreeze, "freeze", 0},
+    {FaultKind::kEscLink, "esc-link", 0},
+    {FaultKind::kSensorBias, "sensor-bias", 2},
+}};
+
+// The shortest %g text that reads back as v.
+std::string fmt(double v) {
+  char buf[64];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
+
+std::string_view sensor_signal_name(std::size_t index) noexcept {
+  return index < kSensorSignalCount ? kSignalNames[index] : std::string_view{};
+}
+
+std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& error) {
+  const std::string_view whole = spec;
+  auto fail = [&](const std::string& why) -> std::optional<FaultSpec> {
+    error = "bad fault " + quoted(whole) + ": " + why +
+            " (expected drop:P, burst, delay:MS, duplicate:P, reorder:P, bitflip:P, freeze, "
+            "esc-link or sensor-bias:SIGNAL:VALUE, optionally @START-END in seconds)";
+    return std::nullopt;
+  };
+  if (spec.empty()) return fail("empty");
+  FaultSpec f;
+  const std::size_t at = spec.find('@');
+  if (at != std::string_view::npos) {
+    const std::string_view win = spec.substr(at + 1);
+    spec = spec.substr(0, at);
+    // START-END: both non-negative, so the first '-' separates them.
+    const std::size_t dash = win.find('-');
+    if (dash == std::string_view::npos) return fail("window " + quoted(win) + " is not START-END");
+    if (!parse_number(win.substr(0, dash), f.start_s) || !parse_number(win.substr(dash + 1), f.end_s)) {
+      return fail("window " + quoted(win) + " needs two numbers of seconds");
+    }
+    if (f.start_s < 0.0) return fail("window start is negative");
+    if (!(f.end_s > f.start_s)) return fail("window end must be after its start");
+  }
+  // name[:arg[:arg]]
+  std::array<std::string_view, 4> parts{};
+  std::size_t n = 0;
+  for (;;) {
+    const std::size_t c = spec.find(':');
+    if (n == parts.size()) return fail("too many ':' fields");
+    parts[n++] = spec.substr(0, c);
+    if (c == std::string_view::npos) break;
+    spec = spec.substr(c + 1);
+  }
+  const KindName* kind = nullptr;
+  for (const KindName& k : kKinds) {
+    if (k.name == parts[0]) kind = &k;
+  }
+  if (kind == nullptr) return fail("unknown fault " + quoted(parts[0]));
+  f.kind = kind->kind;
+  const int args = static_cast<int>(n) - 1;
+  if (args != kind->args) {
+    return fail(std::string(kind->name) + " takes " + std::to_string(kind->args) +
+                " argument(s), got " + std::to_string(args));
+  }
+  switch (f.kind) {
+    case FaultKind::kDrop:
+    case FaultKind::kDuplicate:
+    case FaultKind::kReorder:
+    case FaultKind::kBitflip:
+      if (!parse_number(parts[1], f.probability) || f.probability < 0.0 || f.probability > 1.0) {
+        return fail("probability " + quoted(parts[1]) + " is not a number in [0, 1]");
+      }
+      break;
+    case FaultKind::kDelay:
+      if (!parse_number(parts[1], f.delay_ms) || f.delay_ms <= 0.0 || f.delay_ms > 10000.0) {
+        return fail("delay " + quoted(parts[1]) + " is not a number of milliseconds in (0, 10000]");
+      }
+      break;
+    case FaultKind::kSensorBias: {
+      std::string_view sig = parts[1];
+      if (sig == "x") sig = "pos_x";
+      if (sig == "y") sig = "pos_y";
+      if (sig == "z") sig = "pos_z";
+      bool found = false;
+      for (std::size_t i = 0; i < kSensorSignalCount; ++i) {
+        if (kSignalNames[i] == sig) {
+          f.signal = i;
+          found = true;
+        }
+      }
+      if (!found) return fail("unknown sensor signal " + quoted(parts[1]));
+      if (!parse_number(parts[2], f.bias)) return fail("bias " + quoted(parts[2]) + " is not a number");
+      break;
+    }
+    case FaultKind::kBurst:
+    case FaultKind::kFreeze:
+    case FaultKind::kEscLink:
+      break;
+  }
+  return f;
+}
+
+std::string to_string(const FaultSpec& f) {
+  std::string s;
+  for (const KindName& k : kKinds) {
+    if (k.kind == f.kind) s = std::string(k.name);
+  }
+  switch (f.kind) {
+    case FaultKind::kDrop:
+    case FaultKind::kDuplicate:
+    case FaultKind::kReorder:
+    case FaultKind::kBitflip: s += ":" + fmt(f.probability); break;
+    case FaultKind::kDelay: s += ":" + fmt(f.delay_ms); break;
+    case FaultKind::kSensorBias:
+      s += ":" + std::string(sensor_signal_name(f.signal)) + ":" + fmt(f.bias);
+      break;
+    default: break;
+  }
+  if (f.start_s != 0.0 || std::isfinite(f.end_s)) {
+    s += "@" + fmt(f.start_s) + "-" + fmt(f.end_s);
+  }
+  return s;
+}
+
+}  // namespace windhover::sitl
