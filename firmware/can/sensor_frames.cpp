@@ -124,7 +124,11 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame) noexcept {
 void FrameSetReceiver::start_cycle_if_new(std::size_t slot, std::uint8_t counter,
                                           std::uint64_t rx_us, bool timed) noexcept {
   if (set_mask_ == 0) return;
-  const bool within_span = rx_us >= set_start_us_ && rx_us - set_start_us_ <= max_set_span_us_;
+  // Either side of the set's first frame: receive stamps of one set need not be in order (a
+  // SocketCAN port converts each receive batch's stamps with its own clock pair, so a frame of a
+  // later batch may read a few microseconds earlier).
+  const std::uint64_t apart = rx_us >= set_start_us_ ? rx_us - set_start_us_ : set_start_us_ - rx_us;
+  const bool within_span = apart <= max_set_span_us_;
   if (timed && !within_span) {
     abandon_partial_set();  // too long after the set's first frame: another cycle
     return;

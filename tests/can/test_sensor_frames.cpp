@@ -425,6 +425,30 @@ TEST(SensorReceiverWrapTest, SetSpanningMoreThanTheMaxSpanIsAbandoned) {
   EXPECT_TRUE(rx.take(out));
 }
 
+// Receive stamps of one set may step back a little (a SocketCAN port converts each batch's
+// kernel stamps with its own realtime/monotonic pair): the set is still one cycle. Found on vcan,
+// where such a set was abandoned and the two-process lockstep flight stalled.
+TEST(SensorReceiverWrapTest, StampsSteppingBackWithinTheSpanKeepTheSet) {
+  SensorReceiver rx;
+  SensorSample out;
+  const auto f = encode(make_sample(0.4), 3);
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    EXPECT_TRUE(windhover::can::accepted(rx.on_frame(at(f[i], 50'000 - (i < 2 ? 0 : 7))))) << i;
+  }
+  ASSERT_TRUE(rx.take(out));
+  EXPECT_NEAR(out.pos_m[0], make_sample(0.4).pos_m[0], 1e-3);
+  EXPECT_EQ(rx.counters().incomplete_snapshot, 0u);
+  // Beyond the span, backwards as forwards, the frames are not of one cycle.
+  const auto g = encode(make_sample(0.5), 4);
+  const std::uint64_t t0 = 1'000'000;
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    rx.on_frame(at(g[i], i == 0 ? t0 : t0 - SensorReceiver::kDefaultMaxSetSpan_us - 1));
+  }
+  EXPECT_FALSE(rx.take(out));
+  // Dropped twice: the lone 0x100 when 0x101 came, then 0x101..0x107 closed without it.
+  EXPECT_EQ(rx.counters().incomplete_snapshot, 2u);
+}
+
 // With receive times a duplicated frame is recognised as such and costs nothing.
 TEST(SensorReceiverWrapTest, DuplicateWithinTheSpanKeepsTheSet) {
   SensorReceiver rx;

@@ -6,7 +6,8 @@ set_tests_properties(wcet.host_json PROPERTIES LABELS "wcet" TIMEOUT 300)
 
 # On the Cortex-M7 image in QEMU: two runs give identical instruction counts, and every phase of
 # every tick stays within the configuration's budget [instructions per tick]: the measured worst
-# tick of the stream plus about 5 % (docs/timing.md). The paper's configuration (neuro) is far
+# tick of the stream plus about 5 % (docs/timing.md); the failsafe's tick guard (firmware/safety)
+# costs about 1 060 instructions of every tick. The paper's configuration (neuro) is far
 # above the 480 000 target (docs/timing.md says why).
 # The image is built in the cortex-m7 preset's tree (tools/test.sh builds that tree first; the
 # fixture configures and builds it when it is missing or stale).
@@ -17,7 +18,7 @@ add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;11500" "oracle;11500" "dob;12600" "rls;12800" "neuro;6300000")
+foreach(cfg IN ITEMS "nominal;12650" "oracle;12650" "dob;13750" "rls;13950" "neuro;6300000")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}
