@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev
   slurm-wlm munge
   libcminpack-dev valgrind
+  clang-14 libfuzzer-14-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 

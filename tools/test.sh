@@ -4,6 +4,8 @@
 # user-mode Linux once when the kernel has no CAN: tools/uml/run-in-uml.sh), then the math suite
 # and the neural-network, estimator and CAN (codec, candump reader) unit suites again under AddressSanitizer and
 # UndefinedBehaviorSanitizer.
+# Last, the libFuzzer targets (tests/fuzz, docs/fuzzing.md): a clang build of the fuzzers and
+# the code they reach, and a bounded, deterministic run of each (CTest label fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup-deps.sh
@@ -29,3 +31,10 @@ if [ -f tests/math/CMakeLists.txt ] && grep -q windhover_math_tests tests/math/C
     windhover_nn_tests windhover_estimation_tests windhover_can_tests
   ctest --preset asan -L 'math|unit' -j "$jobs"
 fi
+
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j "$jobs"
+rm -f build-fuzz/tests/fuzz/fuzz-report.txt
+ctest --preset fuzz -j "$jobs"
+# Executions, rate and coverage of each run.
+cat build-fuzz/tests/fuzz/fuzz-report.txt

@@ -1,8 +1,9 @@
-# Tests of the host tools: the weights file, the recorded-flight reader and training set
+# Tests of the host tools: the shared flying flags, the weights file, the recorded-flight reader and training set
 # (windhover-train), the lockstep flight behind windhover-sim --weights, and the plots.
 windhover_test(windhover_tools_tests
   SOURCES test_weights_file.cpp test_recorded_flight.cpp test_training_set.cpp test_metrics.cpp
-  LIBS windhover_train windhover_csv_log windhover_campaign
+          test_scenario_cli.cpp
+  LIBS windhover_train windhover_csv_log windhover_campaign windhover_cli
   LABELS tools unit)
 windhover_test(windhover_tools_flight_tests
   SOURCES test_lockstep_flight.cpp test_warm_start.cpp

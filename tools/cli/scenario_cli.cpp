@@ -1,10 +1,32 @@
 #include "tools/cli/scenario_cli.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <sstream>
 #include <vector>
 
 #include "tools/scenario/scenario_file.hpp"
 
 namespace windhover::tools {
+
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream range;
+  range << "[" << lo << ", " << hi << "]";
+  // CLI::Range alone admits "nan" (every comparison with NaN is false).
+  return CLI::Validator(
+      [lo, hi, r = range.str()](std::string& text) {
+        double v = 0.0;
+        const char* end = text.data() + text.size();
+        const auto parsed = std::from_chars(text.data(), end, v);
+        if (parsed.ec == std::errc::result_out_of_range) return "\"" + text + "\" is not in " + r;
+        if (parsed.ec != std::errc() || parsed.ptr != end || std::isnan(v)) {
+          return "\"" + text + "\" is not a number";
+        }
+        if (!(v >= lo && v <= hi)) return "\"" + text + "\" is not in " + r;
+        return std::string();
+      },
+      "NUMBER in " + range.str());
+}
 
 void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   app.add_option("--scenario", f.scenario_file,
@@ -43,7 +65,7 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   app.add_option("--seed", f.seed, "seed of the stochastic models (the wind noise)")
       ->capture_default_str();
   app.add_option("--duration", f.duration_s, "flight time [s]")
-      ->check(CLI::Range(0.01, 3600.0))
+      ->check(finite_range(0.01, 3600.0))
       ->capture_default_str();
   app.add_option("--mass-handover", f.mass_handover,
                  "on: the Z integrator is handed over bumplessly when the trained mass estimate "
@@ -67,7 +89,7 @@ void add_plant_flags(CLI::App& app, sitl::AirframeScale& s) {
     app.add_option(name, v,
                    std::string("true plant: ") + what +
                        " times this factor; the firmware still believes its own value")
-        ->check(CLI::Range(0.05, 20.0))
+        ->check(finite_range(0.05, 20.0))
         ->capture_default_str();
   };
   factor("--plant-mass-scale", s.mass, "mass m (without payload)");

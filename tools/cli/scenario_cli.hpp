@@ -27,6 +27,10 @@ struct ScenarioFlags {
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
 };
 
+/// A CLI11 check for a finite number in [lo, hi]: "not a number" for text that is none (NaN
+/// included), "not in [lo, hi]" for one outside (infinities included).
+CLI::Validator finite_range(double lo, double hi);
+
 /// --plant-mass-scale --plant-inertia-scale --plant-thrust-scale --plant-drag-scale
 /// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);

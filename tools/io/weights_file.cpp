@@ -158,17 +158,22 @@ bool read_weights_file(const std::string& path, EstimatorWeights& out, std::stri
     error = path + ": read error";
     return false;
   }
+  return parse_weights_text(text.str(), path, out, error);
+}
+
+bool parse_weights_text(std::string_view text, const std::string& source, EstimatorWeights& out,
+                        std::string& error) {
   json doc;
   try {
-    doc = json::parse(text.str());
+    doc = json::parse(text);
   } catch (const json::exception& e) {
     // parse_error carries the byte offset; out_of_range 406 is a number beyond double (1e999).
-    error = path + ": not a valid weights file: " + e.what();
+    error = source + ": not a valid weights file: " + e.what();
     return false;
   }
   std::string why;
   if (!weights_from_json(doc, out, why)) {
-    error = path + ": " + why;
+    error = source + ": " + why;
     return false;
   }
   return true;

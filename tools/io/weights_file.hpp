@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
 
 #include "firmware/estimation/estimator_bank.hpp"
 
@@ -50,6 +51,10 @@ bool weights_from_json(const nlohmann::json& doc, EstimatorWeights& out, std::st
 
 /// Reads and parses path; errors are prefixed with the path. out is unchanged on failure.
 bool read_weights_file(const std::string& path, EstimatorWeights& out, std::string& error);
+/// Parses the text of a weights file (what read_weights_file does after reading it); errors
+/// are prefixed with source. out is unchanged on failure.
+bool parse_weights_text(std::string_view text, const std::string& source, EstimatorWeights& out,
+                        std::string& error);
 
 /// Writes path (pretty-printed, numbers with round-trip precision).
 bool write_weights_file(const std::string& path, const EstimatorWeights& weights,

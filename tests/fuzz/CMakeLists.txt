@@ -1,0 +1,45 @@
+# libFuzzer targets (docs/fuzzing.md): built only by the `fuzz` preset (clang-14, WINDHOVER_FUZZ),
+# which configures nothing else under tests/. Every object of the build carries
+# -fsanitize=fuzzer-no-link,address,undefined (CMakePresets.json); the targets link libFuzzer.
+#
+# CTest runs each target for a bounded, deterministic number of inputs (label fuzz, about a
+# minute in all): a fixed seed, the seed corpus in corpus/<target>/ read-only, the inputs it
+# finds in the build tree. tests/fuzz/run_fuzzer.sh prints executions and coverage and appends
+# them to fuzz-report.txt, which tools/test.sh shows.
+
+# windhover_fuzzer(NAME RUNS N MAX_LEN L SOURCES a.cpp LIBS lib ...); NAME.dict beside, if any, is
+# its libFuzzer dictionary.
+add_custom_target(windhover_fuzzers)
+set(WINDHOVER_FUZZ_REPORT ${CMAKE_CURRENT_BINARY_DIR}/fuzz-report.txt)
+function(windhover_fuzzer name)
+  cmake_parse_arguments(F "" "RUNS;MAX_LEN" "SOURCES;LIBS" ${ARGN})
+  set(dict)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${name}.dict)
+  endif()
+  add_executable(fuzz_${name} ${F_SOURCES})
+  target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS} windhover_warnings)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(windhover_fuzzers fuzz_${name})
+  add_test(NAME fuzz.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${name}>
+            ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/work/${name}
+            ${WINDHOVER_FUZZ_REPORT} -runs=${F_RUNS} -max_len=${F_MAX_LEN} ${dict})
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+endfunction()
+
+windhover_fuzzer(raw_command RUNS 1000000 MAX_LEN 16
+  SOURCES fuzz_raw_command.cpp LIBS windhover_can)
+windhover_fuzzer(candump RUNS 50000 MAX_LEN 1024
+  SOURCES fuzz_candump.cpp LIBS windhover_candump)
+windhover_fuzzer(weights RUNS 25000 MAX_LEN 16384
+  SOURCES fuzz_weights.cpp LIBS windhover_weights)
+windhover_fuzzer(flight_csv RUNS 100000 MAX_LEN 4096
+  SOURCES fuzz_flight_csv.cpp ${PROJECT_SOURCE_DIR}/tools/train/recorded_flight.cpp)
+target_include_directories(fuzz_flight_csv PRIVATE ${PROJECT_SOURCE_DIR})
+windhover_fuzzer(scenario_file RUNS 50000 MAX_LEN 4096
+  SOURCES fuzz_scenario_file.cpp LIBS windhover_scenario_file)
+windhover_fuzzer(flying_cli RUNS 10000 MAX_LEN 512
+  SOURCES fuzz_flying_cli.cpp LIBS windhover_cli)
+windhover_fuzzer(sensor_frames RUNS 30000 MAX_LEN 1024
+  SOURCES fuzz_sensor_frames.cpp LIBS windhover_can)
