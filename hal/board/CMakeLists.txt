@@ -32,12 +32,19 @@ target_link_libraries(windhover-heap-control PRIVATE windhover_board_mps2 windho
 add_custom_command(TARGET windhover-fw POST_BUILD
   COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/cmake/image_report.py
           --image $<TARGET_FILE:windhover-fw> --size ${CMAKE_SIZE} --nm ${CMAKE_NM}
-          --objects ${PROJECT_BINARY_DIR} --root _ZN9windhover3app10FlightTask4stepEv
+          --objdump ${CMAKE_OBJDUMP}
+          --objects ${PROJECT_BINARY_DIR}
+          # The other images' own objects (the timing image has its own app_main).
+          --exclude-objects "windhover-wcet-image[.]dir|windhover-heap-control[.]dir"
+          --root _ZN9windhover3app10FlightTask4stepEv
+          --entry board_start --isr systick_handler --isr uart0_rx_handler
           --budget ${WINDHOVER_STACK_BUDGET}
           # The image's CanPort is the SLCAN port; its SerialLink the UART. The stage probe
-          # (timing builds) is not set in the flight image.
-          --indirect "FlightTask|EstimatorBank=_ZN9windhover3hal9SlcanPort(4send|7receive)E"
-          --indirect "SlcanPort=_ZN9windhover5board4Uart(9read_byte|5write)E"
+          # (timing builds) is not set in the flight image. The start-up's call through
+          # .init_array has no target (the image has no static constructors; checked).
+          --indirect "FlightTask|EstimatorBank|app_main=_ZN9windhover3hal9SlcanPort(4send|7receive)E"
+          --indirect "SlcanPort|app_main=_ZN9windhover5board4Uart(9read_byte|5write)E"
+          --indirect "board_start=-"
           --out ${PROJECT_BINARY_DIR}/image-report.json
   VERBATIM)
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include "tools/scenario/scenario_file.hpp"
@@ -185,8 +186,9 @@ std::vector<CampaignCase> campaign_cases(const Experiment& e, std::size_t index,
       if (cfg.reversible_rotors) set_reversible_escs(sc, *cfg.reversible_rotors);
       if (cfg.mass_handover) sc.estimator_settings.mass_handover = *cfg.mass_handover;
       if (cfg.plant_scale) sc.plant = sitl::scaled(sc.plant, *cfg.plant_scale);
-      std::vector<std::uint64_t> row_seeds = seeds;
-      if (!cfg.all_seeds && !seed_matters(sc) && row_seeds.size() > 1) row_seeds.resize(1);
+      // A flight the seed does not change is flown once: the first seed only.
+      std::span<const std::uint64_t> row_seeds(seeds);
+      if (!cfg.all_seeds && !seed_matters(sc)) row_seeds = row_seeds.first(std::min<std::size_t>(1, seeds.size()));
       for (std::uint64_t seed : row_seeds) {
         CampaignCase c;
         c.experiment = index;

@@ -77,6 +77,46 @@ std::vector<std::string> prepare_realtime(int rt_priority, int cpu) {
   return out;
 }
 
+namespace {
+long read_proc_long(const char* path) noexcept {
+  std::FILE* f = std::fopen(path, "r");
+  if (f == nullptr) return 0;
+  long v = 0;
+  if (std::fscanf(f, "%ld", &v) != 1) v = 0;
+  std::fclose(f);
+  return v;
+}
+}  // namespace
+
+RtPacer::RtPacer() {
+  if (sched_getscheduler(0) != SCHED_FIFO) return;
+  const long runtime_us = read_proc_long("/proc/sys/kernel/sched_rt_runtime_us");
+  const long period_us = read_proc_long("/proc/sys/kernel/sched_rt_period_us");
+  if (runtime_us <= 0 || period_us <= runtime_us) return;  // -1: no throttling
+  busy_limit_ns_ = static_cast<std::int64_t>(runtime_us) * 1000 / 2;
+  sleep_ns_ = static_cast<std::int64_t>(period_us - runtime_us) * 1000 + 10'000'000;
+  since_ = now_ns();
+}
+
+void RtPacer::rest() noexcept {
+  if (busy_limit_ns_ <= 0) return;
+  if (static_cast<std::int64_t>(now_ns() - since_) < busy_limit_ns_) return;
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(sleep_ns_ / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(sleep_ns_ % 1'000'000'000);
+  while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {
+  }
+  ++rests_;
+  since_ = now_ns();
+}
+
+std::string RtPacer::describe() const {
+  if (busy_limit_ns_ <= 0) return "real-time throttling: not pacing (no SCHED_FIFO or no limit)";
+  return "real-time throttling: slept " + std::to_string(sleep_ns_ / 1'000'000) + " ms between ticks after every " +
+         std::to_string(busy_limit_ns_ / 1'000'000) + " ms of running (" + std::to_string(rests_) +
+         " times), below the kernel's sched_rt_runtime_us";
+}
+
 CacheEvictor::CacheEvictor(std::size_t mib) : buf_(mib << 20, 0) {}
 
 void CacheEvictor::evict() noexcept {

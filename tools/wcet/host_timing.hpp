@@ -31,6 +31,26 @@ class ClockProbe final : public CountingProbe {
 /// What the process was allowed: each line says what was asked and what happened.
 std::vector<std::string> prepare_realtime(int rt_priority, int cpu);
 
+/// Keeps a SCHED_FIFO replay under the kernel's real-time throttling: Linux lets real-time tasks
+/// run sched_rt_runtime_us of every sched_rt_period_us (950 ms of 1 s by default) and then
+/// stops them for the rest of the period, which a replay that never sleeps would see as a tick
+/// of ~50 ms. rest() (called between ticks, outside the timed step) sleeps for the throttled
+/// share of a period after every half of the allowed runtime. Does nothing without SCHED_FIFO
+/// or when the limit is off (-1).
+class RtPacer {
+ public:
+  RtPacer();
+  void rest() noexcept;
+  [[nodiscard]] bool active() const noexcept { return busy_limit_ns_ > 0; }
+  [[nodiscard]] std::string describe() const;
+
+ private:
+  std::int64_t busy_limit_ns_ = 0;
+  std::int64_t sleep_ns_ = 0;
+  std::uint64_t since_ = 0;
+  std::uint64_t rests_ = 0;
+};
+
 /// Writes one byte per cache line of a buffer larger than the last-level cache.
 class CacheEvictor {
  public:

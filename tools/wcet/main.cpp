@@ -191,7 +191,11 @@ int main(int argc, char** argv) {
   ww::CostTable table;
   std::vector<std::string> phases;
   ww::ReplayOptions opt;
-  if (evictor) opt.before_step = [&evictor] { evictor->evict(); };
+  ww::RtPacer pacer;
+  opt.before_step = [&evictor, &pacer] {
+    pacer.rest();
+    if (evictor) evictor->evict();
+  };
   const std::uint64_t mismatches = ww::replay(
       scfg, stream, &probe, &probe, opt, [&](std::uint64_t k, const ww::TickPhase& p) {
         std::array<double, hal::kStageCount> st{};
@@ -247,6 +251,7 @@ int main(int argc, char** argv) {
   std::printf("windhover-wcet --target host: %llu ticks of %zu episodes%s\n",
               static_cast<unsigned long long>(all.n), stream.episodes.size(), cold ? " (cold cache)" : "");
   for (const std::string& line : rt) std::printf("  %s\n", line.c_str());
+  std::printf("  %s\n", pacer.describe().c_str());
   std::printf("replay: every rotor command equals the recording's\n");
   std::printf("tick [us]: min %.2f  median %.2f  p99 %.2f  p99.9 %.2f  max %.2f\n", all.min, all.median,
               all.p99, all.p999, all.max);

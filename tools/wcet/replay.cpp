@@ -76,13 +76,13 @@ std::string_view name(PhaseCategory c) noexcept {
     case PhaseCategory::kOnline: return "online";
     case PhaseCategory::kCollecting: return "collecting";
     case PhaseCategory::kHeld: return "snapshot_missed_held";
-    case PhaseCategory::kNominal: return "nominal";
+    case PhaseCategory::kBaseline: return "baseline_update";
   }
   return "unknown";
 }
 
 PhaseCategory category(const TickPhase& p) noexcept {
-  if (!p.neuro) return p.snapshot ? PhaseCategory::kNominal : PhaseCategory::kHeld;
+  if (!p.neuro) return p.snapshot ? PhaseCategory::kBaseline : PhaseCategory::kHeld;
   if (!p.snapshot) return PhaseCategory::kHeld;
   if (p.reset[0] || p.reset[1] || p.reset[2]) return PhaseCategory::kReset;
   if (p.units[1] > 0) return PhaseCategory::kOfflineSolve;
@@ -100,7 +100,19 @@ PhaseCategory category(const TickPhase& p) noexcept {
 }
 
 std::string describe(const TickPhase& p) {
-  if (!p.neuro) return p.snapshot ? "nominal" : "snapshot missed";
+  if (!p.neuro) {
+    // The baselines have one phase: the same update every tick (nominal: none at all).
+    const std::string est(estimation::name(p.estimator));
+    if (!p.snapshot) return est + ": snapshot missed, estimates held";
+    switch (p.estimator) {
+      case estimation::Mode::kNominal: return "nominal: no estimator (the nominal model)";
+      case estimation::Mode::kOracle: return "oracle: the true parameters";
+      case estimation::Mode::kDob: return "dob: disturbance-observer update";
+      case estimation::Mode::kRls: return "rls: recursive-least-squares update";
+      case estimation::Mode::kNeuro: break;
+    }
+    return est;
+  }
   if (!p.snapshot) return "snapshot missed: estimates held";
   std::string out;
   auto add = [&out](const std::string& part) {
@@ -125,7 +137,8 @@ std::string describe(const TickPhase& p) {
     if (p.before[i] == kOnline && !p.reset[i]) {
       online += std::string(online.empty() ? "" : ", ") + kNet[i] + " " + std::to_string(p.trials[i]) + " trials";
     }
-    if (p.before[i] == kCollect) collecting += std::string(collecting.empty() ? "" : ", ") + kNet[i];
+    // A network whose collection ends this tick starts its offline training in it (listed above).
+    if (p.before[i] == kCollect && static_cast<int>(i) != p.batch_owner) collecting += std::string(collecting.empty() ? "" : ", ") + kNet[i];
     if (p.reset[i]) add(std::string("protection_reset[") + kNet[i] + "] -> nominal, collecting");
   }
   if (!online.empty()) add("online[" + online + "]");
@@ -161,7 +174,8 @@ std::uint64_t replay(const StreamConfig& cfg, const Stream& s, hal::StageProbe* 
     if (!timed) continue;
     const Snap after = snap(*fc);
     TickPhase ph;
-    ph.neuro = fc->estimator().mode() == estimation::Mode::kNeuro;
+    ph.estimator = fc->estimator().mode();
+    ph.neuro = ph.estimator == estimation::Mode::kNeuro;
     ph.snapshot = after.missed == before.missed;
     ph.before = before.phase;
     ph.after = after.phase;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "firmware/estimation/estimator_slot.hpp"
 #include "hal/stage_probe.hpp"
 #include "tools/wcet/stream.hpp"
 
@@ -17,6 +18,7 @@ namespace windhover::tools::wcet {
 struct TickPhase {
   bool snapshot = true;           ///< a sensor snapshot arrived (else the estimates are held)
   bool neuro = false;
+  estimation::Mode estimator = estimation::Mode::kNeuro;  ///< what runs in the slot
   std::array<std::uint8_t, 3> before{};  ///< EstimatorPhase of mass, X, Y before the tick
   std::array<std::uint8_t, 3> after{};
   std::array<std::uint8_t, 3> trials{};  ///< online mu trials this tick
@@ -29,7 +31,7 @@ struct TickPhase {
 /// Categories for the per-phase table (a tick is in the first that applies).
 enum class PhaseCategory : std::uint8_t {
   kReset, kOfflineSolve, kOfflineAccumulate, kOfflineTrial, kOnlineAllTrials, kOnline,
-  kCollecting, kHeld, kNominal,
+  kCollecting, kHeld, kBaseline,  ///< kBaseline: a slot without learning phases (nominal, oracle, dob, rls)
 };
 inline constexpr std::size_t kPhaseCategoryCount = 9;
 std::string_view name(PhaseCategory c) noexcept;

@@ -154,6 +154,7 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
     }
     ph.snapshot = q[12] != 0;
     ph.neuro = q[13] != 0;
+    ph.estimator = stream.estimator;
     ph.units = {entries[static_cast<std::size_t>(hal::Stage::kTrainAccumulate)],
                 entries[static_cast<std::size_t>(hal::Stage::kTrainSolve)],
                 entries[static_cast<std::size_t>(hal::Stage::kTrainTrial)]};
