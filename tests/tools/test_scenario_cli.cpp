@@ -2,8 +2,13 @@
 // found, and the messages of refused numbers.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "tools/cli/scenario_cli.hpp"
 
@@ -60,4 +65,33 @@ TEST(ScenarioCli, ValidDurationsStillPass) {
     EXPECT_EQ(parse({"--duration", text, "--plant-mass-scale", "1.5"}, flags), "") << text;
     EXPECT_DOUBLE_EQ(wt::to_scenario(flags).duration_s, std::stod(text));
   }
+}
+
+// A scenario file's faults fly unless --fault is given, which replaces them.
+TEST(ScenarioCli, FaultFlagReplacesTheFilesFaults) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("windhover-faults-" + std::to_string(::getpid()) + ".toml");
+  {
+    std::ofstream out(file);
+    out << "windhover_scenario = 1\nfaults = [\"burst@5-5.2\", \"freeze@6-15\"]\n";
+  }
+  {
+    wt::ScenarioFlags flags;
+    ASSERT_EQ(parse({"--scenario", file.string()}, flags), "");
+    const wt::Scenario sc = wt::to_scenario(flags);
+    ASSERT_EQ(sc.faults.size(), 2u);
+    EXPECT_EQ(windhover::sitl::to_string(sc.faults[1]), "freeze@6-15");
+  }
+  {
+    wt::ScenarioFlags flags;
+    ASSERT_EQ(parse({"--scenario", file.string(), "--fault", "drop:0.1@0-15"}, flags), "");
+    const wt::Scenario sc = wt::to_scenario(flags);
+    ASSERT_EQ(sc.faults.size(), 1u);
+    EXPECT_EQ(windhover::sitl::to_string(sc.faults[0]), "drop:0.1@0-15");
+  }
+  {
+    wt::ScenarioFlags flags;
+    EXPECT_NE(parse({"--fault", "drop:2"}, flags).find("not a number in [0, 1]"), std::string::npos);
+  }
+  std::filesystem::remove(file);
 }

@@ -64,7 +64,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"malformed-unclosed.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-duplicate.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-value.toml", "2:", "malformed TOML"},
-                      BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"}),
+                      BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"},
+                      BadFile{"bad-fault-spec.toml", "2:28: faults[1]", "probability '1.5' is not a number in [0, 1]"},
+                      BadFile{"wrong-type-fault.toml", "3:26: faults[1]", "expected a fault SPEC string, got an integer"}),
     [](const auto& param_info) {
       std::string n = param_info.param.file;
       n = n.substr(0, n.size() - 5);
@@ -184,6 +186,29 @@ mass_max_kg = 5
   EXPECT_EQ(sc.gains.x.kp, 6.0);
   EXPECT_EQ(sc.estimator, estimation::Mode::kNeuro);
   EXPECT_EQ(sc.estimator_settings.mass_max_kg, 5.0);
+}
+
+// faults: the fault-injection issue's specs, flown on the flight task's link (docs/faults.md).
+TEST(ScenarioFile, FaultsAreReadAndFlown) {
+  const std::string text = R"(windhover_scenario = 1
+duration_s = 4
+faults = ["burst@1-2", "sensor-bias:pos_z:0.5@0-0.5"]
+)";
+  const tools::Scenario sc = tools::parse_scenario_text(text, "inline.toml").scenario;
+  ASSERT_EQ(sc.faults.size(), 2u);
+  EXPECT_EQ(sitl::to_string(sc.faults[0]), "burst@1-2");
+  EXPECT_EQ(sc.faults[1].kind, sitl::FaultKind::kSensorBias);
+  const tools::RunResult r = tools::run_scenario(sc);
+  // A second without sensor frames is beyond the sensor timeout: hold, for lost sensors.
+  ASSERT_TRUE(r.failsafe.engaged());
+  EXPECT_EQ(r.failsafe.transition(0).reason, safety::Reason::kSensorMissing);
+  EXPECT_NEAR(static_cast<double>(r.failsafe.transition(0).tick) * 0.01, 1.25, 0.02);
+  EXPECT_GT(r.faults.dropped, 0u);
+  EXPECT_EQ(r.audit.out_of_range, 0u);
+  // Without the faults the same file flies nominal throughout.
+  tools::Scenario clean = sc;
+  clean.faults.clear();
+  EXPECT_FALSE(tools::run_scenario(clean).failsafe.engaged());
 }
 
 TEST(ScenarioFile, ShippedExamplesLoad) {

@@ -1,5 +1,7 @@
 #include "tools/scenario/scenario_file.hpp"
 
+#include "sitl/fault_spec.hpp"
+
 #include <array>
 
 #include <toml++/toml.h>
@@ -448,6 +450,22 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
   if (auto v = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) sc.seed = static_cast<std::uint64_t>(*v);
   const std::optional<std::string> esc = r.choice("esc", {"reversible", "forward-only"});
   if (esc) sc.vehicle.reversible_rotors = *esc == "reversible";
+
+  // Injected faults on the flight task's link (docs/faults.md), one SPEC string each; the
+  // windows are in flight seconds and the draws are seeded by seed.
+  if (const toml::array* a = r.array("faults")) {
+    if (a->size() > 64) r.fail("faults", "at most 64 entries, got " + std::to_string(a->size()));
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& n = *a->get(i);
+      const std::string key = "faults[" + std::to_string(i) + "]";
+      const auto* spec = n.as_string();
+      if (spec == nullptr) r.fail_at(n.source(), key, std::string("expected a fault SPEC string, got ") + Reader::type_name(n));
+      std::string error;
+      const std::optional<sitl::FaultSpec> f = sitl::parse_fault_spec(spec->get(), error);
+      if (!f) r.fail_at(n.source(), key, error);
+      sc.faults.push_back(*f);
+    }
+  }
 
   if (const toml::table* t = r.subtable("vehicle")) {
     Reader v(*t, "vehicle", file);
