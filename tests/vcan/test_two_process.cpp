@@ -491,6 +491,9 @@ TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
 
 TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
   const fs::path dir = testing::test_dir("realtime");
+  // The same flight in lockstep, in process: the reference the real-time flight is held to.
+  ASSERT_EQ(testing::run({bin("windhover-sim"), "--json"}, dir / "sim.json", dir / "sim.err", seconds(120)), 0);
+  const nlohmann::json lockstep = read_json(dir / "sim.json");
   Child fc(fc_cmd(dir, "realtime"), dir / "fc.json", dir / "fc.err");
   ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
   Child plant(plant_cmd("realtime"), dir / "plant.json", dir / "plant.err");
@@ -508,7 +511,10 @@ TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
             << "  plant: publish " << prt["publish"].dump() << "\n"
             << "  plant: command window " << prt["command_window"].dump() << ", stale ticks "
             << prt["stale_ticks"] << "\n"
-            << "  tracking: mse_t " << p["mse_t"] << " max_t " << p["max_t"] << "\n";
+            << "  tracking: mse_t " << p["mse_t"] << " max_t " << p["max_t"] << " (lockstep "
+            << lockstep["mse_t"] << ", " << lockstep["max_t"] << "), fc ticks fresh "
+            << f["failsafe"]["ticks"]["fresh"] << " late " << f["failsafe"]["ticks"]["late"]
+            << " predicted " << f["failsafe"]["ticks"]["predicted"] << "\n";
   ::testing::Test::RecordProperty("fc_late_ticks", frt["late_ticks"].get<int>());
   ::testing::Test::RecordProperty("fc_worst_lateness_us", frt["worst_lateness_us"].get<int>());
   ::testing::Test::RecordProperty("plant_late_ticks", prt["publish"]["late_ticks"].get<int>());
@@ -521,14 +527,25 @@ TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
   EXPECT_EQ(p["esc"]["timeouts"], 0);  // the fc never went silent for 200 ms
   // Late commands are applied a tick late; most ticks must still get theirs in time.
   EXPECT_LT(prt["stale_ticks"].get<double>(), 0.2 * 1500);
-  // The tracking result is reported, not bounded: under user-mode Linux a host scheduling stall
-  // of tens of milliseconds holds a command for several ticks, and the nominal controller's
-  // transient after the payload step (the lockstep run: max_t 9.21 m, rotors near their
-  // limits) has been seen to diverge from one (max_t 133 m after a 24 ms stall). That is a
-  // property of the loop under timing faults, to be tested with fault injection, not of the
-  // SocketCAN path this test is about. Here: the flight completes with finite numbers.
-  EXPECT_TRUE(std::isfinite(p["max_t"].get<double>()));
-  EXPECT_TRUE(std::isfinite(p["mse_t"].get<double>()));
+  // Tracking within 25 % of the lockstep flight. Under user-mode Linux on a loaded host a
+  // scheduling stall holds the fc for tens of milliseconds (worst lateness up to 133 ms, up to
+  // 161 stale ticks of 1500 seen); the tick guard predicts such ticks from the last state and
+  // holds the integrators (docs/failsafe.md), which keeps the flight on the lockstep path.
+  // Ten runs in one UML boot at load average 6-7 (docs/failsafe.md, "Real-time flights"):
+  // max_t 9.25-9.66 m and mse_t 3.08-3.23 against lockstep 9.21 and 3.19 (p99 lateness is
+  // counted up to 100 ms). Before the guard, three runs gave max_t 9.24-22.46 and one diverged
+  // (133 m).
+  const double margin = 1.25;
+  EXPECT_LE(p["max_t"].get<double>(), margin * lockstep["max_t"].get<double>());
+  EXPECT_LE(p["mse_t"].get<double>(), margin * lockstep["mse_t"].get<double>());
+  // The failsafe must not engage during the flight. After the plant's last snapshot (15 s) the fc
+  // runs on until its idle exit and loses its sensors: the hold then engages one sensor timeout
+  // later, as it should.
+  const nlohmann::json& fs = f["failsafe"];
+  if (fs["engaged"].get<bool>()) {
+    EXPECT_GE(fs["engaged_at_s"].get<double>(), 15.0) << fs.dump();
+    EXPECT_EQ(fs["reason"], "sensor_missing") << fs.dump();
+  }
 }
 
 // An error frame is the controller speaking: on one interface both processes share it, so a
