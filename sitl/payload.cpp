@@ -2,30 +2,13 @@
 
 #include <cmath>
 
+#include "sitl/breakpoints.hpp"
+
 namespace windhover::sitl {
 
 double total_mass_kg(PayloadProfile p, double m, double t) noexcept {
   return total_mass_kg(PayloadParams{p}, m, t);
 }
-
-namespace {
-
-double breakpoint_mass(const PayloadParams& p, double t) noexcept {
-  const std::size_t n = p.breakpoint_count < kMaxMassBreakpoints ? p.breakpoint_count : kMaxMassBreakpoints;
-  if (n == 0) return 0.0;
-  if (t <= p.breakpoints[0].t_s) return p.breakpoints[0].added_kg;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    const MassBreakpoint& a = p.breakpoints[i];
-    const MassBreakpoint& b = p.breakpoints[i + 1];
-    if (t < b.t_s) {
-      const double h = b.t_s - a.t_s;
-      return h > 0.0 ? a.added_kg + (t - a.t_s) / h * (b.added_kg - a.added_kg) : b.added_kg;
-    }
-  }
-  return p.breakpoints[n - 1].added_kg;
-}
-
-}  // namespace
 
 double total_mass_kg(const PayloadParams& p, double m, double t) noexcept {
   const double added = std::isfinite(p.added_kg) ? p.added_kg : p.added_ratio * m;
@@ -54,7 +37,9 @@ double total_mass_kg(const PayloadParams& p, double m, double t) noexcept {
     case PayloadProfile::kDrop:
       if (t < p.drop_s) extra = added;
       break;
-    case PayloadProfile::kBreakpoints: extra = breakpoint_mass(p, t); break;
+    case PayloadProfile::kBreakpoints:
+      extra = interpolate_breakpoints(p.breakpoints, p.breakpoint_count, &MassBreakpoint::added_kg, t);
+      break;
   }
   const double total = m + extra;
   return total > 0.0 ? total : 0.0;

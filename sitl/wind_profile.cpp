@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sitl/breakpoints.hpp"
+
 namespace windhover::sitl {
 
 std::uint64_t GaussianNoise::next_u64() noexcept {
@@ -48,18 +50,7 @@ double PaperWind::mean_v20_mps(double t) const noexcept {
     return v;
   }
   if (p_.profile == WindProfile::kBreakpoints) {
-    const std::size_t n = p_.breakpoint_count < kMaxWindBreakpoints ? p_.breakpoint_count : kMaxWindBreakpoints;
-    if (n == 0) return 0.0;
-    if (t <= p_.breakpoints[0].t_s) return p_.breakpoints[0].v20_mps;
-    for (std::size_t i = 0; i + 1 < n; ++i) {
-      const WindBreakpoint& a = p_.breakpoints[i];
-      const WindBreakpoint& b = p_.breakpoints[i + 1];
-      if (t < b.t_s) {
-        const double h = b.t_s - a.t_s;
-        return h > 0.0 ? a.v20_mps + (t - a.t_s) / h * (b.v20_mps - a.v20_mps) : b.v20_mps;
-      }
-    }
-    return p_.breakpoints[n - 1].v20_mps;
+    return interpolate_breakpoints(p_.breakpoints, p_.breakpoint_count, &WindBreakpoint::v20_mps, t);
   }
   if (p_.profile == WindProfile::kNone || t < p_.onset_s) return 0.0;
   if (p_.profile == WindProfile::kStep) return p_.v20_mps;

@@ -34,56 +34,43 @@ Real dob_bandwidth_rule_radps(Real kp, Real kd, Real ts_s) noexcept {
 }
 
 void DisturbanceObserver::configure(const BankConfig& bank, const DobConfig& cfg) noexcept {
-  lim_ = baseline_limits(bank);
+  output_.configure(bank);
   for (std::size_t i = 0; i < 3; ++i) {
     const Real a = Real(1.0) - std::exp(-cfg.bandwidth_radps[i] * cfg.ts_s);
     // A bandwidth or period that is not a positive number leaves the axis at its prior.
     gain_[i] = finite(a) && a > Real(0.0) ? (a < Real(1.0) ? a : Real(1.0)) : Real(0.0);
   }
   d_ = {};
-  out_ = {lim_.nominal_mass_kg, Real(0.0), Real(0.0)};
-  cnt_ = BaselineCounters{};
 }
 
-BaselineEstimates DisturbanceObserver::hold() noexcept {
-  ++cnt_.held_ticks;
-  return out_;
-}
+BaselineEstimates DisturbanceObserver::hold() noexcept { return output_.hold(); }
 
 BaselineEstimates DisturbanceObserver::step(const PeriodData& p) noexcept {
-  const ModelLimits& m = lim_.model;
+  const BaselineLimits& lim = output_.limits();
+  const ModelLimits& m = lim.model;
   // Z: the residual of the nominal model relative to the nominal specific force of the
   // period's thrust; the sample gate is the neural mass target's (which also makes the thrust
   // and the specific force positive).
-  if (count_sample(mass_target(p, m), cnt_.mass)) {
+  output_.mass(mass_target(p, m), [&](BaselineChannelCounters& c) {
     const Real thrust = m.thrust_coeff * p.u1_rad2ps2 * mean_cos_tilt(p);  // b u1 c [N]
-    const Real nominal_sf = thrust / lim_.nominal_mass_kg;                  // [m/s^2]
+    const Real nominal_sf = thrust / lim.nominal_mass_kg;                   // [m/s^2]
     const Real residual = p.acc_mps2[2] + m.gravity_mps2 - nominal_sf;     // d_z [m/s^2]
-    if (observe(d_[2], gain_[2], residual / nominal_sf, cnt_.mass)) {
-      const math::Guarded<Real> mass =
-          math::safe_div(lim_.nominal_mass_kg, Real(1.0) + d_[2], out_.mass_kg, kMinGainRatio);
-      cnt_.mass.projected += mass.intervened ? 1u : 0u;
-      out_.mass_kg = protect(mass.value, out_.mass_kg, lim_.mass_step_kg, lim_.mass_min_kg,
-                             lim_.mass_max_kg, cnt_.mass);
-    } else {
-      out_.mass_kg = protect(lim_.nominal_mass_kg, out_.mass_kg, lim_.mass_step_kg,
-                             lim_.mass_min_kg, lim_.mass_max_kg, cnt_.mass);
-    }
-  }
+    if (!observe(d_[2], gain_[2], residual / nominal_sf, c)) return lim.nominal_mass_kg;
+    const math::Guarded<Real> mass = math::safe_div(
+        lim.nominal_mass_kg, Real(1.0) + d_[2], output_.estimates().mass_kg, kMinGainRatio);
+    c.projected += mass.intervened ? 1u : 0u;
+    return mass.value;
+  });
   // X and Y: the residuals are the targets (22), (23) themselves.
-  const Target tx = dist_x_target(p, m);
-  if (count_sample(tx, cnt_.dist_x)) {
-    (void)observe(d_[0], gain_[0], tx.value, cnt_.dist_x);
-    out_.dist_x_mps2 = protect(d_[0], out_.dist_x_mps2, lim_.dist_step_mps2, -lim_.dist_max_mps2,
-                               lim_.dist_max_mps2, cnt_.dist_x);
-  }
-  const Target ty = dist_y_target(p, m);
-  if (count_sample(ty, cnt_.dist_y)) {
-    (void)observe(d_[1], gain_[1], ty.value, cnt_.dist_y);
-    out_.dist_y_mps2 = protect(d_[1], out_.dist_y_mps2, lim_.dist_step_mps2, -lim_.dist_max_mps2,
-                               lim_.dist_max_mps2, cnt_.dist_y);
-  }
-  return out_;
+  const auto observer = [this](std::size_t i) {
+    return [this, i](Real target, BaselineChannelCounters& c) {
+      (void)observe(d_[i], gain_[i], target, c);
+      return d_[i];
+    };
+  };
+  output_.dist<0>(dist_x_target(p, m), observer(0));
+  output_.dist<1>(dist_y_target(p, m), observer(1));
+  return output_.estimates();
 }
 
 }  // namespace windhover::estimation

@@ -56,7 +56,7 @@ class DisturbanceObserver {
   /// A tick without period data: the estimates are held.
   BaselineEstimates hold() noexcept;
 
-  [[nodiscard]] const BaselineCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] const BaselineCounters& counters() const noexcept { return output_.counters(); }
   /// The observer gain a of an axis (0 x, 1 y, 2 z).
   [[nodiscard]] Real gain(int axis) const noexcept { return gain_[static_cast<std::size_t>(axis)]; }
   /// The observer state of an axis: X, Y the disturbance acceleration [m/s^2]; Z rho, the
@@ -64,11 +64,9 @@ class DisturbanceObserver {
   [[nodiscard]] Real disturbance_mps2(int axis) const noexcept { return d_[static_cast<std::size_t>(axis)]; }
 
  private:
-  BaselineLimits lim_{};
+  BaselineOutput output_{};
   std::array<Real, 3> gain_{};
   std::array<Real, 3> d_{};
-  BaselineEstimates out_{};
-  BaselineCounters cnt_{};
 };
 
 }  // namespace windhover::estimation

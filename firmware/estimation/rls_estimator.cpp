@@ -37,50 +37,39 @@ bool ScalarRls::update(Real phi, Real y, BaselineChannelCounters& c) noexcept {
 }
 
 void RlsEstimator::configure(const BankConfig& bank, const RlsConfig& cfg) noexcept {
-  lim_ = baseline_limits(bank);
-  const Real inv_lo = Real(1.0) / lim_.mass_max_kg;
-  const Real inv_hi = Real(1.0) / lim_.mass_min_kg;
+  output_.configure(bank);
+  const BaselineLimits& lim = output_.limits();
+  const Real inv_lo = Real(1.0) / lim.mass_max_kg;
+  const Real inv_hi = Real(1.0) / lim.mass_min_kg;
   const Real inv_span = inv_hi - inv_lo;
-  inv_mass_.configure(Real(1.0) / lim_.nominal_mass_kg, inv_span * inv_span, inv_lo, inv_hi,
+  inv_mass_.configure(Real(1.0) / lim.nominal_mass_kg, inv_span * inv_span, inv_lo, inv_hi,
                       cfg.lambda_mass);
-  const Real d_span = Real(2.0) * lim_.dist_max_mps2;
-  dist_x_.configure(Real(0.0), d_span * d_span, -lim_.dist_max_mps2, lim_.dist_max_mps2,
+  const Real d_span = Real(2.0) * lim.dist_max_mps2;
+  dist_x_.configure(Real(0.0), d_span * d_span, -lim.dist_max_mps2, lim.dist_max_mps2,
                     cfg.lambda_dist);
-  dist_y_.configure(Real(0.0), d_span * d_span, -lim_.dist_max_mps2, lim_.dist_max_mps2,
+  dist_y_.configure(Real(0.0), d_span * d_span, -lim.dist_max_mps2, lim.dist_max_mps2,
                     cfg.lambda_dist);
-  out_ = {lim_.nominal_mass_kg, Real(0.0), Real(0.0)};
-  cnt_ = BaselineCounters{};
 }
 
-BaselineEstimates RlsEstimator::hold() noexcept {
-  ++cnt_.held_ticks;
-  return out_;
-}
+BaselineEstimates RlsEstimator::hold() noexcept { return output_.hold(); }
 
 BaselineEstimates RlsEstimator::step(const PeriodData& p) noexcept {
-  const ModelLimits& m = lim_.model;
-  if (count_sample(mass_target(p, m), cnt_.mass)) {
+  const ModelLimits& m = output_.limits().model;
+  output_.mass(mass_target(p, m), [&](BaselineChannelCounters& c) {
     const Real thrust = m.thrust_coeff * p.u1_rad2ps2 * mean_cos_tilt(p);  // b u1 c [N]
-    (void)inv_mass_.update(thrust, p.acc_mps2[2] + m.gravity_mps2, cnt_.mass);
+    (void)inv_mass_.update(thrust, p.acc_mps2[2] + m.gravity_mps2, c);
     // theta is projected onto [1/m_max, 1/m_min], so the division is regular; guarded anyway.
-    const math::Guarded<Real> mass =
-        math::safe_div(Real(1.0), inv_mass_.value(), out_.mass_kg);
-    out_.mass_kg = protect(mass.value, out_.mass_kg, lim_.mass_step_kg, lim_.mass_min_kg,
-                           lim_.mass_max_kg, cnt_.mass);
-  }
-  const Target tx = dist_x_target(p, m);
-  if (count_sample(tx, cnt_.dist_x)) {
-    (void)dist_x_.update(Real(1.0), tx.value, cnt_.dist_x);
-    out_.dist_x_mps2 = protect(dist_x_.value(), out_.dist_x_mps2, lim_.dist_step_mps2,
-                               -lim_.dist_max_mps2, lim_.dist_max_mps2, cnt_.dist_x);
-  }
-  const Target ty = dist_y_target(p, m);
-  if (count_sample(ty, cnt_.dist_y)) {
-    (void)dist_y_.update(Real(1.0), ty.value, cnt_.dist_y);
-    out_.dist_y_mps2 = protect(dist_y_.value(), out_.dist_y_mps2, lim_.dist_step_mps2,
-                               -lim_.dist_max_mps2, lim_.dist_max_mps2, cnt_.dist_y);
-  }
-  return out_;
+    return math::safe_div(Real(1.0), inv_mass_.value(), output_.estimates().mass_kg).value;
+  });
+  const auto rls = [](ScalarRls& r) {
+    return [&r](Real target, BaselineChannelCounters& c) {
+      (void)r.update(Real(1.0), target, c);
+      return r.value();
+    };
+  };
+  output_.dist<0>(dist_x_target(p, m), rls(dist_x_));
+  output_.dist<1>(dist_y_target(p, m), rls(dist_y_));
+  return output_.estimates();
 }
 
 }  // namespace windhover::estimation

@@ -66,18 +66,16 @@ class RlsEstimator {
   BaselineEstimates step(const PeriodData& period) noexcept;
   BaselineEstimates hold() noexcept;
 
-  [[nodiscard]] const BaselineCounters& counters() const noexcept { return cnt_; }
+  [[nodiscard]] const BaselineCounters& counters() const noexcept { return output_.counters(); }
   [[nodiscard]] const ScalarRls& inverse_mass() const noexcept { return inv_mass_; }
   [[nodiscard]] const ScalarRls& dist_x() const noexcept { return dist_x_; }
   [[nodiscard]] const ScalarRls& dist_y() const noexcept { return dist_y_; }
 
  private:
-  BaselineLimits lim_{};
+  BaselineOutput output_{};
   ScalarRls inv_mass_{};
   ScalarRls dist_x_{};
   ScalarRls dist_y_{};
-  BaselineEstimates out_{};
-  BaselineCounters cnt_{};
 };
 
 }  // namespace windhover::estimation

@@ -18,7 +18,7 @@ seeds="tests/fuzz/corpus/$target"
 [ -x "$fuzzer" ] || { echo "long_run.sh: $fuzzer not built (cmake --build --preset fuzz)" >&2; exit 2; }
 [ -d "$seeds" ] || { echo "long_run.sh: no seed corpus $seeds" >&2; exit 2; }
 dict=()
-[ -f "tests/fuzz/$target.dict" ] && dict=(-dict="tests/fuzz/$target.dict")
+[ -f "tests/fuzz/$target.dict" ] && dict=(-dict="$PWD/tests/fuzz/$target.dict")
 if [ "$merge" -eq 1 ]; then
   dir="${2:-build-fuzz/tests/fuzz/long/$target}"
   "$fuzzer" -merge=1 "$seeds" "$dir/corpus"
@@ -27,10 +27,13 @@ fi
 seconds="$2"
 dir="${3:-build-fuzz/tests/fuzz/long/$target}"
 mkdir -p "$dir/corpus" "$dir/artifacts"
+# Absolute paths: a harness may change its working directory (fuzz_flying_cli does).
+dir="$(realpath "$dir")"
+seeds="$(realpath "$seeds")"
 max_len="$(sed -n "s/^windhover_fuzzer($target RUNS [0-9]* MAX_LEN \([0-9]*\).*/\1/p" tests/fuzz/CMakeLists.txt)"
 "$fuzzer" -seed="${FUZZ_SEED:-0}" -timeout=10 -print_final_stats=1 -max_total_time="$seconds" \
   -max_len="${max_len:-4096}" "${dict[@]}" -artifact_prefix="$dir/artifacts/" \
-  "$dir/corpus" "$seeds" 2>&1 | tee "$dir/log.txt" | grep -E '^#[0-9]+ +(INITED|DONE)|^stat::|ERROR|SUMMARY' || true
+  "$dir/corpus" "$seeds" 2>&1 | tee "$dir/log.txt" | grep -E '^#[0-9]+[[:space:]]+(INITED|DONE)|^stat::|ERROR|SUMMARY' || true
 execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log.txt" | tail -n 1)"
 echo "$target: ${execs:-?} executions in $seconds s ($(( ${execs:-0} / seconds ))/s)"
 test -z "$(ls -A "$dir/artifacts")" || { echo "findings in $dir/artifacts" >&2; exit 1; }

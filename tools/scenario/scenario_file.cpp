@@ -205,20 +205,10 @@ std::vector<std::string> paper_trajectory_names() {
 constexpr double kMaxTime_s = 3600.0;
 constexpr double kMaxPos_m = 1.0e4;
 
-void read_vehicle(Reader& r, control::VehicleParams& v) {
-  r.set("mass_kg", v.mass_kg, 0.01, 1000.0);
-  r.set("arm_m", v.arm_m, 0.01, 10.0);
-  r.set("thrust_coeff_Ns2", v.thrust_coeff_Ns2, 1e-9, 1.0);
-  r.set("drag_coeff_Nms2", v.drag_coeff_Nms2, 1e-12, 1.0);
-  r.set("ixx_kgm2", v.ixx_kgm2, 1e-6, 1000.0);
-  r.set("iyy_kgm2", v.iyy_kgm2, 1e-6, 1000.0);
-  r.set("izz_kgm2", v.izz_kgm2, 1e-6, 1000.0);
-  r.set("omega_max_radps", v.omega_max_radps, 1.0, 1e5);
-}
-
-// The true airframe, where it differs from [vehicle]: absolute values, or factors on the
-// believed vehicle's (mass_scale ...), as windhover-sim's --plant-*-scale flags; not both.
-void read_plant(Reader& r, sitl::Airframe& a) {
+/// The seven keys [vehicle] (control::VehicleParams) and [plant] (sitl::Airframe) share, with
+/// their ranges: the two structs use the same field names.
+template <class Frame>
+void read_airframe(Reader& r, Frame& a) {
   r.set("mass_kg", a.mass_kg, 0.01, 1000.0);
   r.set("arm_m", a.arm_m, 0.01, 10.0);
   r.set("thrust_coeff_Ns2", a.thrust_coeff_Ns2, 1e-9, 1.0);
@@ -226,6 +216,17 @@ void read_plant(Reader& r, sitl::Airframe& a) {
   r.set("ixx_kgm2", a.ixx_kgm2, 1e-6, 1000.0);
   r.set("iyy_kgm2", a.iyy_kgm2, 1e-6, 1000.0);
   r.set("izz_kgm2", a.izz_kgm2, 1e-6, 1000.0);
+}
+
+void read_vehicle(Reader& r, control::VehicleParams& v) {
+  read_airframe(r, v);
+  r.set("omega_max_radps", v.omega_max_radps, 1.0, 1e5);
+}
+
+// The true airframe, where it differs from [vehicle]: absolute values, or factors on the
+// believed vehicle's (mass_scale ...), as windhover-sim's --plant-*-scale flags; not both.
+void read_plant(Reader& r, sitl::Airframe& a) {
+  read_airframe(r, a);
   r.set("esc_full_scale_radps", a.esc.full_scale_radps, 1.0, 1e5);
   sitl::AirframeScale k;
   const auto factor = [&](const char* key, std::initializer_list<const char*> absolute, double& v) {
