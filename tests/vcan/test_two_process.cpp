@@ -21,6 +21,7 @@
 
 #include "child_process.hpp"
 #include "firmware/can/dronecan.hpp"
+#include "firmware/control/period.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "sitl/esc.hpp"
 #include "tools/canproc/bus_setup.hpp"
@@ -122,32 +123,47 @@ std::vector<std::string> plant_cmd(const std::string& mode, std::vector<std::str
 
 // Watches the bus from the test: "mid-flight" is a number of rotor commands seen, not a time,
 // because a lockstep flight's speed depends on the machine.
-class CommandCounter {
+/// Counts frames of one kind on the bus from its own socket, so a test waits for what the
+/// processes did (commands sent, snapshots published), not for an amount of wall-clock time.
+class FrameCounter {
  public:
-  CommandCounter() {
+  enum class Kind { kRawCommand, kSnapshot };  ///< snapshot: its closing frame 0x107
+  explicit FrameCounter(Kind kind = Kind::kRawCommand) : kind_(kind) {
     hal::socketcan::Options o;
     o.iface = iface();
-    o.filters = tools::plant_filters(false);
+    if (kind == Kind::kRawCommand) o.filters = tools::plant_filters(false);
     auto r = hal::socketcan::SocketCanPort::open(o);
     EXPECT_NE(r.port, nullptr) << r.error;
     port_ = std::move(r.port);
   }
-  /// Waits until n RawCommands have been seen in all; false on timeout.
+  /// Waits until n frames have been seen in all; false on timeout (the timeout only bounds a
+  /// hang: no result depends on it).
   bool wait_for(std::uint64_t n, milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
-    hal::ReceivedFrame rf;
     while (port_ && seen_ < n) {
-      while (port_->receive(rf)) seen_ += is_raw_command(rf.frame) ? 1u : 0u;
+      drain();
       if (seen_ >= n || std::chrono::steady_clock::now() >= until) break;
       port_->wait_readable(10'000);
     }
     return seen_ >= n;
   }
+  /// Takes what has arrived; the count so far.
+  std::uint64_t drain() {
+    hal::ReceivedFrame rf;
+    while (port_ && port_->receive(rf)) seen_ += counts(rf.frame) ? 1u : 0u;
+    return seen_;
+  }
 
  private:
+  [[nodiscard]] bool counts(const hal::CanFrame& f) const {
+    if (kind_ == Kind::kRawCommand) return is_raw_command(f);
+    return !f.extended && !f.error && f.id == 0x107;
+  }
+  Kind kind_;
   std::unique_ptr<hal::socketcan::SocketCanPort> port_;
   std::uint64_t seen_ = 0;
 };
+using CommandCounter = FrameCounter;
 
 // ---- One lockstep flight of the default scenario, recorded three ways ----------------------
 
@@ -336,9 +352,11 @@ TEST(TwoProcess, PlantStartedFirstWaitsForTheFcAndTheCommandsStillMatch) {
   ASSERT_EQ(testing::run({bin("windhover-sim"), "--duration", "2", "--trace", (dir / "sim.log").string()},
                          dir / "sim.out", dir / "sim.err", seconds(60)),
             0);
+  FrameCounter snapshots(FrameCounter::Kind::kSnapshot);
   Child plant(plant_cmd("lockstep", {"--duration", "2", "--log", (dir / "plant.log").string()}),
               dir / "plant.json", dir / "plant.err");
-  std::this_thread::sleep_for(milliseconds(700));  // the plant repeats its first snapshot meanwhile
+  // With no fc on the bus the plant repeats its first snapshot: start the fc after three.
+  ASSERT_TRUE(snapshots.wait_for(3, seconds(60))) << plant.err();
   ASSERT_TRUE(plant.running());
   Child fc(fc_cmd(dir, "lockstep"), dir / "fc.json", dir / "fc.err");
   ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
@@ -477,8 +495,11 @@ TEST(TwoProcess, KillingTheFcInRealtimeStopsTheMotorsWithinTheEscTimeout) {
   EXPECT_EQ(esc["clock"], "monotonic");
   EXPECT_EQ(esc["timeouts"], 1);
   EXPECT_TRUE(esc["timed_out_at_end"].get<bool>());
-  EXPECT_GE(j["counters"]["esc_commands"].get<int>(), 150);  // it flew before the kill
-  EXPECT_LT(j["counters"]["esc_commands"].get<int>(), 250);
+  // It flew before the kill and not after: the plant applied every command the fc sent before
+  // it died (counted on the bus), and fewer than the flight's 300.
+  EXPECT_GE(j["counters"]["esc_commands"].get<int>(), 150);
+  EXPECT_EQ(j["counters"]["esc_commands"].get<std::uint64_t>(), counter.drain());
+  EXPECT_LT(j["counters"]["esc_commands"].get<int>(), 300);
   EXPECT_LE(last_cmd, kill_us);
   EXPECT_GT(stopped, kill_us);
   // The ESCs check once per 10 ms tick: they stop at the first tick whose command age is
@@ -524,7 +545,11 @@ TEST(TwoProcess, RealtimeModeFliesTheDefaultScenarioFor15Seconds) {
   EXPECT_EQ(p["duration_s"], 15.0);
   EXPECT_GE(f["steps"].get<int>(), 1500);
   EXPECT_EQ(f["flight"]["rejected_frames"], 0);
-  EXPECT_EQ(p["esc"]["timeouts"], 0);  // the fc never went silent for 200 ms
+  // The ESCs time out only if the fc went silent for 200 ms: never, unless one of its ticks woke
+  // that late (a host stall, reported above).
+  if (frt["worst_lateness_us"].get<std::uint64_t>() + 2 * control::kTs_us < sitl::kEscTimeout_us) {
+    EXPECT_EQ(p["esc"]["timeouts"], 0);
+  }
   // Late commands are applied a tick late; most ticks must still get theirs in time.
   EXPECT_LT(prt["stale_ticks"].get<double>(), 0.2 * 1500);
   // Tracking within 25 % of the lockstep flight. Under user-mode Linux on a loaded host a
