@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -25,10 +26,21 @@
 
 namespace wt = windhover::tools;
 
+namespace {
+
+char g_dir[] = "/tmp/windhover-fuzz-cli-XXXXXX";
+
+void remove_dir() {
+  std::remove((std::string(g_dir) + "/s.toml").c_str());
+  rmdir(g_dir);
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  char dir[] = "/tmp/windhover-fuzz-cli-XXXXXX";
-  FUZZ_CHECK(mkdtemp(dir) != nullptr);
-  FUZZ_CHECK(chdir(dir) == 0);
+  FUZZ_CHECK(mkdtemp(g_dir) != nullptr);
+  FUZZ_CHECK(chdir(g_dir) == 0);
+  std::atexit(remove_dir);
   std::ofstream("s.toml") << "windhover_scenario = 1\n"
                              "duration_s = 2.5\n"
                              "seed = 3\n"

@@ -7,21 +7,23 @@
 # (default build-fuzz/tests/fuzz/long/TARGET, kept between runs), with the target's dictionary.
 # Prints executions, executions per second and coverage; crash inputs go to DIR/artifacts/.
 # To keep what it found as seeds: tests/fuzz/long_run.sh --merge TARGET [DIR] adds to the seed
-# corpus the fewest inputs that reach the coverage of DIR and the seeds together.
+# corpus the fewest inputs that reach every edge DIR and the seeds reach together.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 merge=0
 if [ "${1:-}" = "--merge" ]; then merge=1; shift; fi
 target="$1"
-fuzzer="build-fuzz/bin/fuzz_$target"
+fuzzer="$PWD/build-fuzz/bin/fuzz_$target"
 seeds="tests/fuzz/corpus/$target"
 [ -x "$fuzzer" ] || { echo "long_run.sh: $fuzzer not built (cmake --build --preset fuzz)" >&2; exit 2; }
 [ -d "$seeds" ] || { echo "long_run.sh: no seed corpus $seeds" >&2; exit 2; }
 dict=()
 [ -f "tests/fuzz/$target.dict" ] && dict=(-dict="$PWD/tests/fuzz/$target.dict")
 if [ "$merge" -eq 1 ]; then
-  dir="${2:-build-fuzz/tests/fuzz/long/$target}"
-  "$fuzzer" -merge=1 "$seeds" "$dir/corpus"
+  dir="$(realpath "${2:-build-fuzz/tests/fuzz/long/$target}")"
+  # Coverage here is edges (-use_counters=0): the fewest inputs that reach every edge, not
+  # every hit-count bucket, so the seeds stay small.
+  "$fuzzer" -merge=1 -use_counters=0 "$(realpath "$seeds")" "$dir/corpus"
   exit 0
 fi
 seconds="$2"
