@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
       return 2;
     }
+    if (flight.cut) {
+      std::fprintf(stderr, "windhover-train: %s:%zu: cut short (no newline after the last line); using the %zu rows before it\n",
+                   path.c_str(), flight.cut_line, flight.rows.size());
+    }
     // A window keeps the rows within [from, to]: the periods that start and end inside it.
     std::erase_if(flight.rows, [&](const wt::FlightRow& r) { return r.t_s < from_s - 1e-9 || r.t_s > to_s + 1e-9; });
     wt::add_flight(flight, bank, set);

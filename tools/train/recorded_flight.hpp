@@ -28,6 +28,10 @@ struct FlightRow {
 struct RecordedFlight {
   std::string source;  ///< file name, for messages and provenance
   std::vector<FlightRow> rows;
+  /// The file ended in a partial line (no newline: the writer was killed mid-line). The rows
+  /// before it are kept; the partial one is not parsed.
+  bool cut = false;
+  std::size_t cut_line = 0;  ///< its 1-based line number
 };
 
 /// Parses a flight CSV. The columns are found by name (t_s, vx_mps, vy_mps, vz_mps, roll_rad,
@@ -35,7 +39,8 @@ struct RecordedFlight {
 /// naming the file, line and column of the first problem: a missing column, a row with the
 /// wrong number of fields, a field that is not a finite number, an ESC value outside the
 /// RawCommand int14 range, controller columns partly empty, time not increasing, fewer than
-/// two rows. out is unchanged on failure.
+/// two rows. out is unchanged on failure. A last line without its newline is a log cut short
+/// (RecordedFlight::cut), not an error.
 bool parse_flight_csv(std::istream& in, const std::string& source, RecordedFlight& out,
                       std::string& error);
 
