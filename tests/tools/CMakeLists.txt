@@ -2,8 +2,8 @@
 # (windhover-train), the lockstep flight behind windhover-sim --weights, and the plots.
 windhover_test(windhover_tools_tests
   SOURCES test_weights_file.cpp test_recorded_flight.cpp test_training_set.cpp test_metrics.cpp
-          test_scenario_cli.cpp
-  LIBS windhover_train windhover_csv_log windhover_campaign windhover_cli
+          test_scenario_cli.cpp test_output_file.cpp
+  LIBS windhover_train windhover_csv_log windhover_campaign windhover_cli windhover_candump
   LABELS tools unit)
 windhover_test(windhover_tools_flight_tests
   SOURCES test_lockstep_flight.cpp test_warm_start.cpp
@@ -57,3 +57,16 @@ foreach(golden nominal neuro oracle payload-step wind-step)
     COMMAND $<TARGET_FILE:windhover-replay> ${PROJECT_SOURCE_DIR}/tests/data/golden/${golden}.log)
   set_tests_properties(replay_golden_${golden} PROPERTIES LABELS "tools;golden")
 endforeach()
+
+# Bad input to every program: unknown flags, non-numeric, NaN, empty and out-of-range values,
+# missing/empty/binary/truncated files, output paths in missing directories, full disks; each
+# refused with one error line naming it, exit 1..127, no hang, no file left behind.
+set(_bad_input_programs)
+foreach(_p sim fc plant pil replay wcet campaign train faults)
+  if(TARGET windhover-${_p})
+    list(APPEND _bad_input_programs ${_p}=$<TARGET_FILE:windhover-${_p}>)
+  endif()
+endforeach()
+add_test(NAME tools_bad_input
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py ${_bad_input_programs})
+set_tests_properties(tools_bad_input PROPERTIES LABELS "tools" TIMEOUT 600)

@@ -95,3 +95,19 @@ TEST(ScenarioCli, FaultFlagReplacesTheFilesFaults) {
   }
   std::filesystem::remove(file);
 }
+
+// --seed -1 wrapped to 2^64-1, values above 2^64-1 were clamped and "010" read as octal.
+TEST(ScenarioCli, SeedIsAWholeDecimalNumber) {
+  wt::ScenarioFlags flags;
+  for (const char* text : {"-1", "1e99", "abc", "", "1.5", "0x10", " 1", "+1"}) {
+    EXPECT_NE(parse({"--seed", text}, flags).find("is not a whole number"), std::string::npos) << text;
+  }
+  EXPECT_NE(parse({"--seed", "18446744073709551616"}, flags).find("is not in [0, 18446744073709551615]"),
+            std::string::npos);
+  ASSERT_EQ(parse({"--seed", "18446744073709551615"}, flags), "");
+  EXPECT_EQ(flags.seed, UINT64_MAX);
+  ASSERT_EQ(parse({"--seed", "010"}, flags), "");
+  EXPECT_EQ(flags.seed, 10u);
+  ASSERT_EQ(parse({"--seed", "0"}, flags), "");
+  EXPECT_EQ(flags.seed, 0u);
+}

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "tools/io/output_file.hpp"
 #include "tools/campaign/case_store.hpp"
 #include "tools/campaign/summary_writer.hpp"
 #include "tools/campaign/campaign.hpp"
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
                         ->check(CLI::Range(1u, 100000u))
                         ->capture_default_str();
   auto* duration_opt = app.add_option("--duration", duration_s, "flight time [s] (default: each file's, 15 s in the paper's)")
-                           ->check(CLI::Range(0.01, 3600.0));
+                           ->check(wt::finite_range(0.01, 3600.0));
   std::string mass_handover;
   auto* handover_opt = app.add_option("--mass-handover", mass_handover,
                                       "on/off: bumpless Z-integrator hand-over when the trained mass "
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print one JSON object on stdout instead of Markdown tables");
   windhover::sitl::AirframeScale plant_scale;
   wt::add_plant_flags(app, plant_scale);
+  for (const char* flag : {"--out"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
 
   const bool tty = isatty(STDERR_FILENO) == 1;
@@ -278,19 +280,21 @@ int main(int argc, char** argv) {
     const unsigned n_threads = static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, mine.size())));
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < n_threads; ++t) pool.emplace_back(worker);
-    if (tty) {
-      while (done.load() < mine.size()) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(250));
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const std::size_t d = done.load();
-        const double rate = el > 0 ? static_cast<double>(d) / el : 0.0;
-        const double left = rate > 0 ? static_cast<double>(mine.size() - d) / rate : 0.0;
-        std::fprintf(stderr, "\r%zu/%zu cases, %.1f cases/s, %.0f s left   ", d + reused, mine.size() + reused, rate,
-                     left);
-        std::fflush(stderr);
-      }
-      std::fprintf(stderr, "\r\033[K");
+    // Progress: a status line kept up to date on a terminal, else a line every 10 s (a log).
+    constexpr int kLogEvery = 40;  // polls of 250 ms
+    for (int poll = 1; done.load() < mine.size(); ++poll) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+      if (!tty && poll % kLogEvery != 0) continue;
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::size_t d = done.load();
+      const double rate = el > 0 ? static_cast<double>(d) / el : 0.0;
+      const double left = rate > 0 ? static_cast<double>(mine.size() - d) / rate : 0.0;
+      std::fprintf(stderr, tty ? "\r%zu/%zu cases, %.1f cases/s, %.0f s left   "
+                               : "windhover-campaign: %zu/%zu cases, %.1f cases/s, %.0f s left\n",
+                   d + reused, mine.size() + reused, rate, left);
+      std::fflush(stderr);
     }
+    if (tty) std::fprintf(stderr, "\r\033[K");
     for (std::thread& t : pool) t.join();
     if (write_failed) return 1;
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -329,5 +333,5 @@ int main(int argc, char** argv) {
   } else {
     std::fputs(wt::summary_markdown(summary).c_str(), stdout);
   }
-  return 0;
+  return wt::stdout_ok("windhover-campaign") ? 0 : 1;
 }

@@ -1,4 +1,5 @@
 #include "tools/campaign/summary_writer.hpp"
+#include "tools/io/output_file.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -140,13 +141,16 @@ bool write_summary_files(const std::string& dir, const Summary& s, std::string& 
       {"summary.md", summary_markdown(s)}, {"summary.csv", summary_csv(s)}, {"summary.json", summary_json(s).dump(1) + "\n"}};
   for (const auto& [name, text] : files) {
     const std::string path = (std::filesystem::path(dir) / name).string();
-    std::ofstream out(path, std::ios::trunc);
+    const std::string partial = partial_name(path);  // renamed when complete
+    std::ofstream out(partial, std::ios::trunc);
     out << text;
     out.close();
     if (!out) {
+      discard_file(partial, path);
       err = path + ": cannot write";
       return false;
     }
+    if (!publish_file(partial, path, err)) return false;
   }
   return true;
 }

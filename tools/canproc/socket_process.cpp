@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "tools/canproc/rt_timing.hpp"
+#include "tools/io/output_file.hpp"
 
 namespace windhover::tools {
 
@@ -25,6 +26,12 @@ bool ProcessBus::close_log(const char* program, const ProcessFlags& flags) {
 bool open_process_bus(const char* program, const ProcessFlags& flags, std::vector<sc::Filter> filters,
                       int rt_priority, ProcessBus& out) {
   const bool logging = !flags.log_path.empty();
+  // A bad --log path is refused before the bus is touched.
+  std::string error;
+  if (logging && !can_create_file(flags.log_path, error)) {
+    std::fprintf(stderr, "%s: cannot write --log %s\n", program, error.c_str());
+    return false;
+  }
   sc::Options opt;
   opt.iface = flags.iface;
   opt.filters = std::move(filters);
@@ -36,7 +43,7 @@ bool open_process_bus(const char* program, const ProcessFlags& flags, std::vecto
   }
   out.port = std::move(opened.port);
   if (logging) {
-    out.log = std::make_unique<TraceWriter>(flags.log_path, flags.iface);
+    out.log = std::make_unique<TraceWriter>(flags.log_path, flags.iface, TraceWriter::Naming::kLive);
     if (!out.log->ok()) {
       std::fprintf(stderr, "%s: cannot write --log %s\n", program, flags.log_path.c_str());
       return false;

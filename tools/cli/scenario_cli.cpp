@@ -29,9 +29,32 @@ CLI::Validator finite_range(double lo, double hi) {
       "NUMBER in " + range.str());
 }
 
+CLI::Validator whole_number(std::uint64_t lo, std::uint64_t hi) {
+  const std::string r = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, r](std::string& text) {
+        std::uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        const auto parsed = std::from_chars(text.data(), end, v);
+        if (!digits) return "\"" + text + "\" is not a whole number";
+        if (parsed.ec != std::errc() || v < lo || v > hi) return "\"" + text + "\" is not in " + r;
+        // Decimal from here on: CLI11 would read a leading 0 as octal.
+        text = std::to_string(v);
+        return std::string();
+      },
+      "INT in " + r);
+}
+
+CLI::Validator file_name() {
+  return CLI::Validator([](const std::string& s) { return s.empty() ? std::string("empty file name") : std::string(); },
+                        "FILE");
+}
+
 void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   app.add_option("--scenario", f.scenario_file,
                  "scenario file (TOML, docs/scenario-format.md); the flags below override it")
+      ->check(file_name())
       ->check([&f](const std::string& path) {
         try {
           f.from_file = load_scenario_file(path).scenario;
@@ -64,6 +87,7 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->check(CLI::IsMember({"reversible", "forward-only"}))
       ->capture_default_str();
   app.add_option("--seed", f.seed, "seed of the stochastic models (the wind noise)")
+      ->transform(whole_number(0, UINT64_MAX))
       ->capture_default_str();
   app.add_option("--duration", f.duration_s, "flight time [s]")
       ->check(finite_range(0.01, 3600.0))

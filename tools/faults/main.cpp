@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "step", "sine"}))
       ->capture_default_str();
   app.add_option("--duration", duration_s, "flight time [s]")
-      ->check(CLI::Range(0.01, 3600.0))
+      ->check(wt::finite_range(0.01, 3600.0))
       ->capture_default_str();
   app.add_flag("--json", json, "print one JSON object instead of a Markdown table");
   CLI11_PARSE(app, argc, argv);

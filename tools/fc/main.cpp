@@ -13,6 +13,7 @@
 #include <string>
 
 #include "firmware/app/flight_task.hpp"
+#include "tools/io/output_file.hpp"
 #include "tools/canproc/bus_setup.hpp"
 #include "tools/canproc/fc_driver.hpp"
 #include "tools/canproc/socket_process.hpp"
@@ -60,15 +61,15 @@ int main(int argc, char** argv) {
   wt::add_process_flags(app, s.proc);
   app.add_option("--start-timeout", s.drive.start_timeout_s,
                  "give up (exit 1) when no sensor snapshot arrives within S seconds; 0 waits forever")
-      ->check(CLI::Range(0.0, 86400.0))
+      ->check(wt::finite_range(0.0, 86400.0))
       ->capture_default_str();
   app.add_option("--idle-exit", s.drive.idle_exit_s,
                  "after the flight started, exit when the bus is silent for S seconds; 0 never")
-      ->check(CLI::Range(0.0, 86400.0))
+      ->check(wt::finite_range(0.0, 86400.0))
       ->capture_default_str();
   app.add_option("--truth-grace-ms", s.drive.truth_grace_ms,
                  "lockstep: how long to wait for the truth pair after a complete snapshot [ms]")
-      ->check(CLI::Range(0.0, 10000.0))
+      ->check(wt::finite_range(0.0, 10000.0))
       ->capture_default_str();
   app.add_option("--phase-us", s.drive.phase_us,
                  "realtime: control deadline after the arrival of the plant's snapshot [us]")
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   app.add_option("--weights", s.weights_path,
                  "start the neuro estimators from this weights file (windhover-train or "
                  "windhover-sim --save-weights): ready at the first tick");
+  for (const char* flag : {"--weights", "--log"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
 
   const wt::Scenario scenario = wt::to_scenario(sflags);
@@ -183,6 +185,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!log_ok) return kExitSetup;
+  if (!wt::stdout_ok(kProgram)) return kExitSetup;
   if (why == wt::FcExit::kNoPlant) {
     std::fprintf(stderr, "%s: no sensor snapshot on %s within %.1f s (is windhover-plant running?)\n",
                  kProgram, s.proc.iface.c_str(), s.drive.start_timeout_s);

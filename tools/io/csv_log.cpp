@@ -1,5 +1,10 @@
 #include "tools/io/csv_log.hpp"
 
+#include <cerrno>
+#include <cstring>
+
+#include "tools/io/output_file.hpp"
+
 namespace windhover::tools {
 
 const char* CsvLog::header() {
@@ -10,11 +15,23 @@ const char* CsvLog::header() {
          "dist_y_true_mps2,dist_y_est_mps2,dist_z_true_mps2";
 }
 
-CsvLog::CsvLog(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
-  if (f_ != nullptr && std::fprintf(f_, "%s\n", header()) < 0) failed_ = true;
+CsvLog::CsvLog(const std::string& path)
+    : path_(path), partial_(partial_name(path)), f_(std::fopen(partial_.c_str(), "w")) {
+  if (f_ == nullptr) {
+    errno_ = errno;
+    error_ = path_ + ": " + std::strerror(errno_);
+  } else if (std::fprintf(f_, "%s\n", header()) < 0) {
+    failed_ = true;
+    errno_ = errno;
+  }
 }
 
-CsvLog::~CsvLog() { close(); }
+CsvLog::~CsvLog() {
+  if (f_ != nullptr) {
+    std::fclose(f_);
+    discard_file(partial_, path_);
+  }
+}
 
 void CsvLog::on_tick(const TickRecord& r) {
   if (!ok()) return;
@@ -41,14 +58,30 @@ void CsvLog::on_tick(const TickRecord& r) {
     n = std::fprintf(f_, ",,,,,,,,,,,,,,,,,,%.9g,,%.9g,,%.9g,,%.9g\n", r.truth.mass_kg,
                      r.truth.dist_mps2[0], r.truth.dist_mps2[1], r.truth.dist_mps2[2]);
   }
-  if (n < 0) failed_ = true;
+  if (n < 0 && !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
 }
 
 bool CsvLog::close() {
-  if (f_ == nullptr) return !failed_;
-  if (std::fclose(f_) != 0) failed_ = true;
+  if (f_ == nullptr) return false;
+  errno = 0;
+  if (std::fflush(f_) != 0 && !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
+  if (std::fclose(f_) != 0 && !failed_) {
+    failed_ = true;
+    errno_ = errno;
+  }
   f_ = nullptr;
-  return !failed_;
+  if (failed_) {
+    discard_file(partial_, path_);
+    error_ = path_ + ": " + std::strerror(errno_ != 0 ? errno_ : EIO);
+    return false;
+  }
+  return publish_file(partial_, path_, error_);
 }
 
 }  // namespace windhover::tools

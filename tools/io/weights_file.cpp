@@ -1,8 +1,12 @@
 #include "tools/io/weights_file.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include "tools/io/output_file.hpp"
 
 namespace windhover::tools {
 
@@ -186,19 +190,22 @@ bool write_weights_file(const std::string& path, const EstimatorWeights& w, std:
     error = path + ": not written: " + why;
     return false;
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  // Under a temporary name, renamed when complete: a failed write leaves no file behind.
+  const std::string partial = partial_name(path);
+  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
   if (!out) {
-    error = path + ": cannot open for writing";
+    error = path + ": cannot open for writing: " + std::strerror(errno);
     return false;
   }
   // nlohmann::json prints doubles with the shortest text that reads back to the same bits.
   out << doc.dump(1) << '\n';
   out.close();
   if (!out) {
+    discard_file(partial, path);
     error = path + ": write error";
     return false;
   }
-  return true;
+  return publish_file(partial, path, error);
 }
 
 EstimatorWeights weights_of(const estimation::EstimatorBank& bank) {

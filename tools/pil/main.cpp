@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "tools/io/output_file.hpp"
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/io/trace_writer.hpp"
 #include "tools/pil/pil_flight.hpp"
@@ -87,13 +88,14 @@ int main(int argc, char** argv) {
                  "lockstep needs no clock, so this only changes speed")
       ->check(CLI::Range(0, 10));
   app.add_option("--tick-timeout", tick_timeout_s, "seconds to wait for the image's answer to one tick")
-      ->check(CLI::Range(0.1, 600.0))
+      ->check(wt::finite_range(0.1, 600.0))
       ->capture_default_str();
   app.add_option("--trace", trace_path, "write the bus traffic as a candump log to FILE");
   app.add_flag("--compare-sitl", compare,
                "also fly windhover-sim's flight of the same flags and report the first tick where "
                "a rotor command differs");
   app.add_flag("--json", json, "print one JSON summary object on stdout");
+  for (const char* flag : {"--trace", "--image"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
 
   const wt::Scenario sc = wt::to_scenario(flags);
@@ -101,7 +103,7 @@ int main(int argc, char** argv) {
   if (!trace_path.empty()) {
     trace = std::make_unique<wt::TraceWriter>(trace_path, "vcan0");
     if (!trace->ok()) {
-      std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace_path.c_str());
+      std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace->error().c_str());
       return 2;
     }
   }
@@ -112,7 +114,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (trace && !trace->close()) {
-    std::fprintf(stderr, "windhover-pil: error writing %s\n", trace_path.c_str());
+    std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace->error().c_str());
     return 2;
   }
   std::fprintf(stderr, "windhover-pil: %.2f s flight in %.2f s wall time (%s, %s)\n", sc.duration_s,
@@ -144,5 +146,5 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(pil.run.fc.missed_snapshots));
     if (compare) std::printf("  versus windhover-sim: %s\n", pil_json["compare_sitl"].dump().c_str());
   }
-  return 0;
+  return wt::stdout_ok("windhover-pil") ? 0 : 2;
 }

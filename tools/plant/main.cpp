@@ -18,6 +18,7 @@
 
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/plant_node.hpp"
+#include "tools/io/output_file.hpp"
 #include "tools/canproc/bus_setup.hpp"
 #include "tools/canproc/fault_link.hpp"
 #include "tools/canproc/plant_driver.hpp"
@@ -53,16 +54,16 @@ int main(int argc, char** argv) {
   wt::add_process_flags(app, s.proc);
   app.add_option("--start-timeout", s.drive.start_timeout_s,
                  "exit 1 when no flight controller answers the first snapshot within S seconds")
-      ->check(CLI::Range(0.01, 86400.0))
+      ->check(wt::finite_range(0.01, 86400.0))
       ->capture_default_str();
   app.add_option("--step-timeout-ms", s.drive.step_timeout_ms,
                  "lockstep: longest wait for a tick's rotor command before the flight controller "
                  "is declared lost [ms]")
-      ->check(CLI::Range(1.0, 600000.0))
+      ->check(wt::finite_range(1.0, 600000.0))
       ->capture_default_str();
   app.add_option("--start-repeat-ms", s.drive.start_repeat_ms,
                  "lockstep: re-publish the first snapshot this often until the fc answers [ms]")
-      ->check(CLI::Range(1.0, 60000.0))
+      ->check(wt::finite_range(1.0, 60000.0))
       ->capture_default_str();
   app.add_option("--window-us", s.drive.window_us,
                  "realtime: commands received up to this long after a tick's publish apply to it [us]")
@@ -74,12 +75,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--linger-ms", s.linger_ms,
                  "after the last tick, keep reading until the bus is quiet this long (for --log) [ms]")
-      ->check(CLI::Range(0.0, 2000.0))
+      ->check(wt::finite_range(0.0, 2000.0))
       ->capture_default_str();
   app.add_option("--rt-priority", s.rt_priority,
                  "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
+  for (const char* flag : {"--log"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
 
   const wt::Scenario scenario = wt::to_scenario(sflags);
@@ -174,6 +176,7 @@ int main(int argc, char** argv) {
     }
   }
   if (!log_ok) return kExitSetup;
+  if (!wt::stdout_ok(kProgram)) return kExitSetup;
   switch (outcome) {
     case wt::PlantOutcome::kFlown:
     case wt::PlantOutcome::kSignal:

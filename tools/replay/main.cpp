@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "tools/io/output_file.hpp"
 #include "tools/runner/scenario.hpp"
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/io/weights_file.hpp"
@@ -80,12 +81,12 @@ int main(int argc, char** argv) {
   app.add_option("--iface", opt.iface,
                  "replay the frames of this interface (default: the one carrying the first sensor frame)");
   app.add_option("--from", opt.from_s, "compare commands from this trace time on [s]")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(wt::finite_range(0.0, 1e9));
   app.add_option("--to", opt.to_s, "compare commands up to this trace time, and stop there [s]")
-      ->check(CLI::Range(0.0, 1e9));
+      ->check(wt::finite_range(0.0, 1e9));
   app.add_option("--tolerance", opt.tolerance_radps,
                  "accept a command value within this many rad/s of the recorded one (default 0: bit-exact)")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(wt::finite_range(0.0, 1e6));
   app.add_option("--weights", weights_path,
                  "start the neuro estimators from this weights file, as the recorded flight did");
   std::string ticks = "time";
@@ -113,9 +114,10 @@ int main(int argc, char** argv) {
                  "build-cortex-m4f/... for cortex-m4f, in the source tree)");
   app.add_option("--qemu", qemu.qemu, "the QEMU system emulator for --target")->capture_default_str();
   app.add_option("--tick-timeout", tick_timeout_s, "seconds to wait for the image's answer to one tick")
-      ->check(CLI::Range(0.1, 600.0))
+      ->check(wt::finite_range(0.1, 600.0))
       ->capture_default_str();
   wt::add_scenario_flags(app, cli_flags);
+  for (const char* flag : {"--weights", "--plant-side", "--image"}) app.get_option(flag)->check(wt::file_name());
   // Bad arguments exit 2 like a bad trace (CLI11's own codes are 100 and up); --help exits 0.
   try {
     app.parse(argc, argv);
@@ -184,7 +186,8 @@ int main(int argc, char** argv) {
   }
 
   if (!plant_side_path.empty()) {
-    std::ofstream out(plant_side_path, std::ios::out | std::ios::trunc);
+    const std::string partial = wt::partial_name(plant_side_path);  // renamed when complete
+    std::ofstream out(partial, std::ios::out | std::ios::trunc);
     wt::CandumpWriter w(out);
     bool ok = static_cast<bool>(out);
     for (const std::string& c : trace.comments) ok = ok && w.write_comment(c);
@@ -195,8 +198,14 @@ int main(int argc, char** argv) {
       ++kept;
     }
     out.close();
+    std::string why = plant_side_path + ": write error";
     if (!ok || out.fail()) {
-      std::fprintf(stderr, "%s: cannot write --plant-side %s\n", kProgram, plant_side_path.c_str());
+      wt::discard_file(partial, plant_side_path);
+    } else if (wt::publish_file(partial, plant_side_path, why)) {
+      why.clear();
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "%s: cannot write --plant-side %s\n", kProgram, why.c_str());
       return kExitBadTrace;
     }
     std::fprintf(stderr, "%s: %zu of %zu frames written to %s\n", kProgram, kept, trace.records.size(),
@@ -352,5 +361,6 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (!wt::stdout_ok("windhover-replay")) return kExitBadTrace;
   return r.match() ? kExitMatch : kExitDivergence;
 }

@@ -4,10 +4,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "tools/io/csv_log.hpp"
+#include "tools/io/output_file.hpp"
 #include "tools/runner/lockstep_flight.hpp"
 #include "tools/cli/scenario_cli.hpp"
 #include "tools/runner/summary.hpp"
@@ -38,6 +42,7 @@ int main(int argc, char** argv) {
                  "--save-weights output): ready at the first tick, no 2 s collection");
   app.add_option("--save-weights", save_weights_path,
                  "write the neuro estimators' networks at the end of the flight to FILE");
+  for (const char* flag : {"--csv", "--trace", "--weights", "--save-weights"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
   const wt::Scenario sc = wt::to_scenario(flags);
 
@@ -56,11 +61,19 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Every output path is checked before the flight: a bad one means no flight and no files.
+  if (!save_weights_path.empty()) {
+    std::string error;
+    if (!wt::can_create_file(save_weights_path, error)) {
+      std::fprintf(stderr, "windhover-sim: cannot write --save-weights %s\n", error.c_str());
+      return 2;
+    }
+  }
   std::unique_ptr<wt::CsvLog> csv;
   if (!csv_path.empty()) {
     csv = std::make_unique<wt::CsvLog>(csv_path);
     if (!csv->ok()) {
-      std::fprintf(stderr, "windhover-sim: cannot write --csv %s\n", csv_path.c_str());
+      std::fprintf(stderr, "windhover-sim: cannot write --csv %s\n", csv->error().c_str());
       return 2;
     }
   }
@@ -69,12 +82,13 @@ int main(int argc, char** argv) {
     trace = std::make_unique<wt::TraceWriter>(trace_path, "vcan0");
     // The scenario, for windhover-replay (canplayer skips comment lines).
     if (!trace->ok() || !trace->comment(wt::trace_header(sc))) {
-      std::fprintf(stderr, "windhover-sim: cannot write --trace %s\n", trace_path.c_str());
+      std::fprintf(stderr, "windhover-sim: cannot write --trace %s\n", trace->error().c_str());
       return 2;
     }
   }
 
   wt::RunResult r;
+  wt::EstimatorWeights end_weights;
   {
     // The flight's task is reachable before the first tick (load weights) and after the last.
     const auto flight = std::make_unique<wt::LockstepFlight>(sc);
@@ -98,19 +112,34 @@ int main(int argc, char** argv) {
           return 2;
         }
       }
-      wt::EstimatorWeights end_weights = wt::weights_of(bank);
+      end_weights = wt::weights_of(bank);
       end_weights.provenance = {{"tool", "windhover-sim"},
                                 {"scenario", wt::scenario_json(sc)},
                                 {"started_from", weights_path}};
-      if (!wt::write_weights_file(save_weights_path, end_weights, error)) {
-        std::fprintf(stderr, "windhover-sim: --save-weights %s\n", error.c_str());
-        return 2;
-      }
     }
   }
-  if ((csv && !csv->close()) || (trace && !trace->close())) {
-    std::fprintf(stderr, "windhover-sim: error writing output files\n");
+  // The files appear under their names only now, each complete (output_file.hpp); if one of
+  // them cannot be written, those of this run already in place are removed again.
+  std::vector<std::string> published;
+  const auto refuse = [&published](const char* flag, const std::string& why) {
+    std::fprintf(stderr, "windhover-sim: cannot write %s %s\n", flag, why.c_str());
+    for (const std::string& p : published) {
+      std::error_code ec;
+      if (!wt::is_special_file(p)) std::filesystem::remove(p, ec);
+    }
     return 2;
+  };
+  if (csv) {
+    if (!csv->close()) return refuse("--csv", csv->error());
+    published.push_back(csv_path);
+  }
+  if (trace) {
+    if (!trace->close()) return refuse("--trace", trace->error());
+    published.push_back(trace_path);
+  }
+  if (!save_weights_path.empty()) {
+    std::string error;
+    if (!wt::write_weights_file(save_weights_path, end_weights, error)) return refuse("--save-weights", error);
   }
   if (json) {
     std::printf("%s\n", wt::run_json(sc, r).dump().c_str());
@@ -124,5 +153,5 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(r.fc.saturated_rotors),
                 static_cast<unsigned long long>(r.esc_timeouts));
   }
-  return 0;
+  return wt::stdout_ok("windhover-sim") ? 0 : 2;
 }

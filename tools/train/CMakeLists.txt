@@ -6,5 +6,5 @@ target_link_libraries(windhover_train PUBLIC windhover_runner windhover_weights
   PRIVATE windhover_warnings)
 
 add_executable(windhover-train main.cpp)
-target_link_libraries(windhover-train PRIVATE windhover_train CLI11::CLI11
+target_link_libraries(windhover-train PRIVATE windhover_train windhover_cli CLI11::CLI11
   nlohmann_json::nlohmann_json windhover_warnings)

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/scenario_cli.hpp"
+#include "tools/io/output_file.hpp"
 #include "tools/io/weights_file.hpp"
 #include "tools/train/recorded_flight.hpp"
 #include "tools/train/training_set.hpp"
@@ -49,14 +51,30 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   app.add_option("--seed", seed, "seed of the networks' initial weights (Nguyen-Widrow)")
+      ->transform(wt::whole_number(0, UINT64_MAX - 2))  // seed + 2 is the last network's
       ->capture_default_str();
   app.add_option("--from", from_s, "use only the periods from this time on [s]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(wt::finite_range(0.0, 1e9))
       ->capture_default_str();
   app.add_option("--to", to_s, "... and up to this time [s] (default: the end)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(wt::finite_range(0.0, 1e9));
   app.add_flag("--json", json_out, "print one JSON summary object on stdout");
+  for (const char* flag : {"--out"}) app.get_option(flag)->check(wt::file_name());
   CLI11_PARSE(app, argc, argv);
+
+  if (app.count("--to") != 0 && to_s <= from_s) {
+    std::fprintf(stderr, "windhover-train: --to %g must be later than --from %g (the window is empty)\n", to_s,
+                 from_s);
+    return 2;
+  }
+  // The output path is checked before the training (minutes on long flights).
+  {
+    std::string error;
+    if (!wt::can_create_file(out_path, error)) {
+      std::fprintf(stderr, "windhover-train: cannot write --out %s\n", error.c_str());
+      return 2;
+    }
+  }
 
   const windhover::estimation::BankConfig bank = wt::default_bank_config();
   wt::TrainingSet set;
@@ -147,5 +165,5 @@ int main(int argc, char** argv) {
                   s[std::string("rms_final_") + j.unit].get<double>(), j.unit);
     }
   }
-  return 0;
+  return wt::stdout_ok("windhover-train") ? 0 : 2;
 }

@@ -5,7 +5,9 @@
 # one JSON object) and the fc's on stderr. Build first (cmake --preset default && cmake --build
 # build -j2).
 #
-#   tools/uml/fly-two-process.sh [--mode lockstep|realtime] [scenario flags] [--json]
+#   tools/uml/fly-two-process.sh [--mode lockstep|realtime] [scenario flags] [--weights FILE] [--json]
+#
+# --weights goes to windhover-fc only; every other flag to both.
 #
 # In realtime mode both run under SCHED_FIFO (fc 50, plant 60) where that is permitted.
 # FC_LOG / PLANT_LOG: candump-format logs of each process's traffic, if set.
@@ -24,8 +26,23 @@ if [ "${1:-}" != "--inside" ]; then
 fi
 shift
 
-fc_args=("$@")
-plant_args=("$@")
+# --weights FILE is the flight controller's alone (the plant has no estimators).
+fc_args=()
+plant_args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --weights)
+      [ $# -ge 2 ] || { echo "fly-two-process.sh: --weights needs a FILE" >&2; exit 2; }
+      fc_args+=("$1" "$2")
+      shift 2
+      continue
+      ;;
+    --weights=*) fc_args+=("$1") ;;
+    *) fc_args+=("$1"); plant_args+=("$1") ;;
+  esac
+  shift
+done
+set -- "${plant_args[@]}"
 if printf '%s\n' "$@" | grep -qxE 'realtime|--mode=realtime'; then
   fc_args+=(--rt-priority 50)
   plant_args+=(--rt-priority 60)
