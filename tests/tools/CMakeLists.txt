@@ -70,3 +70,10 @@ endforeach()
 add_test(NAME tools_bad_input
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py ${_bad_input_programs})
 set_tests_properties(tools_bad_input PROPERTIES LABELS "tools" TIMEOUT 600)
+
+# A flight killed with SIGKILL: its trace and CSV are whole up to their last complete line, kept
+# under their partial names, and their readers (windhover-replay, windhover-train) say they were cut.
+add_test(NAME tools_killed_logs
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/killed_logs_test.py $<TARGET_FILE:windhover-sim>
+          $<TARGET_FILE:windhover-replay> $<TARGET_FILE:windhover-train>)
+set_tests_properties(tools_killed_logs PROPERTIES LABELS "tools" TIMEOUT 900)

@@ -225,7 +225,10 @@ def run_all(progs, work):
         flight = missing
     with open(flight, "rb") if os.path.exists(flight) else open(empty, "rb") as f:
         head = f.read(4000)
-    cut = make("cut.csv", head[: head.rfind(b",", 0, 3000)])  # header, rows, half a row
+    # The header and half a row: a log cut before its first whole row. (A cut log with whole
+    # rows is read up to them and said to be cut: killed_logs_test.py.)
+    first_nl = head.find(b"\n")
+    cut = make("cut.csv", head[: head.find(b",", first_nl + 30)])
     header_only = make("header.csv", head.split(b"\n", 1)[0] + b"\n")
     for args, needle in [
         ([], "flights"),

@@ -77,13 +77,6 @@ bool parse_flight_csv(std::istream& in, const std::string& source, RecordedFligh
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (in.eof() && !line.empty()) {
-      // No newline after it: the writer stopped mid-line (killed). Everything before it is
-      // whole; this one is not read.
-      f.cut = true;
-      f.cut_line = line_no;
-      break;
-    }
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string where = source + ":" + std::to_string(line_no) + ": ";
     if (line.empty()) {
@@ -94,6 +87,13 @@ bool parse_flight_csv(std::istream& in, const std::string& source, RecordedFligh
     }
     const std::vector<std::string_view> fields = split(line);
     if (fields.size() != header.size()) {
+      if (in.eof()) {
+        // The last line, short of fields and without its newline: the writer stopped mid-line
+        // (killed). Every line before it is whole; this one is not read.
+        f.cut = true;
+        f.cut_line = line_no;
+        break;
+      }
       error = where + std::to_string(fields.size()) + " fields, the header has " +
               std::to_string(header.size());
       return false;

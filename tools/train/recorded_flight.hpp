@@ -39,8 +39,9 @@ struct RecordedFlight {
 /// naming the file, line and column of the first problem: a missing column, a row with the
 /// wrong number of fields, a field that is not a finite number, an ESC value outside the
 /// RawCommand int14 range, controller columns partly empty, time not increasing, fewer than
-/// two rows. out is unchanged on failure. A last line without its newline is a log cut short
-/// (RecordedFlight::cut), not an error.
+/// two rows. out is unchanged on failure. A last line without its newline and short of fields
+/// is a log cut short by a killed writer (RecordedFlight::cut), not an error; the rows before it
+/// are read.
 bool parse_flight_csv(std::istream& in, const std::string& source, RecordedFlight& out,
                       std::string& error);
 
