@@ -123,15 +123,21 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
   const int t_x = dist_x_.learn(dist_x_target(p, limits_), dist_trainer_, budget());
   if (left > 0) left = left - t_x > 0 ? left - t_x : -1;
   hal::enter_stage(probe_, hal::Stage::kDistYLearn);
-  dist_y_.learn(dist_y_target(p, limits_), dist_trainer_, budget());
+  const int t_y = dist_y_.learn(dist_y_target(p, limits_), dist_trainer_, budget());
 
-  schedule_batch();
+  // Packing: what this tick's online learning cost, counted from its trials.
+  const nn::WorkCosts& wc = cfg_.batch_schedule.costs;
+  long online_cost = 0;
+  if (t_mass > 0) online_cost += wc.mass_online + t_mass * wc.mass_trial;
+  if (t_x > 0) online_cost += wc.dist_online + t_x * wc.dist_trial;
+  if (t_y > 0) online_cost += wc.dist_online + t_y * wc.dist_trial;
+  schedule_batch(online_cost);
   ++tick_;
   last_ = e;
   return e;
 }
 
-void EstimatorBank::schedule_batch() noexcept {
+void EstimatorBank::schedule_batch(long online_cost) noexcept {
   if (batch_owner_ < 0) {
     if (mass_.awaiting_batch()) {
       mass_.start_batch(batch_, cfg_.batch_schedule);
@@ -145,11 +151,29 @@ void EstimatorBank::schedule_batch() noexcept {
     }
   }
   if (batch_owner_ < 0) return;
-  cnt_.batch_units += static_cast<std::uint32_t>(cfg_.batch_units_per_tick);
-  // One unit at a time, so that a stage probe sees each unit's kind.
-  for (int u = 0; u < cfg_.batch_units_per_tick && !batch_.done(); ++u) {
-    if (probe_ != nullptr) probe_->enter(train_stage(batch_.phase()));
-    (void)batch_.work(1);
+  const nn::BatchSchedule& bs = cfg_.batch_schedule;
+  if (bs.tick_budget > 0) {
+    // Packing: units while their counted cost fits what the tick has left (none if nothing fits).
+    long left = bs.tick_budget - bs.costs.tick_rest - online_cost;
+    bool ran = false;
+    while (!batch_.done()) {
+      const long cost = batch_.next_unit_cost(bs.costs);
+      // A unit larger than a whole tick's budget (a schedule cut too coarse for it) still runs
+      // alone in a tick without online work, so that training ends; windhover-wcet shows its cost.
+      if (cost > left && (ran || online_cost > 0 || cost <= bs.tick_budget - bs.costs.tick_rest)) break;
+      ran = true;
+      left -= cost;
+      if (probe_ != nullptr) probe_->enter(train_stage(batch_.phase()));
+      (void)batch_.work(1);
+      ++cnt_.batch_units;
+    }
+  } else {
+    cnt_.batch_units += static_cast<std::uint32_t>(cfg_.batch_units_per_tick);
+    // One unit at a time, so that a stage probe sees each unit's kind.
+    for (int u = 0; u < cfg_.batch_units_per_tick && !batch_.done(); ++u) {
+      if (probe_ != nullptr) probe_->enter(train_stage(batch_.phase()));
+      (void)batch_.work(1);
+    }
   }
   if (!batch_.done()) return;
   const bool ok = batch_.stats().last != nn::LmOutcome::kNonFinite &&

@@ -132,7 +132,7 @@ class EstimatorBank {
   }
 
  private:
-  void schedule_batch() noexcept;
+  void schedule_batch(long online_cost) noexcept;  ///< online_cost: packing (nn::WorkCosts)
 
   BankConfig cfg_;
   ModelLimits limits_{};

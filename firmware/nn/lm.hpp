@@ -50,11 +50,35 @@ enum class LmOutcome : std::uint8_t {
 /// blocks; its sums run in a fixed order that does not depend on the cut, so every fine cut
 /// gives the same weights (they differ from the coarse cut's in the last digits: another
 /// summation order and factorisation). docs/timing.md measures both.
+///
+/// Packing (tick_budget > 0, fine cut): instead of a fixed number of units per tick, the bank
+/// runs units while their counted cost fits what the tick has left of tick_budget after its
+/// online learning. Costs are counted from the work itself (rows, multiply-adds of the
+/// factorisation, online mu trials), never from a clock, so a tick's schedule is the same on
+/// every machine. WorkCosts weighs them in Cortex-M7 instructions, measured on the timing image
+/// and rounded up (docs/timing.md, "Packing the units"); a new target would measure its own.
+struct WorkCosts {
+  long accumulate_row = 31'000;  ///< one row of J'J, J'e (forward pass with gradient, P(P+1)/2 MACs)
+  long accumulate_end = 190'000; ///< end of the pass: finiteness of J'J, gradient norm
+  long trial_row = 2'800;        ///< one row of the trial error (a forward pass)
+  long trial_end = 55'000;       ///< end of the trial: accept (clear J'J) or restore
+  long factor_mac = 7;           ///< per counted multiply-add of the LDL' and its substitutions
+  long mass_online = 28'500;     ///< the mass network's online iteration, before its trials
+  long mass_trial = 16'600;      ///< per mu trial of the mass network (window 4)
+  long dist_online = 63'500;     ///< a wind network's online iteration, before its trials
+  long dist_trial = 43'500;      ///< per mu trial of a wind network (window 8)
+  long tick_rest = 25'000;       ///< the rest of a tick: decode, forward passes, control, encode
+};
+
 struct BatchSchedule {
   int accumulate_rows = 0;  ///< rows per accumulate unit (1..R); 0: R, blocked
   int trial_rows = 0;       ///< rows per trial unit (1..R); 0: R
   int factor_macs = 0;      ///< multiply-adds per factorisation unit; 0: one unit (Eigen LDLT)
-  [[nodiscard]] bool fine() const noexcept { return accumulate_rows > 0 || trial_rows > 0 || factor_macs > 0; }
+  long tick_budget = 0;     ///< packing: the tick's cost budget (WorkCosts units); 0: off
+  WorkCosts costs{};
+  [[nodiscard]] bool fine() const noexcept {
+    return accumulate_rows > 0 || trial_rows > 0 || factor_macs > 0 || tick_budget > 0;
+  }
 };
 
 template <typename Net>
@@ -190,6 +214,7 @@ class BatchTrainer {
     n_ = n;
     cfg_ = cfg;
     fine_ = schedule.fine();
+    defer_end_ = schedule.tick_budget > 0;
     col_ = 0;
     solve_started_ = false;
     acc_rows_ = clamp_rows(schedule.accumulate_rows);
@@ -209,6 +234,39 @@ class BatchTrainer {
 
   [[nodiscard]] bool done() const noexcept { return phase_ == Phase::kDone; }
   [[nodiscard]] Phase phase() const noexcept { return phase_; }
+
+  /// An upper bound on the next unit's cost (fine cut; WorkCosts units), from the rows and
+  /// multiply-adds it will do. 0 when there is nothing to do.
+  [[nodiscard]] long next_unit_cost(const WorkCosts& c) const noexcept {
+    switch (phase_) {
+      case Phase::kAccumulate: {
+        if (row_ >= n_) return c.accumulate_end;  // the end of the pass as a unit of its own
+        const int rows = (n_ - row_) < acc_rows_ ? (n_ - row_) : acc_rows_;
+        return rows * c.accumulate_row + (!defer_end_ && row_ + rows >= n_ ? c.accumulate_end : 0);
+      }
+      case Phase::kTrial: {
+        if (row_ >= n_) return c.trial_end;
+        const int rows = (n_ - row_) < trial_rows_ ? (n_ - row_) : trial_rows_;
+        return rows * c.trial_row + (!defer_end_ && row_ + rows >= n_ ? c.trial_end : 0);
+      }
+      case Phase::kSolve: {
+        // solve_part does steps up to factor_macs_, at least one whole step.
+        const long first = !mirrored_ ? static_cast<long>(P) * (P - 1) / 2
+                           : col_ < P ? static_cast<long>(col_) * (P - col_) + 1
+                                      : static_cast<long>(P) * (P - 1);
+        const long macs = first > factor_macs_ ? first : factor_macs_;
+        // ... plus, if this unit may finish the solve, what the step and the trial's start cost
+        // beyond the multiply-adds.
+        long rest = static_cast<long>(P) * (P - 1);  // the substitutions
+        if (!mirrored_) rest += static_cast<long>(P) * (P - 1) / 2;
+        for (int j = mirrored_ ? col_ : 0; j < P; ++j) rest += static_cast<long>(j) * (P - j) + 1;
+        return macs * c.factor_mac + (rest <= macs ? c.trial_end : 0);
+      }
+      case Phase::kIdle:
+      case Phase::kDone: break;
+    }
+    return 0;
+  }
   [[nodiscard]] const Stats& stats() const noexcept { return stats_; }
   void reset() noexcept { phase_ = Phase::kIdle; }
 
@@ -226,9 +284,17 @@ class BatchTrainer {
 
   void unit() noexcept {
     switch (phase_) {
-      case Phase::kAccumulate: fine_ ? accumulate_rows() : accumulate_chunk(); break;
+      case Phase::kAccumulate:
+        if (!fine_) accumulate_chunk();
+        else if (row_ >= n_) end_accumulate();  // deferred (packing)
+        else accumulate_rows();
+        break;
       case Phase::kSolve: fine_ ? solve_part() : solve(); break;
-      case Phase::kTrial: fine_ ? trial_rows() : trial_chunk(); break;
+      case Phase::kTrial:
+        if (!fine_) trial_chunk();
+        else if (row_ >= n_) end_trial();
+        else trial_rows();
+        break;
       case Phase::kIdle:
       case Phase::kDone: break;
     }
@@ -291,7 +357,7 @@ class BatchTrainer {
       sse_ += e * e;
     }
     row_ += rows;
-    if (row_ < n_) return;
+    if (row_ < n_ || defer_end_) return;  // packing: the end is the next unit
     end_accumulate();
   }
 
@@ -425,7 +491,7 @@ class BatchTrainer {
       trial_sse_ += e * e;
     }
     row_ += rows;
-    if (row_ < n_) return;
+    if (row_ < n_ || defer_end_) return;
     end_trial();
   }
 
@@ -491,6 +557,7 @@ class BatchTrainer {
   Eigen::Matrix<S, R, 1> ec_;
   // Fine cut: D of the LDL' factor, L(j, k) D(k) of the column in work.
   bool fine_ = false;
+  bool defer_end_ = false;  ///< packing: the end of a pass (accumulate, trial) is a unit of its own
   int acc_rows_ = R;
   int trial_rows_ = R;
   long factor_macs_ = 0;

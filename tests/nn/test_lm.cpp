@@ -173,6 +173,37 @@ TEST(BatchTrainer, FineCutGivesTheSameWeightsForEveryCut) {
   EXPECT_EQ(s0.epochs, s1.epochs);
   EXPECT_NEAR(s1.sse_final, s0.sse_final, 1e-6 * s0.sse_initial);
   EXPECT_LT(s1.sse_final, 0.05);
+  // Packing (tick_budget > 0) makes the end of each pass a unit of its own: same weights.
+  windhover::nn::BatchSchedule packed{4, 10, 300};
+  packed.tick_budget = 1;
+  int c4 = 0;
+  const auto [w4, s4] = train(packed, 1, c4);
+  EXPECT_EQ(w4, w1);
+  EXPECT_EQ(s4.epochs, s1.epochs);
+}
+
+// Packing: the cost of the next unit is counted from its rows and multiply-adds (the same
+// every time), and the end of a pass is a unit of its own, priced apart.
+TEST(BatchTrainer, NextUnitCostCountsRowsAndTheEndOfAPass) {
+  const auto samples = sine_samples(12);
+  LmConfig cfg;
+  Small net;
+  net.initialize(9);
+  using Trainer = BatchTrainer<Small, 16>;
+  Trainer batch;
+  windhover::nn::BatchSchedule sch{5, 7, 100};
+  sch.tick_budget = 1;
+  const windhover::nn::WorkCosts c{};
+  batch.start(net, samples.data(), 12, cfg, sch);
+  EXPECT_EQ(batch.next_unit_cost(c), 5 * c.accumulate_row);
+  batch.work(2);  // rows 0..9
+  EXPECT_EQ(batch.next_unit_cost(c), 2 * c.accumulate_row);  // rows 10, 11; the end deferred
+  batch.work(1);
+  EXPECT_EQ(batch.phase(), Trainer::Phase::kAccumulate);
+  EXPECT_EQ(batch.next_unit_cost(c), c.accumulate_end);
+  batch.work(1);
+  ASSERT_EQ(batch.phase(), Trainer::Phase::kSolve);
+  EXPECT_GE(batch.next_unit_cost(c), 100 * c.factor_mac);
 }
 
 }  // namespace

@@ -64,7 +64,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"malformed-unclosed.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-duplicate.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-value.toml", "2:", "malformed TOML"},
-                      BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"}),
+                      BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"},
+                      BadFile{"packing-without-units.toml", "4:21: estimator.batch_tick_budget", "needs batch_rows"}),
     [](const auto& param_info) {
       std::string n = param_info.param.file;
       n = n.substr(0, n.size() - 5);
@@ -104,6 +105,26 @@ mass_handover = true
   EXPECT_EQ(differs.plant.thrust_coeff_Ns2, differs.vehicle.thrust_coeff_Ns2);
   EXPECT_TRUE(differs.estimator_settings.mass_handover);
   EXPECT_TRUE(tools::flight_config(differs).mass_handover);
+}
+
+// The offline training's cut and packing (docs/timing.md) reach the bank; unset, the paper's
+// coarse cut stays.
+TEST(ScenarioFile, TimingFilesSetTheTrainingSchedule) {
+  const tools::ScenarioFile f = tools::load_scenario_file(kScenarios + "timing/payload-step-packed.toml");
+  const estimation::BankConfig b = tools::flight_config(f.scenario).estimators;
+  EXPECT_EQ(b.batch_schedule.accumulate_rows, 4);
+  EXPECT_EQ(b.batch_schedule.trial_rows, 10);
+  EXPECT_EQ(b.batch_schedule.factor_macs, 10000);
+  EXPECT_EQ(b.batch_schedule.tick_budget, 460000);
+  EXPECT_EQ(b.online_trials_per_tick, 9);
+  const tools::ScenarioFile fine = tools::load_scenario_file(kScenarios + "timing/payload-step-fine.toml");
+  EXPECT_EQ(tools::flight_config(fine.scenario).estimators.batch_units_per_tick, 1);
+  EXPECT_EQ(tools::flight_config(fine.scenario).estimators.batch_schedule.tick_budget, 0);
+  const tools::ScenarioFile paper = tools::load_scenario_file(kScenarios + "paper/2-payload-step.toml");
+  const estimation::BankConfig d = tools::flight_config(paper.scenario).estimators;
+  EXPECT_FALSE(d.batch_schedule.fine());
+  EXPECT_EQ(d.batch_units_per_tick, 4);
+  EXPECT_EQ(d.online_trials_per_tick, 0);
 }
 
 TEST(ScenarioFile, MissingFileIsAnError) {

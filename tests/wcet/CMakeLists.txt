@@ -35,3 +35,14 @@ add_test(NAME wcet.budget_neuro_fine
           --online-trials 9 --duration 60 --ticks 12000 --episodes plain,stuck)
 set_tests_properties(wcet.budget_neuro_fine PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
+# The packed fine cut (docs/timing.md, "Packing the units"): 4-row accumulate, 10-row trial and
+# 10 000-multiply-add LDL' units, as many per tick as their counted cost fits into 460 000
+# instructions after the tick's online learning; at most 9 online mu trials per tick. Its
+# networks are ready after 7-20 s, so the stream is two 30 s episodes (plain, stuck); the budget
+# is the 480 000-instruction target (measured worst 459 729).
+add_test(NAME wcet.budget_neuro_packed
+  COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 480000
+          --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 10000 --batch-tick-budget 460000
+          --online-trials 9 --duration 30 --ticks 6000 --episodes plain,stuck)
+set_tests_properties(wcet.budget_neuro_packed PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)

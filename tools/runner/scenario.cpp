@@ -26,6 +26,11 @@ app::FlightConfig flight_config(const Scenario& sc) {
   fcfg.mass_handover = es.mass_handover;
   b.collect_ticks = es.collect_ticks.value_or(b.collect_ticks);
   b.batch_units_per_tick = es.batch_units_per_tick.value_or(b.batch_units_per_tick);
+  b.batch_schedule.accumulate_rows = es.batch_rows.value_or(b.batch_schedule.accumulate_rows);
+  b.batch_schedule.trial_rows = es.batch_trial_rows.value_or(b.batch_schedule.trial_rows);
+  b.batch_schedule.factor_macs = es.batch_factor_macs.value_or(b.batch_schedule.factor_macs);
+  b.batch_schedule.tick_budget = es.batch_tick_budget.value_or(b.batch_schedule.tick_budget);
+  b.online_trials_per_tick = es.online_trials_per_tick.value_or(b.online_trials_per_tick);
   return fcfg;
 }
 

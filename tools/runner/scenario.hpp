@@ -25,6 +25,11 @@ struct EstimatorSettings {
   std::optional<double> mass_min_kg, mass_max_kg, mass_step_kg;
   std::optional<double> dist_max_mps2, dist_step_mps2;
   std::optional<int> collect_ticks, batch_units_per_tick;
+  /// The offline training's cut and packing, and the shared online trial bound
+  /// (nn::BatchSchedule, BankConfig::online_trials_per_tick; docs/timing.md). Unset: the paper's
+  /// coarse cut.
+  std::optional<int> batch_rows, batch_trial_rows, batch_factor_macs, online_trials_per_tick;
+  std::optional<long> batch_tick_budget;
   bool mass_handover = false;  ///< app::FlightConfig::mass_handover
 };
 

@@ -395,7 +395,15 @@ void read_estimator(Reader& r, Scenario& sc) {
   if (auto v = r.number("dist_step_mps2", 0.0, 1000.0)) e.dist_step_mps2 = v;
   if (auto v = r.integer("collect_ticks", 1, 100000)) e.collect_ticks = static_cast<int>(*v);
   if (auto v = r.integer("batch_units_per_tick", 1, 1000)) e.batch_units_per_tick = static_cast<int>(*v);
+  if (auto v = r.integer("batch_rows", 1, 50)) e.batch_rows = static_cast<int>(*v);
+  if (auto v = r.integer("batch_trial_rows", 1, 50)) e.batch_trial_rows = static_cast<int>(*v);
+  if (auto v = r.integer("batch_factor_macs", 1, 10000000)) e.batch_factor_macs = static_cast<int>(*v);
+  if (auto v = r.integer("batch_tick_budget", 1, 100000000)) e.batch_tick_budget = static_cast<long>(*v);
+  if (auto v = r.integer("online_trials_per_tick", 1, 100)) e.online_trials_per_tick = static_cast<int>(*v);
   if (auto v = r.boolean("mass_handover")) e.mass_handover = *v;
+  if (e.batch_tick_budget && !(e.batch_rows && e.batch_trial_rows && e.batch_factor_macs)) {
+    r.fail("batch_tick_budget", "needs batch_rows, batch_trial_rows and batch_factor_macs (the units it packs)");
+  }
   if (e.mass_min_kg && e.mass_max_kg && *e.mass_min_kg > *e.mass_max_kg) {
     r.fail("mass_min_kg", "must not exceed mass_max_kg");
   }

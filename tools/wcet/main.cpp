@@ -123,12 +123,23 @@ int main(int argc, char** argv) {
   app.add_option("--batch-factor-macs", sched.batch.factor_macs,
                  "multiply-adds per unit of a resumable LDL' factorisation (0: one unit, Eigen's LDLT)")
       ->check(CLI::Range(0, 10'000'000));
+  app.add_option("--batch-tick-budget", sched.batch.tick_budget,
+                 "packing: as many offline-training units per tick as fit this cost budget after the tick's "
+                 "online learning (counted rows, multiply-adds and trials weighed in Cortex-M7 instructions, "
+                 "nn::WorkCosts; needs --batch-factor-macs > 0); 0: --batch-units units per tick")
+      ->check(CLI::Range(0L, 100'000'000L));
   app.add_option("--online-trials", sched.online_trials_per_tick,
                  "online mu trials per tick for the three networks together, each at least one (0: no shared bound)")
       ->check(CLI::Range(0, 100));
   ww::add_target_flags(app, topt);
   CLI11_PARSE(app, argc, argv);
 
+  if (sched.batch.tick_budget > 0 && (sched.batch.accumulate_rows == 0 || sched.batch.trial_rows == 0 ||
+                                      sched.batch.factor_macs == 0)) {
+    std::fprintf(stderr, "windhover-wcet: --batch-tick-budget needs --batch-rows, --batch-trial-rows and "
+                         "--batch-factor-macs (the units it packs)\n");
+    return 2;
+  }
   ww::StreamConfig scfg;
   scfg.scenario = wt::to_scenario(flags);
   scfg.schedule = sched;

@@ -175,7 +175,7 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
     std::fwrite(b, 1, 4, f);
   };
   std::fwrite("WHST", 1, 4, f);
-  u32(2);
+  u32(3);
   u32(static_cast<std::uint32_t>(s.trajectory));
   u32(static_cast<std::uint32_t>(s.estimator));
   u32(static_cast<std::uint32_t>(s.ticks.size()));
@@ -185,6 +185,7 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
                 s.schedule.batch.factor_macs, s.schedule.online_trials_per_tick}) {
     u32(static_cast<std::uint32_t>(v));
   }
+  u32(static_cast<std::uint32_t>(s.schedule.batch.tick_budget));  // WorkCosts: the defaults on both sides
   for (std::uint64_t seed : s.episode_seeds) u32(static_cast<std::uint32_t>(seed));
   for (std::size_t k = 0; k < s.ticks.size(); ++k) {
     const StreamTick& t = s.ticks[k];

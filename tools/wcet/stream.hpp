@@ -81,9 +81,10 @@ Stream record_stream(const StreamConfig& cfg);
 /// FNV-1a of a frame's id and bytes (the command digest).
 std::uint32_t frame_digest(const hal::CanFrame& f) noexcept;
 
-/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 2,
+/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 3,
 /// trajectory, estimator mode, ticks, frames, episodes, the work schedule (batch units per
-/// tick, accumulate rows, trial rows, factor multiply-adds, online trials per tick), each
+/// tick, accumulate rows, trial rows, factor multiply-adds, online trials per tick, packing
+/// tick budget), each
 /// episode's seed; then per tick
 /// (count | episode_start << 16), the recorded command digest, and count frames of 16 bytes
 /// (id | extended << 31, len, 8 data bytes).

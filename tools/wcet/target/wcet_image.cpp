@@ -196,10 +196,10 @@ extern "C" int app_main() {
   const std::int32_t in = sh::open(stream_path, sh::kOpenReadBinary);
   if (in < 0) return fail("cannot open the stream file");
   const std::int32_t len = sh::length(in);
-  if (len < 32 || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
+  if (len < 52 || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
   if (!sh::read_all(in, g_stream, static_cast<std::uint32_t>(len))) return fail("cannot read the stream file");
   sh::close(in);
-  if (std::memcmp(g_stream, "WHST", 4) != 0 || word(g_stream + 4) != 2) return fail("not a stream file (version 2)");
+  if (std::memcmp(g_stream, "WHST", 4) != 0 || word(g_stream + 4) != 3) return fail("not a stream file (version 3)");
   const auto traj = static_cast<windhover::trajectory::Kind>(word(g_stream + 8));
   const auto mode = static_cast<we::Mode>(word(g_stream + 12));
   const std::uint32_t ticks = word(g_stream + 16);
@@ -211,7 +211,8 @@ extern "C" int app_main() {
   batch.trial_rows = sched(word(g_stream + 36));
   batch.factor_macs = sched(word(g_stream + 40));
   const int online_trials = sched(word(g_stream + 44));
-  const std::uint8_t* p = g_stream + 48;
+  batch.tick_budget = static_cast<long>(word(g_stream + 48));
+  const std::uint8_t* p = g_stream + 52;
   const std::uint8_t* seeds = p;
   p += 4u * episodes;
 
