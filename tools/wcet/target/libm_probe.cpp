@@ -1,0 +1,60 @@
+// windhover-libm-probe: evaluates the libm functions the flight task calls (tanh, exp, sin,
+// cos, asin, sqrt) on the Cortex-M7 image's C library (newlib) for arguments read from a host
+// file, so that tools/wcet/libm_compare.py can set them bit for bit against the host's (glibc).
+// Semihosting command line: "ARGS_FILE RESULTS_FILE"; ARGS_FILE holds little-endian doubles,
+// RESULTS_FILE gets six doubles per argument in the order above.
+#include <cmath>
+#include <cstring>
+
+#include "hal/board/mps2/board.hpp"
+
+namespace sh = windhover::board::semihosting;
+
+namespace {
+constexpr std::size_t kMaxArgs = 40'000;
+constexpr std::size_t kFunctions = 6;
+double g_args[kMaxArgs];
+double g_results[kMaxArgs * kFunctions];
+
+int fail(std::string_view what) noexcept {
+  sh::write("windhover-libm-probe: ");
+  sh::write(what);
+  sh::write("\n");
+  return 2;
+}
+}  // namespace
+
+extern "C" int app_main() {
+  static char args[512];
+  const std::string_view cl = sh::command_line();
+  if (cl.empty() || cl.size() >= sizeof args) return fail("usage: ARGS_FILE RESULTS_FILE");
+  std::memcpy(args, cl.data(), cl.size());
+  args[cl.size()] = '\0';
+  char* space = std::strchr(args, ' ');
+  if (space == nullptr) return fail("usage: ARGS_FILE RESULTS_FILE");
+  *space = '\0';
+  const std::int32_t in = sh::open(args, sh::kOpenReadBinary);
+  if (in < 0) return fail("cannot open the argument file");
+  const std::int32_t len = sh::length(in);
+  if (len <= 0 || static_cast<std::size_t>(len) > sizeof g_args || len % 8 != 0) return fail("bad argument file");
+  if (!sh::read_all(in, g_args, static_cast<std::uint32_t>(len))) return fail("cannot read the argument file");
+  sh::close(in);
+  const std::size_t n = static_cast<std::size_t>(len) / 8;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = g_args[i];
+    double* r = g_results + kFunctions * i;
+    r[0] = std::tanh(x);
+    r[1] = std::exp(x);
+    r[2] = std::sin(x);
+    r[3] = std::cos(x);
+    r[4] = std::asin(std::tanh(x));  // an argument in [-1, 1]
+    r[5] = std::sqrt(std::fabs(x));
+  }
+  const std::int32_t out = sh::open(space + 1, sh::kOpenWriteBinary);
+  if (out < 0) return fail("cannot open the results file");
+  if (!sh::write(out, g_results, static_cast<std::uint32_t>(n * kFunctions * sizeof(double)))) {
+    return fail("cannot write the results file");
+  }
+  sh::close(out);
+  return 0;
+}
