@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tools/runner/scenario.hpp"
 
@@ -25,6 +26,7 @@ struct ScenarioFlags {
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
   std::map<std::string, const CLI::Option*> options{};  ///< to tell given flags from defaults
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
+  std::vector<std::string> faults;  ///< --fault SPEC, repeatable (sitl/fault_spec.hpp)
 };
 
 /// A CLI11 check for a finite number in [lo, hi]: "not a number" for text that is none (NaN
@@ -35,8 +37,8 @@ CLI::Validator finite_range(double lo, double hi);
 /// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
 
-/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration and the
-/// plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
+/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration --fault and
+/// the plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
 /// exits non-zero). A bad scenario file is reported the same way, naming the file, line and key.
 void add_scenario_flags(CLI::App& app, ScenarioFlags& flags);
 
