@@ -138,6 +138,7 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
 }
 
 void EstimatorBank::schedule_batch(long online_cost) noexcept {
+  const bool idle = batch_owner_ < 0;
   if (batch_owner_ < 0) {
     if (mass_.awaiting_batch()) {
       mass_.start_batch(batch_, cfg_.batch_schedule);
@@ -154,7 +155,7 @@ void EstimatorBank::schedule_batch(long online_cost) noexcept {
   const nn::BatchSchedule& bs = cfg_.batch_schedule;
   if (bs.tick_budget > 0) {
     // Packing: units while their counted cost fits what the tick has left (none if nothing fits).
-    long left = bs.tick_budget - bs.costs.tick_rest - online_cost;
+    long left = bs.tick_budget - bs.costs.tick_rest - online_cost - (idle ? bs.costs.batch_start : 0);
     bool ran = false;
     while (!batch_.done()) {
       const long cost = batch_.next_unit_cost(bs.costs);

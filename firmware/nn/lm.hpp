@@ -68,6 +68,7 @@ struct WorkCosts {
   long dist_online = 63'500;     ///< a wind network's online iteration, before its trials
   long dist_trial = 43'500;      ///< per mu trial of a wind network (window 8)
   long tick_rest = 25'000;       ///< the rest of a tick: decode, forward passes, control, encode
+  long batch_start = 55'000;     ///< a training's start in this tick (J'J cleared, the first epoch set up)
 };
 
 struct BatchSchedule {
