@@ -124,6 +124,10 @@ void FlightTask::step() noexcept {
   }
   hal::enter_stage(probe_, hal::Stage::kEncode);
   if (cfg_.status_every_ticks != 0 && tick_ % cfg_.status_every_ticks == 0) send_node_status();
+  // The command is out: now the estimators learn the period (online LM, offline training
+  // units). Nothing the command depended on changes, so the command's latency is the tick up
+  // to here (docs/timing.md, "Learning after the command").
+  estimator_.learn();
   ++tick_;
   if (probe_ != nullptr) probe_->end_tick();
 }
@@ -141,7 +145,7 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
   const bool learn = plan.learn && plan.level == safety::Level::kNominal;
   const estimation::PeriodData* period =
       learn ? periods_.end(s.acc_mps2, s.att_rad[0], s.att_rad[1]) : nullptr;
-  estimation::Estimates est = estimator_.current(period);
+  estimation::Estimates est = estimator_.estimate(period);  // learnt at the end of step()
   if (guard_.failsafe().nominal_estimates()) {
     est = {cfg_.vehicle.mass_kg, Real(0.0), Real(0.0), false};  // the model's values
   }

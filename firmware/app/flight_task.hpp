@@ -3,7 +3,10 @@
 // Once per control period (Ts = 10 ms) step() drains the port, and when a complete sensor
 // snapshot has arrived runs the cascade
 //   outer PIDs -> position laws (18)-(20) -> attitude PIDs + (10)-(12) compensation -> mixer
-// and sends one DroneCAN RawCommand. No allocation, no exceptions, no OS calls.
+// and sends one DroneCAN RawCommand; then the neural estimators learn the period that ended
+// (their online iterations and offline training units run after the command has gone out, so
+// they add to the period's work, not to the command's latency). No allocation, no exceptions,
+// no OS calls.
 #pragma once
 
 #include <array>

@@ -93,14 +93,22 @@ bool EstimatorBank::load_weights(const EstimatorNet::Params& m, const EstimatorN
 }
 
 BankEstimates EstimatorBank::hold() noexcept {
+  learn();
   ++cnt_.held_ticks;
   return last_;
 }
 
 BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
+  const BankEstimates e = estimate(p);
+  learn();
+  return e;
+}
+
+BankEstimates EstimatorBank::estimate(const PeriodData& p) noexcept {
+  learn();  // a period estimate() kept and nobody learnt
   const InputTaps::Inputs in = taps_.push(p);
 
-  // Simulate first (the estimates for this tick) ...
+  // Simulate first (the estimates for this tick; learn() teaches them after the command) ...
   BankEstimates e;
   hal::enter_stage(probe_, hal::Stage::kMassForward);
   e.mass_kg = mass_.estimate(in.mass, tick_);
@@ -111,7 +119,16 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
   e.mass_ready = mass_.ready();
   e.dist_x_ready = dist_x_.ready();
   e.dist_y_ready = dist_y_.ready();
+  pending_ = p;
+  have_pending_ = true;
+  last_ = e;
+  return e;
+}
 
+void EstimatorBank::learn() noexcept {
+  if (!have_pending_) return;
+  have_pending_ = false;
+  const PeriodData& p = pending_;
   // ... then teach the element of the period that just ended (Pseudocode 1).
   // With a shared trial budget, each network gets what the earlier ones left (at least one).
   int left = cfg_.online_trials_per_tick;
@@ -133,8 +150,6 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
   if (t_y > 0) online_cost += wc.dist_online + t_y * wc.dist_trial;
   schedule_batch(online_cost);
   ++tick_;
-  last_ = e;
-  return e;
 }
 
 void EstimatorBank::schedule_batch(long online_cost) noexcept {

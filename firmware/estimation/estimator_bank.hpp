@@ -111,8 +111,18 @@ class EstimatorBank {
 
   /// One tick with the data of the period that just ended: simulate the networks (the
   /// estimates for this tick), then compute the targets and teach them. period.mass_est_kg
-  /// must be the mass estimate the controller used for that period.
+  /// must be the mass estimate the controller used for that period. step() is estimate()
+  /// followed by learn().
   BankEstimates step(const PeriodData& period) noexcept;
+  /// The first half of step(): the estimates for this tick (the networks' forward passes). The
+  /// period is kept for learn(), which the flight task calls after the rotor command has gone
+  /// out, so that the command's latency does not include the learning (docs/timing.md,
+  /// "Learning after the command"). The estimates do not depend on the learning of this tick,
+  /// so the split changes no result. An estimate() with a period still unlearnt learns it first.
+  BankEstimates estimate(const PeriodData& period) noexcept;
+  /// The second half of step(): the online LM iterations and the offline training units of
+  /// the period estimate() kept; nothing when none is kept.
+  void learn() noexcept;
   /// A tick without period data (a missed snapshot): the estimates are held.
   BankEstimates hold() noexcept;
 
@@ -144,6 +154,8 @@ class EstimatorBank {
   nn::BatchTrainer<EstimatorNet, kBatchRowsPerUnit> batch_{};
   int batch_owner_ = -1;  ///< 0 mass, 1 X, 2 Y, -1 idle
   InputTaps taps_{};
+  PeriodData pending_{};        ///< the period estimate() kept for learn()
+  bool have_pending_ = false;
   std::uint32_t tick_ = 0;
   BankEstimates last_{};
   BankCounters cnt_{};

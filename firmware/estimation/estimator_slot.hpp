@@ -67,9 +67,18 @@ class EstimatorSlot {
   /// estimators learn from it and hold their estimates without it. An oracle without truth
   /// (frames missing) falls back to nominal and counts it.
   Estimates current(const PeriodData* period) noexcept {
+    const Estimates e = estimate(period);
+    learn();
+    return e;
+  }
+
+  /// current() in two halves: estimate() gives this sample's estimates, learn() then teaches
+  /// the neural estimators the period (the flight task calls it after the rotor command is
+  /// sent). The baselines learn inside estimate(): their update is a few hundred instructions.
+  Estimates estimate(const PeriodData* period) noexcept {
     if (mode_ == Mode::kNominal) return nominal_;
     if (mode_ == Mode::kNeuro) {
-      const BankEstimates b = period != nullptr ? bank_.step(*period) : bank_.hold();
+      const BankEstimates b = period != nullptr ? bank_.estimate(*period) : bank_.hold();
       return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready};
     }
     if (mode_ == Mode::kDob) return from(period != nullptr ? dob_.step(*period) : dob_.hold());
@@ -79,6 +88,10 @@ class EstimatorSlot {
       return nominal_;
     }
     return {truth_.mass_kg, truth_.dist_x_mps2, truth_.dist_y_mps2};
+  }
+
+  void learn() noexcept {
+    if (mode_ == Mode::kNeuro) bank_.learn();
   }
 
   [[nodiscard]] Mode mode() const noexcept { return mode_; }

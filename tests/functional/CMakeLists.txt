@@ -5,3 +5,5 @@ windhover_test(windhover_functional_tests
     test_faults.cpp
   LIBS windhover_runner windhover_campaign windhover_candump
   LABELS functional)
+# test_neuro.cpp reads the timing schedules' scenario files (tools/scenarios/timing).
+target_compile_definitions(windhover_functional_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -80,6 +80,31 @@ TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
   }
 }
 
+// The same bounds under the schedule that fits the Cortex-M7's period (docs/timing.md, "Learning
+// after the command"): the offline training in fine units packed into 2 300 000 counted
+// instructions per period, at most 9 online mu trials per tick. Its mass network is ready at
+// 2.8 s, before the step at 4 s; the coarse default's at 2.5 s.
+TEST(NeuroPayloadStep, PeriodScheduleStaysCloseToTheOracleAndToThePaper) {
+  const Experiment e =
+      tools::load_experiment(std::string(WINDHOVER_SOURCE_DIR) + "/tools/scenarios/timing/payload-step-period.toml");
+  ASSERT_EQ(e.base.estimator_settings.batch_tick_budget.value_or(0), 2300000L);
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
+  cfg.seeds = seeds(3);
+  cfg.override_grid = true;
+  const auto rows = tools::run_campaign(e, cfg);
+  for (trajectory::Kind k : trajectory::kAllKinds) {
+    const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
+    const CampaignRow& orc = find(rows, k, estimation::Mode::kOracle);
+    const std::string where = std::string(trajectory::name(k));
+    ASSERT_TRUE(neu.paper.has_value()) << where;
+    EXPECT_LE(neu.stats.max[kMseT], 1.10 * orc.stats.mean[kMseT]) << where;
+    EXPECT_GE(neu.stats.min[kMseT], 0.90 * orc.stats.mean[kMseT]) << where;
+    EXPECT_LE(neu.stats.max[kMseT], 1.10 * (*neu.paper)[kMseT]) << where;
+    EXPECT_EQ(neu.stats.non_finite_commands, 0u) << where;
+  }
+}
+
 // Tables 3 and 4, neuro columns, every cell, two-sided: within the paper's tolerance (10 %, or
 // 0.002 absolute for cells below 0.02) above and below, except the cells that knowingly
 // deviate, listed here with the value they have now (mean over seeds 1..3), so drift in them is

@@ -47,3 +47,23 @@ add_test(NAME wcet.budget_neuro_packed
           --online-trials 9 --duration 30 --ticks 6000 --episodes plain,stuck)
 set_tests_properties(wcet.budget_neuro_packed PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
+# Learning after the command (docs/timing.md, "Learning after the command"): the flight task
+# sends the rotor command before the estimators learn, so the command's latency is the tick up
+# to the send. Its budget on the paper's configuration: measured worst 23 410 + 5 %, under the
+# 48 000 instructions of 100 us at 480 MHz.
+add_test(NAME wcet.latency_neuro
+  COMMAND ${WCET_CHECK} latency $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 24600)
+set_tests_properties(wcet.latency_neuro PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)
+# The period schedule: the packed fine cut with 2 300 000 counted instructions per period (the
+# period's whole work: the tick, its online learning and the training units), which keeps the
+# payload-step table within the neuro bounds (tests/functional/test_neuro.cpp). Every tick must
+# stay within the counted budget on the image (measured worst 2 184 395), and every command within
+# the latency budget.
+add_test(NAME wcet.budget_neuro_period
+  COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 2300000
+          --latency-budget 24600
+          --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 10000 --batch-tick-budget 2300000
+          --online-trials 9 --duration 30 --ticks 6000 --episodes plain,stuck)
+set_tests_properties(wcet.budget_neuro_period PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)

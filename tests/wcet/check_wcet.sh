@@ -4,6 +4,8 @@
 #   check_wcet.sh repeatable WCET IMAGE           two cortex-m7 runs give identical counts
 #   check_wcet.sh budget WCET IMAGE ESTIMATOR N [FLAGS...]   every phase of every tick within N
 #                                                 instructions (FLAGS: more windhover-wcet flags)
+#   check_wcet.sh latency WCET IMAGE ESTIMATOR N [FLAGS...]  every tick's rotor command within N
+#                                                 instructions of the tick's start
 set -euo pipefail
 mode="$1"; wcet="$2"
 case "$mode" in
@@ -11,13 +13,15 @@ case "$mode" in
     "$wcet" --ticks 3000 --rt-priority 0 --cpu -1 --json | python3 -c '
 import json, sys
 j = json.load(sys.stdin)
-want = {"target","ticks","min_us","median_us","p99_us","p999_us","max_us","worst_tick","worst_phase","stages"}
+want = {"target","ticks","min_us","median_us","p99_us","p999_us","max_us","worst_tick","worst_phase","stages","command_latency"}
 assert set(j) == want, sorted(set(j) ^ want)
 assert j["target"] == "host" and j["ticks"] >= 3000, j["ticks"]
 for name in ("decode","mass_forward","dist_x_learn","train_accumulate","train_solve","train_trial","position_law","attitude","mixer","encode"):
     s = j["stages"][name]
     assert s["ticks"] > 0 and s["max_us"] >= s["p999_us"] >= s["median_us"] > 0, (name, s)
 assert j["max_us"] >= j["p999_us"] >= j["p99_us"] >= j["median_us"] >= j["min_us"] > 0
+lat = j["command_latency"]
+assert j["max_us"] >= lat["max_us"] >= lat["median_us"] > 0, lat
 print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_phase"])
 ' ;;
   repeatable)
@@ -27,10 +31,11 @@ print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_
     python3 - "$a" "$b" <<'PY'
 import json, sys
 a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
-want = {"target","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","estimate_us_at_480mhz"}
+want = {"target","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","estimate_us_at_480mhz","command_latency"}
 assert set(a) == want, sorted(set(a) ^ want)
 assert set(a["estimate_us_at_480mhz"]) == {"cpi_1", "cpi_2"}
 assert a["max_instructions"] > 0 and a["ticks"] >= 4500
+assert a["max_instructions"] >= a["command_latency"]["max_instructions"] > 0
 if a != b:
     for k in a:
         if a[k] != b[k]: print("differs:", k, a[k], b[k])
@@ -41,5 +46,8 @@ PY
   budget)
     image="$3"; estimator="$4"; budget="$5"; shift 5
     "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --budget "$budget" "$@" ;;
+  latency)
+    image="$3"; estimator="$4"; budget="$5"; shift 5
+    "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --latency-budget "$budget" "$@" ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac

@@ -143,11 +143,33 @@ Summary summarize(std::vector<double> v) {
   return s;
 }
 
+bool after_command(hal::Stage s) noexcept {
+  switch (s) {
+    case hal::Stage::kMassLearn:
+    case hal::Stage::kDistXLearn:
+    case hal::Stage::kDistYLearn:
+    case hal::Stage::kTrainAccumulate:
+    case hal::Stage::kTrainSolve:
+    case hal::Stage::kTrainTrial: return true;
+    default: return false;
+  }
+}
+
 void CostTable::add(std::uint64_t k, const TickPhase& p, double total,
                     const std::array<double, hal::kStageCount>& stage_cost,
                     const std::array<std::uint8_t, hal::kStageCount>& entries) {
   tick.push_back(total);
   tick_index.push_back(k);
+  double after = 0;
+  for (std::size_t i = 0; i < hal::kStageCount; ++i) {
+    if (after_command(static_cast<hal::Stage>(i))) after += stage_cost[i];
+  }
+  const double lat = total - after;
+  latency.push_back(lat);
+  if (lat > worst_latency) {
+    worst_latency = lat;
+    worst_latency_tick = k;
+  }
   for (std::size_t i = 0; i < hal::kStageCount; ++i) {
     if (entries[i] != 0) stage[i].push_back(stage_cost[i]);
   }

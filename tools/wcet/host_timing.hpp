@@ -69,6 +69,9 @@ struct Summary {
 };
 Summary summarize(std::vector<double> v);
 
+/// Whether a stage runs after the rotor command (the learning and offline training stages).
+[[nodiscard]] bool after_command(hal::Stage s) noexcept;
+
 /// Per tick and per stage costs (microseconds on the host, instructions on the target), the
 /// phase of each tick, and the worst tick.
 struct CostTable {
@@ -82,6 +85,12 @@ struct CostTable {
   double worst_cost = -1;
   std::string worst_phase;
   std::array<double, hal::kStageCount> worst_stages{};
+  /// The command's latency per tick: the tick up to the rotor command's send and the
+  /// NodeStatus, i.e. every stage but the learning and training ones, which the flight task
+  /// runs after the command (firmware/app/flight_task.hpp).
+  std::vector<double> latency;
+  std::uint64_t worst_latency_tick = 0;
+  double worst_latency = -1;
 
   void add(std::uint64_t k, const TickPhase& p, double total,
            const std::array<double, hal::kStageCount>& stage_cost,

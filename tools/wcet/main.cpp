@@ -255,6 +255,10 @@ int main(int argc, char** argv) {
       stages[std::string(hal::kStageNames[i])] = js;
     }
     j["stages"] = stages;
+    const ww::Summary lat = ww::summarize(table.latency);
+    nlohmann::json jl = summary_json(lat, "_us");
+    jl["worst_tick"] = table.worst_latency_tick;
+    j["command_latency"] = jl;
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
@@ -267,6 +271,10 @@ int main(int argc, char** argv) {
   std::printf("tick [us]: min %.2f  median %.2f  p99 %.2f  p99.9 %.2f  max %.2f\n", all.min, all.median,
               all.p99, all.p999, all.max);
   std::printf("worst tick %llu: %s\n", static_cast<unsigned long long>(table.worst_tick), table.worst_phase.c_str());
+  const ww::Summary lat = ww::summarize(table.latency);
+  std::printf("command latency [us] (the tick up to the rotor command and NodeStatus; learning runs after it): "
+              "median %.2f  p99.9 %.2f  max %.2f (tick %llu)\n",
+              lat.median, lat.p999, lat.max, static_cast<unsigned long long>(table.worst_latency_tick));
   std::printf("\n%-18s %8s %9s %9s %9s %9s %12s\n", "stage [us]", "ticks", "median", "p99", "p99.9", "max",
               "worst tick");
   for (std::size_t i = 0; i < hal::kStageCount; ++i) {

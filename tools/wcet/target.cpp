@@ -73,6 +73,9 @@ void add_target_flags(CLI::App& app, TargetOptions& opt) {
   app.add_option("--cpu-mhz", opt.cpu_mhz, "cortex-m7: clock of the time estimate [MHz]")->capture_default_str();
   app.add_option("--budget", opt.budget,
                  "cortex-m7: maximum instructions per tick; exit 1 naming every phase that exceeds it");
+  app.add_option("--latency-budget", opt.latency_budget,
+                 "cortex-m7: maximum instructions from a tick's start to its rotor command (the tick "
+                 "without the learning after the command); exit 1 when a tick exceeds it");
 }
 
 int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOptions& opt, bool json) {
@@ -178,6 +181,12 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
       }
     }
   }
+  const Summary lat = summarize(table.latency);
+  if (opt.latency_budget > 0 && lat.max > opt.latency_budget) {
+    std::fprintf(stderr, "windhover-wcet: over the latency budget: tick %llu: %.0f instructions to its command > %.0f\n",
+                 static_cast<unsigned long long>(table.worst_latency_tick), lat.max, opt.latency_budget);
+    exit_code = 1;
+  }
   if (json) {
     nlohmann::json j;
     j["target"] = "cortex-m7";
@@ -197,6 +206,10 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
     }
     j["stages"] = stages;
     j["estimate_us_at_480mhz"] = {{"cpi_1", all.max / 480.0}, {"cpi_2", 2.0 * all.max / 480.0}};
+    j["command_latency"] = {{"median_instructions", lat.median},
+                            {"p99_instructions", lat.p99},
+                            {"max_instructions", lat.max},
+                            {"worst_tick", table.worst_latency_tick}};
     std::printf("%s\n", j.dump().c_str());
     return exit_code;
   }
@@ -211,6 +224,9 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
   std::printf("instructions per tick: min %.0f  median %.0f  p99 %.0f  max %.0f\n", all.min, all.median, all.p99,
               all.max);
   std::printf("worst tick %llu: %s\n", static_cast<unsigned long long>(table.worst_tick), table.worst_phase.c_str());
+  std::printf("command latency (the tick up to the rotor command and NodeStatus; learning runs after it): "
+              "median %.0f  p99 %.0f  max %.0f instructions (tick %llu)\n",
+              lat.median, lat.p99, lat.max, static_cast<unsigned long long>(table.worst_latency_tick));
   std::printf("ESTIMATE of the worst tick at %.0f MHz (QEMU counts instructions, not cycles): %.1f us at 1 "
               "cycle per instruction, %.1f us at 2\n",
               mhz, est1, est2);

@@ -18,6 +18,7 @@ struct TargetOptions {
   std::string keep_dir;                    ///< keep the exchange files here (default: a temp dir)
   double cpu_mhz = 480.0;                  ///< clock of the time estimate
   double budget = 0;                       ///< > 0: maximum instructions per tick
+  double latency_budget = 0;               ///< > 0: maximum instructions to the rotor command
 };
 
 void add_target_flags(CLI::App& app, TargetOptions& opt);
