@@ -13,7 +13,8 @@
 
 namespace windhover::hal {
 
-/// The stages of a tick, in the order they run. Decode covers the port drain, the snapshot,
+/// The stages of a tick. They run in this order except the learn and train stages, which run
+/// last, after the rotor command has gone out (encode). Decode covers the port drain, the snapshot,
 /// the reference and the estimators' input taps; a learn stage covers the target of the
 /// parameter model and the estimator's collecting or online LM iteration; the train stages
 /// are the units of the shared offline (batch) trainer; position law includes the outer PIDs;

@@ -29,7 +29,7 @@ endforeach()
 # The fine cut (docs/timing.md): the offline training in 4-row accumulate units, 10-row trial
 # units, 20 000 multiply-adds of LDL' per unit, one unit per tick, at most 9 online mu trials per
 # tick. Its networks are ready only after 20-55 s, so the stream is two 60 s episodes (plain,
-# stuck); the budget is the 480 000-instruction target (measured worst 470 578).
+# stuck); the budget is the 480 000-instruction target (measured worst 470 652).
 add_test(NAME wcet.budget_neuro_fine
   COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 480000
           --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 20000 --batch-units 1
@@ -40,7 +40,7 @@ set_tests_properties(wcet.budget_neuro_fine PROPERTIES LABELS "wcet;image" TIMEO
 # 10 000-multiply-add LDL' units, as many per tick as their counted cost fits into 460 000
 # instructions after the tick's online learning; at most 9 online mu trials per tick. Its
 # networks are ready after 7-20 s, so the stream is two 30 s episodes (plain, stuck); the budget
-# is the 480 000-instruction target (measured worst 441 418).
+# is the 480 000-instruction target (measured worst 441 489).
 add_test(NAME wcet.budget_neuro_packed
   COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 480000
           --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 10000 --batch-tick-budget 460000
