@@ -23,6 +23,7 @@ std::string_view name(Reason reason) noexcept {
     case Reason::kEstimatorDivergence: return "estimator_divergence";
     case Reason::kDeadlineOverrun: return "deadline_overrun";
     case Reason::kNonFiniteControl: return "non_finite_control";
+    case Reason::kAttitudeFailure: return "attitude_failure";
   }
   return "unknown";
 }
@@ -84,6 +85,15 @@ Level Failsafe::update(std::uint64_t tick, const TickObservation& obs) noexcept 
     }
   }
   if (!obs.control_finite) raise(tick, Level::kHold, Reason::kNonFiniteControl);
+  // A tick without a snapshot leaves the count as it is; a tilt that is not a number is beyond
+  // every limit.
+  if (obs.tilt_rad < 0.0) {
+  } else if (!(obs.tilt_rad <= lim_.tilt_limit_rad)) {
+    if (tilted_ticks_ != UINT32_MAX) ++tilted_ticks_;
+    if (tilted_ticks_ > lim_.tilt_ticks) raise(tick, Level::kMotorStop, Reason::kAttitudeFailure);
+  } else {
+    tilted_ticks_ = 0;
+  }
   const bool resets = burst(reset_ticks_, resets_seen_, obs.estimator_resets_total,
                             lim_.estimator_resets, lim_.estimator_window_ticks, tick);
   if (resets || !obs.estimates_finite) {

@@ -19,6 +19,10 @@
 //   overrun_limit deadline overruns within overrun_window_ticks -> kEstimatorFallback
 //     (the learning is the expensive part of a tick: shed it)
 //   a non-finite control output                     -> kHold
+//   roll or pitch beyond tilt_limit_rad for longer than tilt_ticks (the vehicle has lost
+//     attitude control: flipped, or a loop gone unstable, e.g. on sensor data delayed by two
+//     ticks or more, which no counter shows) -> kMotorStop (flight termination, as PX4's
+//     attitude failure detector does; docs/failsafe.md says why 80 degrees, not PX4's 60)
 #pragma once
 
 #include <array>
@@ -39,8 +43,9 @@ enum class Reason : std::uint8_t {
   kEstimatorDivergence = 6,
   kDeadlineOverrun = 7,
   kNonFiniteControl = 8,
+  kAttitudeFailure = 9,  ///< roll or pitch beyond the limit for longer than its time
 };
-inline constexpr std::uint8_t kReasonCount = 9;
+inline constexpr std::uint8_t kReasonCount = 10;
 
 std::string_view name(Level level) noexcept;
 std::string_view name(Reason reason) noexcept;
@@ -52,6 +57,8 @@ struct FailsafeLimits {
   std::uint32_t estimator_window_ticks = 200; ///< ... within 2 s -> estimator fallback
   std::uint32_t overrun_limit = 5;            ///< deadline overruns ...
   std::uint32_t overrun_window_ticks = 100;   ///< ... within 1 s -> estimator fallback
+  double tilt_limit_rad = 1.3962634015954636; ///< |roll| or |pitch| beyond 80 deg ...
+  std::uint32_t tilt_ticks = 30;              ///< ... for more than 300 ms -> motors stop
 };
 
 /// What the flight task saw in one control tick.
@@ -62,6 +69,7 @@ struct TickObservation {
   bool estimates_finite = true;
   std::uint32_t overruns_total = 0;          ///< cumulative deadline overruns reported
   bool control_finite = true;                ///< the control output of the previous tick
+  double tilt_rad = -1.0;                    ///< max(|roll|, |pitch|) of the snapshot flown; < 0: none
 };
 
 struct Transition {
@@ -114,6 +122,7 @@ class Failsafe {
   std::array<Transition, kLogCapacity> log_{};
   std::uint32_t gap_ticks_ = 0;
   std::uint32_t blind_in_hold_ = 0;
+  std::uint32_t tilted_ticks_ = 0;  ///< consecutive ticks beyond the tilt limit
   std::array<std::uint32_t, kReasonCount> gap_reasons_{};  ///< per reason, in the current gap
   std::array<std::uint32_t, kReasonCount> unusable_{};     ///< per reason, whole flight
   static constexpr std::size_t kRing = 8;

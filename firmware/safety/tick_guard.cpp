@@ -66,6 +66,11 @@ TickPlan TickGuard::plan(std::uint64_t tick, const can::SensorSample* snapshot,
   TickObservation obs = health;
   obs.sensor_fault = have_state_ || usable ? fault : Reason::kNone;  // no data yet is no fault
   obs.control_finite = last_finite_;
+  if (usable) {
+    const double roll = snapshot->att_rad[0] < 0 ? -snapshot->att_rad[0] : snapshot->att_rad[0];
+    const double pitch = snapshot->att_rad[1] < 0 ? -snapshot->att_rad[1] : snapshot->att_rad[1];
+    obs.tilt_rad = roll > pitch || roll != roll ? roll : pitch;
+  }
   const std::uint32_t before = failsafe_.transitions();
   p.level = failsafe_.update(tick, obs);
   p.level_changed = failsafe_.transitions() != before;

@@ -137,8 +137,12 @@ TEST(FaultFlightTest, SensorLossBeyondTheTimeoutHoldsThenStopsTheMotors) {
 TEST(FaultFlightTest, EscLinkLossStopsTheMotorsAtTheEscTimeout) {
   const tools::RunResult r = tools::run_scenario(with_faults({"esc-link@5-15"}));
   EXPECT_EQ(r.esc_timeouts, 1u);
-  EXPECT_FALSE(r.failsafe.engaged());  // the flight controller still sees its sensors
-  EXPECT_GT(r.metrics.max_t, 50.0);    // and the vehicle falls
+  EXPECT_GT(r.metrics.max_t, 50.0);    // the vehicle falls
+  // The flight controller still sees its sensors: no sensor failsafe; the falling vehicle tips
+  // over and the attitude failure detector stops the (already stopped) motors.
+  ASSERT_EQ(r.failsafe.logged(), 1u);
+  EXPECT_EQ(r.failsafe.transition(0).reason, safety::Reason::kAttitudeFailure);
+  EXPECT_GT(static_cast<double>(r.failsafe.transition(0).tick) * kTs, 5.0);
 }
 
 TEST(FaultFlightTest, SameSeedSameFlightOtherSeedOtherLosses) {
@@ -169,4 +173,28 @@ TEST(FaultFlightTest, JsonReportsTheFailsafe) {
   EXPECT_FALSE(clean.contains("faults"));
 }
 
+}  // namespace windhover
+
+namespace windhover {
+// Sensor data delayed by two ticks or more: every frame arrives whole, in sequence and fresh by
+// its counters, so no sensor check sees it, but the attitude loop goes unstable and the vehicle
+// tips over (MAX_T 1 390 m without the detector, nominal, 25 ms). The attitude failure detector
+// stops the motors after 300 ms beyond 80 degrees; a 10 ms delay, or 30 ms from 3 s on (the
+// loop tolerates it once the start's transient is over), keeps flying without a failsafe.
+TEST(FaultFlightTest, DelayThatDestabilisesTheLoopStopsTheMotorsOnTheTilt) {
+  for (const char* spec : {"delay:10", "delay:30@3-15"}) {
+    EXPECT_FALSE(tools::run_scenario(with_faults({spec})).failsafe.engaged()) << spec;
+  }
+  for (const char* spec : {"delay:25", "delay:40"}) {
+    SCOPED_TRACE(spec);
+    const tools::RunResult r = tools::run_scenario(with_faults({spec}));
+    ASSERT_TRUE(r.failsafe.engaged());
+    ASSERT_GE(r.failsafe.logged(), 1u);
+    const safety::Transition& t = r.failsafe.transition(0);
+    EXPECT_EQ(t.to, safety::Level::kMotorStop);
+    EXPECT_EQ(t.reason, safety::Reason::kAttitudeFailure);
+    EXPECT_EQ(r.audit.out_of_range, 0u);
+    EXPECT_EQ(r.audit.non_finite_outputs, 0u);
+  }
+}
 }  // namespace windhover

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 using namespace windhover::safety;
 
 namespace {
@@ -170,4 +172,46 @@ TEST(FailsafeTest, NamesAreDistinct) {
     }
   }
   EXPECT_EQ(name(Level::kHold), "hold");
+}
+
+// Attitude failure: roll or pitch beyond the limit for tilt_ticks is still flown; the next tick
+// stops the motors. A tick back within the limit restarts the count; a tick without a snapshot
+// leaves it as it is; a tilt that is not a number counts as beyond.
+TEST(FailsafeTest, TiltBeyondTheLimitForLongerThanItsTimeStopsTheMotors) {
+  const FailsafeLimits lim;
+  TickObservation tilted;
+  tilted.tilt_rad = lim.tilt_limit_rad + 0.01;
+  TickObservation level;
+  level.tilt_rad = 0.2;
+  TickObservation none;  // no snapshot this tick
+
+  Failsafe fs;
+  std::uint64_t t = feed(fs, 0, 100, level);
+  t = feed(fs, t, lim.tilt_ticks - 1, tilted);
+  t = feed(fs, t, 1, level);  // back within: the count restarts
+  t = feed(fs, t, lim.tilt_ticks - 5, tilted);
+  t = feed(fs, t, 3, none);   // predicted ticks: the count is kept
+  t = feed(fs, t, 5, tilted); // tilt_ticks beyond in all
+  EXPECT_EQ(fs.level(), Level::kNominal);
+  EXPECT_FALSE(fs.engaged());
+  EXPECT_EQ(fs.update(t, tilted), Level::kMotorStop);
+  ASSERT_EQ(fs.logged(), 1u);
+  EXPECT_EQ(fs.transition(0).tick, t);
+  EXPECT_EQ(fs.transition(0).to, Level::kMotorStop);
+  EXPECT_EQ(fs.transition(0).reason, Reason::kAttitudeFailure);
+  EXPECT_EQ(name(Reason::kAttitudeFailure), "attitude_failure");
+
+  Failsafe nan_fs;
+  TickObservation nan_tilt;
+  nan_tilt.tilt_rad = std::numeric_limits<double>::quiet_NaN();
+  feed(nan_fs, 0, lim.tilt_ticks, nan_tilt);
+  EXPECT_EQ(nan_fs.level(), Level::kNominal);
+  EXPECT_EQ(nan_fs.update(lim.tilt_ticks, nan_tilt), Level::kMotorStop);
+
+  // Exactly at the limit is within it.
+  Failsafe at;
+  TickObservation edge;
+  edge.tilt_rad = lim.tilt_limit_rad;
+  feed(at, 0, 10 * lim.tilt_ticks, edge);
+  EXPECT_FALSE(at.engaged());
 }
