@@ -43,3 +43,17 @@ windhover_fuzzer(flying_cli RUNS 10000 MAX_LEN 512
   SOURCES fuzz_flying_cli.cpp LIBS windhover_cli)
 windhover_fuzzer(sensor_frames RUNS 30000 MAX_LEN 1024
   SOURCES fuzz_sensor_frames.cpp LIBS windhover_can)
+
+# Every program's own command-line parser (tools/*/options.cpp), one target for all of them:
+# the first input byte chooses the program (fuzz_tool_cli.cpp, docs/fuzzing.md).
+set(_tool_cli_libs windhover_sim_options windhover_pil_options windhover_campaign_options
+  windhover_faults_options windhover_train_options windhover_replay_options windhover_wcet_options
+  windhover_qformat_options)
+set(_tool_cli_socketcan 0)
+if(TARGET windhover_fc_options AND TARGET windhover_plant_options AND TARGET windhover_canbench_options)
+  list(APPEND _tool_cli_libs windhover_fc_options windhover_plant_options windhover_canbench_options)
+  set(_tool_cli_socketcan 1)
+endif()
+windhover_fuzzer(tool_cli RUNS 4000 MAX_LEN 512
+  SOURCES fuzz_tool_cli.cpp LIBS ${_tool_cli_libs})
+target_compile_definitions(fuzz_tool_cli PRIVATE WINDHOVER_FUZZ_SOCKETCAN=${_tool_cli_socketcan})

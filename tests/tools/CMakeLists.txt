@@ -62,7 +62,7 @@ endforeach()
 # missing/empty/binary/truncated files, output paths in missing directories, full disks; each
 # refused with one error line naming it, exit 1..127, no hang, no file left behind.
 set(_bad_input_programs)
-foreach(_p sim fc plant pil replay wcet campaign train faults)
+foreach(_p sim fc plant pil replay wcet campaign train faults qformat canbench)
   if(TARGET windhover-${_p})
     list(APPEND _bad_input_programs ${_p}=$<TARGET_FILE:windhover-${_p}>)
   endif()

@@ -13,8 +13,9 @@ checks that it
     windhover-replay lists up to 8 malformed lines of a trace before its summary line) that
     names what was wrong (the flag, the value or the file),
   - leaves no file behind in its working directory (no partial output passed off as complete).
-windhover-fc and windhover-plant must refuse bad flags before they touch the bus: the cases
-use an interface that does not exist, so a case that reached the bus would name it instead.
+windhover-fc, windhover-plant and windhover-canbench must refuse bad flags before they touch the
+bus: the cases use an interface that does not exist, so a case that reached the bus would name it
+instead.
 """
 
 import os
@@ -233,6 +234,7 @@ def run_all(progs, work):
     for args, needle in [
         ([], "flights"),
         ([flight], "--out"),
+        (["", "-o", "w.json"], "flights"),
         ([missing, "-o", "w.json"], missing),
         ([empty, "-o", "w.json"], empty),
         ([binary, "-o", "w.json"], binary),
@@ -259,6 +261,7 @@ def run_all(progs, work):
         ([empty], empty),
         ([binary], binary),
         ([bad_trace], bad_trace),
+        ([""], "TRACE"),
         ([empty, "--no-such-flag"], "--no-such-flag"),
         ([empty, "--from", "nan"], "--from"),
         ([empty, "--to", "abc"], "--to"),
@@ -288,6 +291,50 @@ def run_all(progs, work):
         (["--ticks", "100", "--histogram", missing_dir + ".csv"], missing_dir + ".csv"),
     ]:
         c("wcet", args, needle)
+
+    # windhover-qformat: --check / --update FILE (its marked block, docs/fixed-point.md).
+    for args, needle in [
+        (["--no-such-flag"], "--no-such-flag"),
+        (["extra"], "extra"),
+        (["--check"], "--check"),
+        (["--check", ""], "--check"),
+        (["--update", ""], "--update"),
+        (["--check", missing], missing),
+        (["--update", missing], missing),
+        (["--check", inp], inp),
+        (["--check", empty], empty),
+        (["--check", binary], binary),
+        (["--update", binary], binary),
+        (["--check", empty, "--update", empty], "--update"),
+    ]:
+        c("qformat", args, needle)
+    if os.path.exists("/dev/full"):
+        c("qformat", [], "standard output", stdout_path="/dev/full")
+
+    # windhover-canbench: every bad flag is refused before a socket is opened (the interface
+    # does not exist, and this kernel may have no SocketCAN at all: a case that reached the
+    # socket would name those instead). Its run-time failures (a full standard output, a lost
+    # echo process) need a CAN interface: tests/vcan.
+    for args, needle in [
+        (["--no-such-flag"], "--no-such-flag"),
+        (["extra"], "extra"),
+        (["--rounds", "abc"], "--rounds"),
+        (["--rounds", "0"], "--rounds"),
+        (["--rounds", "-1"], "--rounds"),
+        (["--rounds", "1e99"], "--rounds"),
+        (["--rounds", ""], "--rounds"),
+        (["--frames", "nan"], "--frames"),
+        (["--frames", "0"], "--frames"),
+        (["--frames", "99999999999999999999999"], "--frames"),
+        (["--warmup", "-1"], "--warmup"),
+        (["--warmup", "0x10"], "--warmup"),
+        (["--warmup"], "--warmup"),
+        (["--iface"], "--iface"),
+    ]:
+        c("canbench", no_bus + args, needle)
+    # A bad interface name is refused before any socket call.
+    c("canbench", ["--iface", ""], "interface name")
+    c("canbench", ["--iface", "a" * 16], "interface name")
 
 
 if __name__ == "__main__":

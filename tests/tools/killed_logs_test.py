@@ -57,7 +57,16 @@ with tempfile.TemporaryDirectory() as d:
     r = subprocess.run([replay, "--json", partial_trace], capture_output=True, text=True, timeout=300)
     check(r.returncode == 0, f"windhover-replay reads the cut trace (exit {r.returncode}): {r.stderr.strip()[:300]}")
     if trace_cut:
-        check("cut" in r.stderr, "windhover-replay says the trace was cut")
+        check(r.stderr.count("the log was cut") == 1,
+              f"windhover-replay says once that the trace was cut: {r.stderr.strip()[:300]!r}")
+    # The same trace cut mid-line for certain (the kill may have fallen between two lines).
+    cut_trace = os.path.join(d, "cut.log")
+    with open(cut_trace, "wb") as f:
+        f.write(t if trace_cut else t[:-3])
+    r = subprocess.run([replay, "--json", cut_trace], capture_output=True, text=True, timeout=300)
+    check(r.returncode == 0, f"windhover-replay reads a trace cut mid-line (exit {r.returncode})")
+    check(r.stderr.count("the log was cut") == 1,
+          f"windhover-replay says once that it was cut: {r.stderr.strip()[:300]!r}")
     # The CSV: trained on up to its last whole row.
     w = os.path.join(d, "w.json")
     r = subprocess.run([train, partial_csv, "-o", w], capture_output=True, text=True, timeout=600)

@@ -11,7 +11,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -23,6 +22,8 @@
 #include <vector>
 
 #include "hal/socketcan/socketcan_port.hpp"
+#include "tools/bench/options.hpp"
+#include "tools/io/output_file.hpp"
 
 namespace sc = windhover::hal::socketcan;
 using windhover::hal::CanFrame;
@@ -109,19 +110,15 @@ double quantile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-canbench: SocketCAN throughput (frames/s) and round-trip latency "
-               "(median, p99) between two processes on one CAN interface."};
-  std::string iface = "vcan0";
-  std::uint64_t rounds = 10000;
-  std::uint64_t frames = 200000;
-  std::uint64_t warmup = 200;
-  bool json = false;
-  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
-  app.add_option("--rounds", rounds, "ping/echo round trips to time")->check(CLI::Range(1, 100000000))->capture_default_str();
-  app.add_option("--frames", frames, "frames to send for the throughput run")->check(CLI::Range(1, 1000000000))->capture_default_str();
-  app.add_option("--warmup", warmup, "round trips before timing starts")->capture_default_str();
-  app.add_flag("--json", json, "print one JSON object on stdout");
-  CLI11_PARSE(app, argc, argv);
+  windhover::tools::CanbenchOptions opts;
+  if (const auto p = windhover::tools::parse_canbench_options(argc, argv, opts); !p.run) {
+    return windhover::tools::finish(p);
+  }
+  const std::string& iface = opts.iface;
+  const std::uint64_t rounds = opts.rounds;
+  const std::uint64_t frames = opts.frames;
+  const std::uint64_t warmup = opts.warmup;
+  const bool json = opts.json;
 
   sc::Options o;
   o.iface = iface;
@@ -253,5 +250,6 @@ int main(int argc, char** argv) {
                 static_cast<double>(rep.received) / rx_s,
                 static_cast<unsigned long long>(rep.kernel_drops));
   }
+  if (!windhover::tools::stdout_ok(kProgram)) return 2;
   return (WIFEXITED(status) && WEXITSTATUS(status) == 0 && lost == 0) ? 0 : 1;
 }

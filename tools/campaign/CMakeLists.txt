@@ -8,6 +8,10 @@ target_link_libraries(windhover_campaign PUBLIC windhover_runner windhover_scena
 set_property(SOURCE campaign.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# windhover-campaign's command line, apart from the campaign (tests/fuzz fuzzes it).
+add_library(windhover_campaign_options STATIC options.cpp)
+target_link_libraries(windhover_campaign_options PUBLIC windhover_cli PRIVATE windhover_warnings)
+
 add_executable(windhover-campaign main.cpp)
-target_link_libraries(windhover-campaign PRIVATE windhover_campaign windhover_cli CLI11::CLI11
+target_link_libraries(windhover-campaign PRIVATE windhover_campaign_options windhover_campaign windhover_cli CLI11::CLI11
   nlohmann_json::nlohmann_json windhover_warnings)

@@ -4,7 +4,6 @@
 // Cases run in parallel (--jobs), each result is kept as a file (--out) so an interrupted
 // campaign resumes, and a grid can be cut into deterministic slices (--shard) that --merge
 // combines into the summary a single run gives.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -25,125 +24,35 @@
 #include "tools/campaign/case_store.hpp"
 #include "tools/campaign/summary_writer.hpp"
 #include "tools/campaign/campaign.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/campaign/options.hpp"
 #include "tools/scenario/scenario_file.hpp"
 
 namespace wt = windhover::tools;
 namespace fs = std::filesystem;
 
-namespace {
-
-struct Shard {
-  std::size_t k = 1;  ///< 1-based
-  std::size_t n = 1;
-};
-
-std::optional<Shard> parse_shard(const std::string& s) {
-  const auto slash = s.find('/');
-  if (slash == std::string::npos) return std::nullopt;
-  try {
-    std::size_t used = 0;
-    Shard sh;
-    sh.k = std::stoul(s.substr(0, slash), &used);
-    if (used != slash) return std::nullopt;
-    const std::string rest = s.substr(slash + 1);
-    sh.n = std::stoul(rest, &used);
-    if (used != rest.size() || sh.n < 1 || sh.k < 1 || sh.k > sh.n) return std::nullopt;
-    return sh;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-campaign: fly scenarios x estimators x seeds and print the tables (the "
-               "paper's Tables 3-6 in its layout, ours as mean and spread over the seeds, the "
-               "paper's value in brackets). With no scenario file: the paper's grid, "
-               "tools/scenarios/paper/*.toml."};
-  std::vector<std::string> files;
-  std::vector<std::string> experiments;
-  std::vector<std::string> names;
-  std::string payload;
-  std::string wind;
-  std::vector<std::string> estimators(windhover::estimation::kModeNames.begin(), windhover::estimation::kModeNames.end());
-  unsigned seeds = 10;
-  double duration_s = 15.0;
-  std::string esc = "reversible";
-  bool json = false;
-  bool all_seeds = false;
-  unsigned jobs = std::max(1u, std::thread::hardware_concurrency());
-  std::string out_dir;
-  std::string shard_text;
-  std::vector<std::string> merge_dirs;
-  bool stats = false;
-  app.add_option("scenarios,--scenario", files, "scenario files (docs/scenario-format.md); each is one experiment")
-      ->check(CLI::ExistingFile);
-  auto* experiments_opt =
-      app.add_option("--experiments", experiments,
-                     "the paper's experiments to fly, comma separated (default: all of them): undisturbed, "
-                     "payload-step, payload-sine, wind-step, wind-sine")
-          ->delimiter(',');
-  auto* payload_opt = app.add_option("--payload", payload, "fly one custom experiment: payload none, step, sine")
-                          ->check(CLI::IsMember({"none", "step", "sine"}));
-  auto* wind_opt = app.add_option("--wind", wind, "fly one custom experiment: wind none, step, sine")
-                       ->check(CLI::IsMember({"none", "step", "sine"}));
-  auto* estimators_opt = app.add_option("--estimators", estimators,
-                                        "estimators to fly, comma separated (default: each file's [campaign] "
-                                        "list, else all of them)")
-                             ->delimiter(',')
-                             ->check(CLI::IsMember(std::vector<std::string>(windhover::estimation::kModeNames.begin(),
-                                                                             windhover::estimation::kModeNames.end())))
-                             ->capture_default_str();
-  auto* seeds_opt = app.add_option("--seeds", seeds,
-                                   "seeds 1..N: the wind noise and the networks' initial weights (default: "
-                                   "each file's [campaign] seeds, else 10)")
-                        ->check(CLI::Range(1u, 100000u))
-                        ->capture_default_str();
-  auto* duration_opt = app.add_option("--duration", duration_s, "flight time [s] (default: each file's, 15 s in the paper's)")
-                           ->check(wt::finite_range(0.01, 3600.0));
-  std::string mass_handover;
-  auto* handover_opt = app.add_option("--mass-handover", mass_handover,
-                                      "on/off: bumpless Z-integrator hand-over when the trained mass "
-                                      "estimate takes over (default: each file's, off)")
-                           ->check(CLI::IsMember({"on", "off"}));
-  auto* esc_opt = app.add_option("--esc", esc, "ESC model: reversible or forward-only (see docs/model.md)")
-                      ->check(CLI::IsMember({"reversible", "forward-only"}));
-  app.add_flag("--all-seeds", all_seeds,
-               "fly every seed even where it changes nothing (no wind, no sensor noise, no network)");
-  app.add_option("--jobs,-j", jobs, "flights in parallel (default: the machine's cores)")
-      ->check(CLI::Range(1u, 1024u))
-      ->capture_default_str();
-  app.add_option("--out", out_dir,
-                 "directory for one result file per case (cases/) and the summary (summary.md, .csv, "
-                 ".json); cases already there are not flown again");
-  app.add_option("--shard", shard_text,
-                 "K/N: fly only slice K of N of the grid (case i when i mod N = K-1); needs --out")
-      ->check([](const std::string& s) { return parse_shard(s) ? std::string() : std::string("expected K/N with 1 <= K <= N"); });
-  app.add_option("--merge", merge_dirs, "combine the case files of these --out directories (shards) instead of flying")
-      ->check(CLI::ExistingDirectory);
-  app.add_flag("--stats", stats, "print cases, wall time and throughput on stderr (always on a terminal)");
-  app.add_flag("--json", json, "print one JSON object on stdout instead of Markdown tables");
-  windhover::sitl::AirframeScale plant_scale;
-  wt::add_plant_flags(app, plant_scale);
-  for (const char* flag : {"--out"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
+  wt::CampaignOptions o;
+  if (const wt::CliParse p = wt::parse_campaign_options(argc, argv, o); !p.run) return wt::finish(p);
+  const std::vector<std::string>& files = o.files;
+  const std::vector<std::string>& experiments = o.experiments;
+  const std::string& payload = o.payload;
+  const std::string& wind = o.wind;
+  const std::vector<std::string>& estimators = o.estimators;
+  const unsigned seeds = o.seeds;
+  const bool json = o.json;
+  const bool all_seeds = o.all_seeds;
+  const unsigned jobs = o.jobs;
+  const std::string& out_dir = o.out_dir;
+  const std::string& shard_text = o.shard_text;
+  const std::vector<std::string>& merge_dirs = o.merge_dirs;
+  const bool stats = o.stats;
 
   const bool tty = isatty(STDERR_FILENO) == 1;
   std::vector<wt::Experiment> todo;
   try {
     if (!files.empty()) {
-      if (experiments_opt->count() > 0 || payload_opt->count() > 0 || wind_opt->count() > 0) {
-        std::fprintf(stderr, "windhover-campaign: scenario files exclude --experiments/--payload/--wind\n");
-        return 2;
-      }
       for (const std::string& f : files) todo.push_back(wt::load_experiment(f));
-    } else if (payload_opt->count() > 0 || wind_opt->count() > 0) {
-      if (experiments_opt->count() > 0) {
-        std::fprintf(stderr, "windhover-campaign: --experiments and --payload/--wind exclude each other\n");
-        return 2;
-      }
+    } else if (o.given_payload_or_wind) {  // not with --experiments (parse_campaign_options)
       wt::Experiment e;
       e.payload = windhover::sitl::payload_from_name(payload.empty() ? "none" : payload).value();
       e.wind = windhover::sitl::wind_from_name(wind.empty() ? "none" : wind).value();
@@ -175,16 +84,13 @@ int main(int argc, char** argv) {
   for (const std::string& e : estimators) cfg.estimators.push_back(*windhover::estimation::mode_from_name(e));
   cfg.seeds.clear();
   for (unsigned s = 1; s <= seeds; ++s) cfg.seeds.push_back(s);
-  if (duration_opt->count() > 0) cfg.duration_s = duration_s;
-  if (esc_opt->count() > 0) cfg.reversible_rotors = esc == "reversible";
-  if (handover_opt->count() > 0) cfg.mass_handover = mass_handover == "on";
+  if (o.given_duration) cfg.duration_s = o.duration_s;
+  if (o.given_esc) cfg.reversible_rotors = o.esc == "reversible";
+  if (o.given_mass_handover) cfg.mass_handover = o.mass_handover == "on";
   cfg.all_seeds = all_seeds;
-  for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
-                           "--plant-drag-scale", "--plant-arm-scale"}) {
-    if (app.get_option(flag)->count() > 0) cfg.plant_scale = plant_scale;
-  }
+  if (o.given_plant_scale) cfg.plant_scale = o.plant_scale;
   // Flags given on the command line win over the files' [campaign] grid.
-  const bool grid_flags = estimators_opt->count() > 0 || seeds_opt->count() > 0;
+  const bool grid_flags = o.given_grid;
   std::vector<std::vector<wt::CampaignCase>> cases;
   std::vector<const wt::CampaignCase*> flat;
   for (std::size_t i = 0; i < todo.size(); ++i) {
@@ -198,9 +104,9 @@ int main(int argc, char** argv) {
   const wt::RunSettings settings{cfg.duration_s, cfg.reversible_rotors, all_seeds, cfg.plant_scale,
                                  cfg.mass_handover};
 
-  std::optional<Shard> shard;
+  std::optional<wt::Shard> shard;
   if (!shard_text.empty()) {
-    shard = parse_shard(shard_text);
+    shard = wt::parse_shard(shard_text);
     if (out_dir.empty()) {
       std::fprintf(stderr, "windhover-campaign: --shard needs --out (the slice's case files are what --merge reads)\n");
       return 2;

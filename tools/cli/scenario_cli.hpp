@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/cli/checks.hpp"
 #include "tools/runner/scenario.hpp"
 
 namespace windhover::tools {
@@ -30,19 +31,6 @@ struct ScenarioFlags {
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
   std::vector<std::string> faults;  ///< --fault SPEC, repeatable (sitl/fault_spec.hpp)
 };
-
-/// A CLI11 check for a finite number in [lo, hi]: "not a number" for text that is none (NaN
-/// included), "not in [lo, hi]" for one outside (infinities included).
-CLI::Validator finite_range(double lo, double hi);
-
-/// A CLI11 transform (it rewrites the text in decimal) for a whole number in [lo, hi] written in decimal digits: "not a whole
-/// number" for anything else ("-1", "1e99", "0x10"), "not in [lo, hi]" for one outside (CLI11
-/// alone would wrap "-1" to 2^64-1, clamp too large values and read "010" as octal).
-CLI::Validator whole_number(std::uint64_t lo, std::uint64_t hi);
-
-/// A CLI11 check for a file name flag: refuses the empty string (which would otherwise mean "no
-/// file" and silently skip the output or input the user asked for).
-CLI::Validator file_name();
 
 /// --plant-mass-scale --plant-inertia-scale --plant-thrust-scale --plant-drag-scale
 /// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).

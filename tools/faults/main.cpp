@@ -3,7 +3,6 @@
 // against the fault-free flight, whether and when the failsafe engaged (against the fault's
 // start and the documented engagement time), and whether anything non-finite or out of range
 // left the firmware. docs/faults.md shows its output.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include "sitl/fault_spec.hpp"
 #include "tools/runner/scenario.hpp"
 #include "tools/cli/scenario_cli.hpp"
+#include "tools/faults/options.hpp"
 #include "tools/runner/summary.hpp"
 
 namespace wt = windhover::tools;
@@ -25,15 +25,6 @@ namespace ws = windhover::sitl;
 namespace {
 
 constexpr const char* kProgram = "windhover-faults";
-
-// The default case list: lost frames and short bursts (must keep tracking), timing faults,
-// corruption, and sensor loss or freeze beyond the timeout (must engage the failsafe).
-const std::vector<std::string> kDefaultFaults = {
-    "drop:0.05",           "drop:0.1",          "drop:0.2",          "burst@5-5.2",
-    "burst@5-5.25",        "burst@5-5.3",       "delay:5",           "delay:15",
-    "duplicate:0.2",       "reorder:0.2",       "bitflip:0.05",      "sensor-bias:z:0.5",
-    "esc-link@5-5.1",      "freeze@6-15",       "burst@6-15",        "bitflip:1@6-15",
-};
 
 struct CaseStats {
   std::string fault;  // "" = fault-free
@@ -62,51 +53,15 @@ std::string fmt(double v, const char* f = "%.3f") {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-faults: the fault campaign. Flies each trajectory with each fault over "
-               "a set of seeds (lockstep, seeded fault layer) and prints, per case, the tracking "
-               "error against the fault-free flight, the failsafe's engagement, and a check that "
-               "no non-finite or out-of-range command left the firmware."};
-  std::vector<std::string> trajectories;
-  for (auto k : windhover::trajectory::kAllKinds) trajectories.emplace_back(windhover::trajectory::name(k));
-  std::vector<std::string> faults = kDefaultFaults;
-  unsigned seeds = 5;
-  std::string estimator = "nominal";
-  std::string payload = "step";
-  double duration_s = 15.0;
-  bool json = false;
-  app.add_option("--trajectories", trajectories, "trajectories to fly, comma separated (default: all six)")
-      ->delimiter(',')
-      ->check(CLI::IsMember(trajectories));
-  app.add_option("--faults", faults,
-                 "fault cases, comma separated; each case is one fault SPEC or several joined "
-                 "with '+' (e.g. drop:0.1+delay:5); see windhover-sim --help")
-      ->delimiter(',')
-      ->check(CLI::Validator(
-          [](std::string& c) {
-            std::size_t from = 0;
-            for (;;) {
-              const std::size_t plus = c.find('+', from);
-              std::string err;
-              if (!ws::parse_fault_spec(c.substr(from, plus - from), err)) return err;
-              if (plus == std::string::npos) return std::string{};
-              from = plus + 1;
-            }
-          },
-          "SPEC[+SPEC]", "fault case"));
-  app.add_option("--seeds", seeds, "seeds 1..N (the fault layer's random draws)")
-      ->check(CLI::Range(1u, 1000u))
-      ->capture_default_str();
-  app.add_option("--estimator", estimator, "nominal, neuro or oracle")
-      ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
-      ->capture_default_str();
-  app.add_option("--payload", payload, "payload profile: none, step, sine")
-      ->check(CLI::IsMember({"none", "step", "sine"}))
-      ->capture_default_str();
-  app.add_option("--duration", duration_s, "flight time [s]")
-      ->check(wt::finite_range(0.01, 3600.0))
-      ->capture_default_str();
-  app.add_flag("--json", json, "print one JSON object instead of a Markdown table");
-  CLI11_PARSE(app, argc, argv);
+  wt::FaultsOptions o;
+  if (const wt::CliParse p = wt::parse_faults_options(argc, argv, o); !p.run) return wt::finish(p);
+  const std::vector<std::string>& trajectories = o.trajectories;
+  const std::vector<std::string>& faults = o.faults;
+  const unsigned seeds = o.seeds;
+  const std::string& estimator = o.estimator;
+  const std::string& payload = o.payload;
+  const double duration_s = o.duration_s;
+  const bool json = o.json;
 
   wt::ScenarioFlags base_flags;
   base_flags.estimator = estimator;

@@ -5,7 +5,6 @@
 // Flags, wiring and the summary; when to step (lockstep or realtime) is FcDriver's
 // (tools/canproc/fc_driver.hpp), the port, log and process set-up open_process_bus's.
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -17,7 +16,7 @@
 #include "tools/canproc/bus_setup.hpp"
 #include "tools/canproc/fc_driver.hpp"
 #include "tools/canproc/socket_process.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/fc/options.hpp"
 #include "tools/io/weights_file.hpp"
 #include "tools/runner/scenario.hpp"
 #include "tools/canproc/fault_link.hpp"
@@ -40,56 +39,12 @@ nlohmann::json flight_counters_json(const windhover::app::FlightCounters& c) {
           {"clipped_commands", c.clipped_commands}, {"send_failures", c.send_failures},
           {"status_frames", c.status_frames}};
 }
-
-struct Settings {
-  wt::ProcessFlags proc;
-  wt::FcDriverSettings drive;
-  int rt_priority = 0;
-  std::string weights_path;  // pre-trained estimator networks (windhover-train, --save-weights)
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-fc: the flight firmware (FlightTask) on a SocketCAN interface. Start it, "
-               "then windhover-plant with the same scenario flags. It uses --trajectory, "
-               "--estimator, --esc and --seed (the networks' initial weights); the other scenario "
-               "flags are accepted so one flag set can be given to both processes."};
-  wt::ScenarioFlags sflags;
-  Settings s;
-  wt::add_scenario_flags(app, sflags);
-  wt::add_process_flags(app, s.proc);
-  app.add_option("--start-timeout", s.drive.start_timeout_s,
-                 "give up (exit 1) when no sensor snapshot arrives within S seconds; 0 waits forever")
-      ->check(wt::finite_range(0.0, 86400.0))
-      ->capture_default_str();
-  app.add_option("--idle-exit", s.drive.idle_exit_s,
-                 "after the flight started, exit when the bus is silent for S seconds; 0 never")
-      ->check(wt::finite_range(0.0, 86400.0))
-      ->capture_default_str();
-  app.add_option("--truth-grace-ms", s.drive.truth_grace_ms,
-                 "lockstep: how long to wait for the truth pair after a complete snapshot [ms]")
-      ->check(wt::finite_range(0.0, 10000.0))
-      ->capture_default_str();
-  app.add_option("--phase-us", s.drive.phase_us,
-                 "realtime: control deadline after the arrival of the plant's snapshot [us]")
-      ->check(CLI::Range(0, 9000))
-      ->capture_default_str();
-  app.add_option("--late-us", s.drive.late_us,
-                 "realtime: a tick that wakes more than this after its deadline counts as late [us]")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
-  app.add_option("--rt-priority", s.rt_priority,
-                 "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
-      ->check(CLI::Range(0, 99))
-      ->capture_default_str();
-  app.add_option("--weights", s.weights_path,
-                 "start the neuro estimators from this weights file (windhover-train or "
-                 "windhover-sim --save-weights): ready at the first tick");
-  for (const char* flag : {"--weights", "--log"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
-
-  const wt::Scenario scenario = wt::to_scenario(sflags);
+  wt::FcOptions s;
+  if (const wt::CliParse p = wt::parse_fc_options(argc, argv, s); !p.run) return wt::finish(p);
+  const wt::Scenario& scenario = s.scenario;
   // A bad weights file means no flight: checked before the bus is touched.
   wt::EstimatorWeights weights;
   if (!s.weights_path.empty()) {

@@ -2,7 +2,6 @@
 // as the Cortex-M7 image in QEMU (mps2-an500); they exchange the SITL flight's CAN frames as
 // SLCAN lines over the emulated UART, in lockstep. Same scenario flags and --json summary as
 // windhover-sim.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -11,7 +10,7 @@
 #include <string>
 
 #include "tools/io/output_file.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/pil/options.hpp"
 #include "tools/io/trace_writer.hpp"
 #include "tools/pil/pil_flight.hpp"
 #include "tools/runner/summary.hpp"
@@ -67,38 +66,16 @@ nlohmann::json compare_json(const wt::PilResult& pil, const wt::RunResult& sitl,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-pil: processor-in-the-loop flight (plant here, firmware image in QEMU, "
-               "CAN frames as SLCAN over the emulated UART, lockstep)"};
-  wt::ScenarioFlags flags;
-  wt::add_scenario_flags(app, flags);
-  wt::QemuOptions qemu;
-  qemu.image = WINDHOVER_DEFAULT_IMAGE;
-  std::string trace_path;
-  bool json = false;
-  bool compare = false;
-  double tick_timeout_s = 10.0;
-  app.add_option("--image", qemu.image, "the firmware image (cmake --build --preset cortex-m7)")
-      ->capture_default_str();
-  app.add_option("--qemu", qemu.qemu, "the QEMU system emulator")->capture_default_str();
-  app.add_option("--board", qemu.board, "QEMU machine: mps2-an500 (Cortex-M7) or mps2-an386 (Cortex-M4F)")
-      ->check(CLI::IsMember({"mps2-an500", "mps2-an386"}))
-      ->capture_default_str();
-  app.add_option("--icount", qemu.icount_shift,
-                 "run QEMU with -icount shift=N,sleep=off (virtual time from instruction counts); "
-                 "lockstep needs no clock, so this only changes speed")
-      ->check(CLI::Range(0, 10));
-  app.add_option("--tick-timeout", tick_timeout_s, "seconds to wait for the image's answer to one tick")
-      ->check(wt::finite_range(0.1, 600.0))
-      ->capture_default_str();
-  app.add_option("--trace", trace_path, "write the bus traffic as a candump log to FILE");
-  app.add_flag("--compare-sitl", compare,
-               "also fly windhover-sim's flight of the same flags and report the first tick where "
-               "a rotor command differs");
-  app.add_flag("--json", json, "print one JSON summary object on stdout");
-  for (const char* flag : {"--trace", "--image"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
-
-  const wt::Scenario sc = wt::to_scenario(flags);
+  wt::PilOptions o;
+  if (const wt::CliParse p = wt::parse_pil_options(argc, argv, WINDHOVER_DEFAULT_IMAGE, o); !p.run) {
+    return wt::finish(p);
+  }
+  const wt::Scenario& sc = o.scenario;
+  const wt::QemuOptions& qemu = o.qemu;
+  const std::string& trace_path = o.trace_path;
+  const bool json = o.json;
+  const bool compare = o.compare;
+  const double tick_timeout_s = o.tick_timeout_s;
   std::unique_ptr<wt::TraceWriter> trace;
   if (!trace_path.empty()) {
     trace = std::make_unique<wt::TraceWriter>(trace_path, "vcan0");

@@ -8,7 +8,6 @@
 // PlantDriver's (tools/canproc/plant_driver.hpp), the port, log and process set-up
 // open_process_bus's.
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -23,7 +22,7 @@
 #include "tools/canproc/fault_link.hpp"
 #include "tools/canproc/plant_driver.hpp"
 #include "tools/canproc/socket_process.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/plant/options.hpp"
 #include "tools/runner/plant_rig.hpp"
 #include "tools/runner/summary.hpp"
 
@@ -34,57 +33,12 @@ namespace {
 constexpr const char* kProgram = "windhover-plant";
 constexpr int kExitNoFc = 1;
 constexpr int kExitSetup = 2;
-
-struct Settings {
-  wt::ProcessFlags proc;
-  wt::PlantDriverSettings drive;
-  double linger_ms = 100.0;
-  int rt_priority = 0;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-plant: the simulated quadrotor as a CAN node (SocketCAN). Takes the "
-               "same scenario flags as windhover-sim and prints the same summary; start "
-               "windhover-fc with the same flags on the same interface."};
-  wt::ScenarioFlags sflags;
-  Settings s;
-  wt::add_scenario_flags(app, sflags);
-  wt::add_process_flags(app, s.proc);
-  app.add_option("--start-timeout", s.drive.start_timeout_s,
-                 "exit 1 when no flight controller answers the first snapshot within S seconds")
-      ->check(wt::finite_range(0.01, 86400.0))
-      ->capture_default_str();
-  app.add_option("--step-timeout-ms", s.drive.step_timeout_ms,
-                 "lockstep: longest wait for a tick's rotor command before the flight controller "
-                 "is declared lost [ms]")
-      ->check(wt::finite_range(1.0, 600000.0))
-      ->capture_default_str();
-  app.add_option("--start-repeat-ms", s.drive.start_repeat_ms,
-                 "lockstep: re-publish the first snapshot this often until the fc answers [ms]")
-      ->check(wt::finite_range(1.0, 60000.0))
-      ->capture_default_str();
-  app.add_option("--window-us", s.drive.window_us,
-                 "realtime: commands received up to this long after a tick's publish apply to it [us]")
-      ->check(CLI::Range(100, 9900))
-      ->capture_default_str();
-  app.add_option("--late-us", s.drive.late_us,
-                 "realtime: a wake-up more than this after its deadline counts as late [us]")
-      ->check(CLI::Range(1, 1000000))
-      ->capture_default_str();
-  app.add_option("--linger-ms", s.linger_ms,
-                 "after the last tick, keep reading until the bus is quiet this long (for --log) [ms]")
-      ->check(wt::finite_range(0.0, 2000.0))
-      ->capture_default_str();
-  app.add_option("--rt-priority", s.rt_priority,
-                 "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
-      ->check(CLI::Range(0, 99))
-      ->capture_default_str();
-  for (const char* flag : {"--log"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
-
-  const wt::Scenario scenario = wt::to_scenario(sflags);
+  wt::PlantOptions s;
+  if (const wt::CliParse p = wt::parse_plant_options(argc, argv, s); !p.run) return wt::finish(p);
+  const wt::Scenario& scenario = s.scenario;
   const bool realtime = s.proc.process_mode() == wt::ProcessMode::kRealtime;
   wt::ProcessBus bus;
   if (!wt::open_process_bus(kProgram, s.proc, wt::plant_filters(!s.proc.log_path.empty()),

@@ -5,24 +5,30 @@
 //   windhover-qformat                      print the table
 //   windhover-qformat --check FILE         exit 1 if FILE's marked block is not the table
 //   windhover-qformat --update FILE        replace FILE's marked block with the table
-#include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdarg>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 #include "firmware/math/fixed.hpp"
 #include "firmware/math/saturate.hpp"
+#include "tools/io/output_file.hpp"
+#include "tools/qformat/options.hpp"
 
 namespace {
 
 using namespace windhover::math;
 
+constexpr const char* kProgram = "windhover-qformat";
 constexpr const char* kBegin = "<!-- BEGIN windhover-qformat (generated, do not edit) -->";
 constexpr const char* kEnd = "<!-- END windhover-qformat -->";
 
@@ -174,11 +180,24 @@ std::string table() {
   return out;
 }
 
-bool read_file(const std::string& path, std::string& text) {
+bool read_file(const std::string& path, std::string& text, std::string& why) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    why = "is a directory";
+    return false;
+  }
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
+  if (!in) {
+    why = errno != 0 ? std::strerror(errno) : "cannot open";
+    return false;
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) {
+    why = "read error";
+    return false;
+  }
   text = ss.str();
   return true;
 }
@@ -199,40 +218,36 @@ bool find_block(const std::string& text, std::size_t& body_begin, std::size_t& b
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "Prints the Markdown table of windhover's fixed-point formats and saturating integer "
-      "conversions (range, resolution, rounding, saturation), computed from firmware/math."};
-  std::string check_path;
-  std::string update_path;
-  app.add_option("--check", check_path,
-                 "exit 1 unless FILE holds exactly the current table between the markers")
-      ->option_text("FILE");
-  app.add_option("--update", update_path, "rewrite the table between the markers in FILE")
-      ->option_text("FILE");
-  CLI11_PARSE(app, argc, argv);
+  windhover::tools::QformatOptions o;
+  if (const auto p = windhover::tools::parse_qformat_options(argc, argv, o); !p.run) {
+    return windhover::tools::finish(p);
+  }
+  const std::string& check_path = o.check_path;
+  const std::string& update_path = o.update_path;
 
   const std::string body = "\n" + table() + "\n";
   if (check_path.empty() && update_path.empty()) {
     std::fputs(table().c_str(), stdout);
-    return 0;
+    return windhover::tools::stdout_ok(kProgram) ? 0 : 2;
   }
   const std::string& path = check_path.empty() ? update_path : check_path;
   std::string text;
   std::size_t b = 0;
   std::size_t e = 0;
-  if (!read_file(path, text)) {
-    std::fprintf(stderr, "windhover-qformat: cannot read %s\n", path.c_str());
+  std::string why;
+  if (!read_file(path, text, why)) {
+    std::fprintf(stderr, "windhover-qformat: cannot read %s: %s\n", path.c_str(), why.c_str());
     return 2;
   }
   if (!find_block(text, b, e)) {
-    std::fprintf(stderr, "windhover-qformat: %s has no block between\n  %s\n  %s\n",
+    std::fprintf(stderr, "windhover-qformat: %s has no block between the lines '%s' and '%s'\n",
                  path.c_str(), kBegin, kEnd);
     return 2;
   }
   if (!check_path.empty()) {
     if (text.compare(b, e - b, body) == 0) {
       std::printf("windhover-qformat: %s is up to date\n", path.c_str());
-      return 0;
+      return windhover::tools::stdout_ok(kProgram) ? 0 : 2;
     }
     std::fprintf(stderr,
                  "windhover-qformat: the table in %s differs from the code.\n"
@@ -241,12 +256,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   text.replace(b, e - b, body);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  // Written beside FILE and renamed over it when complete: a failed write leaves FILE as it was.
+  const std::string partial = windhover::tools::partial_name(path);
+  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
   out << text;
+  out.close();
+  std::string failure = path + ": write error";
   if (!out) {
-    std::fprintf(stderr, "windhover-qformat: cannot write %s\n", path.c_str());
+    windhover::tools::discard_file(partial, path);
+  } else if (windhover::tools::publish_file(partial, path, failure)) {
+    failure.clear();
+  }
+  if (!failure.empty()) {
+    std::fprintf(stderr, "windhover-qformat: cannot write %s\n", failure.c_str());
     return 2;
   }
   std::printf("windhover-qformat: updated %s\n", path.c_str());
-  return 0;
+  return windhover::tools::stdout_ok(kProgram) ? 0 : 2;
 }

@@ -1,6 +1,5 @@
 // windhover-replay: replays a CAN trace (candump -l / -L format) through the firmware's flight
 // task offline and compares the rotor commands it sends with the recorded ones.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -12,9 +11,9 @@
 
 #include "tools/io/output_file.hpp"
 #include "tools/runner/scenario.hpp"
-#include "tools/cli/scenario_cli.hpp"
 #include "tools/io/weights_file.hpp"
 #include "tools/replay/image_target.hpp"
+#include "tools/replay/options.hpp"
 #include "tools/replay/replay.hpp"
 #include "tools/replay/trace_header.hpp"
 
@@ -61,93 +60,20 @@ bool load_weights(windhover::app::FlightTask& task, void* ctx, std::string& erro
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-replay: replay a CAN trace (candump -l/-L format, e.g. windhover-sim --trace) "
-               "through the firmware's flight task, offline and as fast as it runs, and compare every "
-               "RawCommand it sends with the recorded one. Exit 0: match; 1: divergence; 2: bad input (a "
-               "malformed, missing or empty trace, bad arguments) or a --target image that cannot run. "
-               "The scenario (trajectory, estimator, esc, seed) comes from the trace's "
-               "'# windhover-trace' header; flags given here override it."};
-  std::string path;
-  bool parse_only = false;
-  bool json = false;
-  wt::ReplayOptions opt;
-  std::string weights_path;
-  std::string plant_side_path;
-  wt::ScenarioFlags cli_flags;
-  app.add_option("TRACE", path, "the trace file")->required();
-  app.add_flag("--parse-only", parse_only,
-               "only validate the file: frame counts by kind and interface, every malformed line");
-  app.add_flag("--json", json, "print one JSON object on stdout");
-  app.add_option("--iface", opt.iface,
-                 "replay the frames of this interface (default: the one carrying the first sensor frame)");
-  app.add_option("--from", opt.from_s, "compare commands from this trace time on [s]")
-      ->check(wt::finite_range(0.0, 1e9));
-  app.add_option("--to", opt.to_s, "compare commands up to this trace time, and stop there [s]")
-      ->check(wt::finite_range(0.0, 1e9));
-  app.add_option("--tolerance", opt.tolerance_radps,
-                 "accept a command value within this many rad/s of the recorded one (default 0: bit-exact)")
-      ->check(wt::finite_range(0.0, 1e6));
-  app.add_option("--weights", weights_path,
-                 "start the neuro estimators from this weights file, as the recorded flight did");
-  std::string ticks = "time";
-  app.add_option("--ticks", ticks,
-                 "how a frame's tick is found: time (round((t - t0) / 10 ms), the default) or snapshot "
-                 "(each sensor snapshot opens the next tick: for lockstep flights recorded on vcan, whose "
-                 "timestamps are not on the 10 ms grid)")
-      ->check(CLI::IsMember({"time", "snapshot"}))
-      ->capture_default_str();
-  app.add_option("--plant-side", plant_side_path,
-                 "write the trace without the flight controller's own frames (its comments kept) to "
-                 "FILE, for canplayer to play into a live windhover-fc, and exit");
-  std::string target = "host";
-  wt::QemuOptions qemu;
-  double tick_timeout_s = 10.0;
-  app.add_option("--target", target,
-                 "where the flight task runs: host (this build), or cortex-m7 / cortex-m4f (the flight "
-                 "image in QEMU, fed the same frames over its SLCAN link; the host replay runs as well and "
-                 "the report compares the image with the recording and with the host)")
-      ->check(CLI::IsMember({"host", "cortex-m7", "cortex-m4f"}))
-      ->capture_default_str();
-  std::string image_path;
-  app.add_option("--image", image_path,
-                 "the flight image for --target (default: build-cortex-m7/bin/windhover-fw.elf, or "
-                 "build-cortex-m4f/... for cortex-m4f, in the source tree)");
-  app.add_option("--qemu", qemu.qemu, "the QEMU system emulator for --target")->capture_default_str();
-  app.add_option("--tick-timeout", tick_timeout_s, "seconds to wait for the image's answer to one tick")
-      ->check(wt::finite_range(0.1, 600.0))
-      ->capture_default_str();
-  wt::add_scenario_flags(app, cli_flags);
-  for (const char* flag : {"--weights", "--plant-side", "--image"}) app.get_option(flag)->check(wt::file_name());
-  // Bad arguments exit 2 like a bad trace (CLI11's own codes are 100 and up); --help exits 0.
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : kExitBadTrace;
-  }
-  // The header names the flight by the single flags; a scenario file (vehicle, gains, paths)
-  // would be silently dropped by the header merge below, so it is refused rather than ignored.
-  if (app.count("--scenario") != 0) {
-    std::fprintf(stderr, "%s: --scenario: not supported here; the scenario comes from the trace's header and "
-                         "the single flags (--trajectory, --estimator, ...)\n", kProgram);
-    return kExitBadTrace;
-  }
+  wt::ReplayToolOptions o;
+  if (const wt::CliParse p = wt::parse_replay_options(argc, argv, o); !p.run) return wt::finish(p);
+  const std::string& path = o.path;
+  const bool parse_only = o.parse_only;
+  const bool json = o.json;
+  wt::ReplayOptions& opt = o.replay;
+  const std::string& weights_path = o.weights_path;
+  const std::string& plant_side_path = o.plant_side_path;
+  const std::string& target = o.target;
+  wt::QemuOptions& qemu = o.qemu;
+  const std::string& image_path = o.image_path;
+  const double tick_timeout_s = o.tick_timeout_s;
+  const wt::ScenarioFlags& cli_flags = o.flags;
   const bool on_image = target != "host";
-  if (!on_image && (app.count("--image") != 0 || app.count("--qemu") != 0 || app.count("--tick-timeout") != 0)) {
-    std::fprintf(stderr, "%s: --image, --qemu and --tick-timeout need --target cortex-m7 or cortex-m4f\n",
-                 kProgram);
-    return kExitBadTrace;
-  }
-  if (on_image && (parse_only || !plant_side_path.empty())) {
-    std::fprintf(stderr, "%s: --target %s replays; it does not go with --parse-only or --plant-side\n",
-                 kProgram, target.c_str());
-    return kExitBadTrace;
-  }
-  if (on_image && !weights_path.empty()) {
-    std::fprintf(stderr, "%s: --weights: the flight image cannot load weights (it starts its networks as "
-                         "the flight did without --weights)\n", kProgram);
-    return kExitBadTrace;
-  }
   if (on_image) {
     qemu.board = target == "cortex-m7" ? "mps2-an500" : "mps2-an386";
     qemu.image = !image_path.empty() ? image_path
@@ -166,7 +92,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  opt.ticks = ticks == "snapshot" ? wt::TickSource::kSnapshot : wt::TickSource::kTime;
   wt::TraceFile trace;
   std::string error;
   if (!wt::read_trace_file(path, trace, error)) return bad_trace(json, error, nullptr);
@@ -179,7 +104,8 @@ int main(int argc, char** argv) {
                                (trace.error_count == 1 ? "" : "s") + "; first: " + trace.locate(trace.errors.front()),
                      &trace);
   }
-  if (trace.cut) std::fprintf(stderr, "%s: %s (the log was cut)\n", kProgram, trace.locate(*trace.cut).c_str());
+  // The reader's reason says that the log was cut (candump_log.cpp): said once.
+  if (trace.cut) std::fprintf(stderr, "%s: %s\n", kProgram, trace.locate(*trace.cut).c_str());
   if (trace.records.empty()) {
     return bad_trace(json, path + (trace.lines == 0 ? ": empty file" : ": no CAN frame in " + std::to_string(trace.lines) + " lines"),
                      &trace);
@@ -250,13 +176,13 @@ int main(int argc, char** argv) {
   if (!wt::read_trace_header(trace.comments, flags, header, error)) {
     return bad_trace(json, path + ": " + error, nullptr);
   }
-  if (app.count("--trajectory") != 0) flags.trajectory = cli_flags.trajectory;
-  if (app.count("--payload") != 0) flags.payload = cli_flags.payload;
-  if (app.count("--wind") != 0) flags.wind = cli_flags.wind;
-  if (app.count("--estimator") != 0) flags.estimator = cli_flags.estimator;
-  if (app.count("--esc") != 0) flags.esc = cli_flags.esc;
-  if (app.count("--seed") != 0) flags.seed = cli_flags.seed;
-  if (app.count("--duration") != 0) flags.duration_s = cli_flags.duration_s;
+  if (o.is_given("--trajectory")) flags.trajectory = cli_flags.trajectory;
+  if (o.is_given("--payload")) flags.payload = cli_flags.payload;
+  if (o.is_given("--wind")) flags.wind = cli_flags.wind;
+  if (o.is_given("--estimator")) flags.estimator = cli_flags.estimator;
+  if (o.is_given("--esc")) flags.esc = cli_flags.esc;
+  if (o.is_given("--seed")) flags.seed = cli_flags.seed;
+  if (o.is_given("--duration")) flags.duration_s = cli_flags.duration_s;
   const wt::Scenario sc = wt::to_scenario(flags);
   if (!header) std::fprintf(stderr, "%s: %s has no '# windhover-trace' header; using the flags\n", kProgram, path.c_str());
 

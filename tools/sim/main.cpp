@@ -1,5 +1,4 @@
 // windhover-sim: one SITL flight in-process (firmware + plant on the in-memory CAN bus).
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "tools/io/output_file.hpp"
 #include "tools/runner/lockstep_flight.hpp"
 #include "tools/cli/scenario_cli.hpp"
+#include "tools/sim/options.hpp"
 #include "tools/runner/summary.hpp"
 #include "tools/io/trace_writer.hpp"
 #include "tools/io/weights_file.hpp"
@@ -22,29 +22,14 @@
 namespace wt = windhover::tools;
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-sim: fly one SITL scenario in-process (firmware and plant on an "
-               "in-memory CAN bus, lockstep) and print the tracking-error metrics."};
-  wt::ScenarioFlags flags;
-  std::string csv_path;
-  std::string trace_path;
-  bool json = false;
-  std::string weights_path;
-  std::string save_weights_path;
-
-  wt::add_scenario_flags(app, flags);
-  app.add_option("--csv", csv_path, "write per-tick states, references, commands to FILE");
-  app.add_option("--trace", trace_path,
-                 "write the bus traffic as a candump log to FILE, after a '# windhover-trace' header "
-                 "line with the scenario (windhover-replay reads it)");
-  app.add_flag("--json", json, "print one JSON summary object on stdout");
-  app.add_option("--weights", weights_path,
-                 "start the neuro estimators from the networks in FILE (windhover-train or "
-                 "--save-weights output): ready at the first tick, no 2 s collection");
-  app.add_option("--save-weights", save_weights_path,
-                 "write the neuro estimators' networks at the end of the flight to FILE");
-  for (const char* flag : {"--csv", "--trace", "--weights", "--save-weights"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
-  const wt::Scenario sc = wt::to_scenario(flags);
+  wt::SimOptions o;
+  if (const wt::CliParse p = wt::parse_sim_options(argc, argv, o); !p.run) return wt::finish(p);
+  const wt::Scenario& sc = o.scenario;
+  const std::string& csv_path = o.csv_path;
+  const std::string& trace_path = o.trace_path;
+  const bool json = o.json;
+  const std::string& weights_path = o.weights_path;
+  const std::string& save_weights_path = o.save_weights_path;
 
   // Weights are checked before anything is written or flown: a bad file means no flight.
   const bool with_weights = !weights_path.empty() || !save_weights_path.empty();

@@ -1,6 +1,5 @@
 // windhover-train: trains the three estimator networks (mass, wind X, wind Y) offline on
 // recorded flights and writes a weights file that `windhover-sim --weights` starts from.
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -8,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/scenario_cli.hpp"
 #include "tools/io/output_file.hpp"
 #include "tools/io/weights_file.hpp"
+#include "tools/train/options.hpp"
 #include "tools/train/recorded_flight.hpp"
 #include "tools/train/training_set.hpp"
 
@@ -26,47 +25,15 @@ json drop_json(const wt::DropCounts& d) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{
-      "windhover-train: train the neural estimators (payload mass, wind disturbance X and Y) "
-      "offline on recorded flights and write a weights file for `windhover-sim --weights`.\n"
-      "Each FLIGHT.csv is the per-tick log of `windhover-sim --csv`. For every control period "
-      "the tool rebuilds what the firmware's estimator bank sees (mean acceleration "
-      "(v[k+1]-v[k])/Ts, attitude at both ends, u1 of the RawCommand values sent, the mass "
-      "estimate the controller used), builds the networks' inputs as the bank does, computes "
-      "the targets with the firmware's parameter models, and trains each network with the "
-      "firmware's batch Levenberg-Marquardt on all valid samples. The default vehicle "
-      "parameters (control/vehicle.hpp) are assumed."};
-  std::vector<std::string> csv_paths;
-  std::string out_path;
-  int epochs = 200;
-  std::uint64_t seed = 1;
-  bool json_out = false;
-  double from_s = 0.0;
-  double to_s = 1e9;
-  app.add_option("flights", csv_paths, "recorded flights (windhover-sim --csv output)")
-      ->required()
-      ->type_name("FLIGHT.csv");
-  app.add_option("-o,--out", out_path, "weights file to write")->required()->type_name("FILE");
-  app.add_option("--epochs", epochs, "maximum accepted LM steps per network (the firmware uses 15)")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
-  app.add_option("--seed", seed, "seed of the networks' initial weights (Nguyen-Widrow)")
-      ->transform(wt::whole_number(0, UINT64_MAX - 2))  // seed + 2 is the last network's
-      ->capture_default_str();
-  app.add_option("--from", from_s, "use only the periods from this time on [s]")
-      ->check(wt::finite_range(0.0, 1e9))
-      ->capture_default_str();
-  app.add_option("--to", to_s, "... and up to this time [s] (default: the end)")
-      ->check(wt::finite_range(0.0, 1e9));
-  app.add_flag("--json", json_out, "print one JSON summary object on stdout");
-  for (const char* flag : {"--out"}) app.get_option(flag)->check(wt::file_name());
-  CLI11_PARSE(app, argc, argv);
-
-  if (app.count("--to") != 0 && to_s <= from_s) {
-    std::fprintf(stderr, "windhover-train: --to %g must be later than --from %g (the window is empty)\n", to_s,
-                 from_s);
-    return 2;
-  }
+  wt::TrainOptions o;
+  if (const wt::CliParse p = wt::parse_train_options(argc, argv, o); !p.run) return wt::finish(p);
+  const std::vector<std::string>& csv_paths = o.csv_paths;
+  const std::string& out_path = o.out_path;
+  const int epochs = o.epochs;
+  const std::uint64_t seed = o.seed;
+  const bool json_out = o.json;
+  const double from_s = o.from_s;
+  const double to_s = o.to_s;
   // The output path is checked before the training (minutes on long flights).
   {
     std::string error;
@@ -145,7 +112,7 @@ int main(int argc, char** argv) {
                   {"periods", set.periods},
                   {"skipped_periods", set.skipped_periods},
                   {"from_s", from_s},
-                  {"to_s", app.count("--to") != 0 ? json(to_s) : json(nullptr)},
+                  {"to_s", o.given_to ? json(to_s) : json(nullptr)},
                   {"epochs_max", epochs},
                   {"seed", seed},
                   {"networks", nets}};

@@ -1,7 +1,6 @@
 // windhover-wcet: times the flight task (the firmware library as flown) tick by tick and stage
 // by stage over a recorded sensor stream that drives every phase of the estimators, on the
 // host (monotonic clock) or on the Cortex-M7 image in QEMU (instruction counts).
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <valgrind/callgrind.h>
@@ -9,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/wcet/options.hpp"
 #include "tools/wcet/host_timing.hpp"
 #include "tools/wcet/replay.hpp"
 #include "tools/wcet/stream.hpp"
@@ -65,102 +64,23 @@ nlohmann::json summary_json(const ww::Summary& s, const char* suffix) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"windhover-wcet: time the flight task for worst-case execution, tick by tick and "
-               "stage by stage, over a recorded sensor stream that drives every estimator phase "
-               "(collecting, each kind of offline-training unit, online learning, all mu trials "
-               "rejected, protection resets and the fallback to nominal, missed snapshots)."};
-  wt::ScenarioFlags flags;
-  flags.estimator = "neuro";
-  flags.wind = "step";
-  std::string target = "host";
-  std::uint64_t ticks = 0;
-  bool json = false;
-  bool cold = false;
-  std::size_t evict_mib = 64;
-  int rt_priority = 80;
-  int cpu = -2;
-  std::string histogram_path;
-  std::string stream_out;
-  long long callgrind_tick = -1;
-  std::string episodes = "plain,stuck,reset";
-  ww::TargetOptions topt;
-  ww::WorkSchedule sched;
-
-  wt::add_scenario_flags(app, flags);
-  app.add_option("--target", target, "host (monotonic clock) or cortex-m7 (the image in QEMU -icount)")
-      ->check(CLI::IsMember({"host", "cortex-m7"}))
-      ->capture_default_str();
-  app.add_option("--ticks", ticks, "stream length: episodes of --duration are added until it has this many ticks "
-                 "(default: 100000 on the host, 4500 = one plain, one stuck, one reset episode on cortex-m7)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
-      ->capture_default_str();
-  app.add_option("--episodes", episodes,
-                 "the cycle of episode kinds: plain, stuck (from 5 s all mu trials rejected), "
-                 "reset (stuck + alternating altitude: divergence resets)")
-      ->capture_default_str();
-  app.add_flag("--json", json, "print one JSON object on stdout");
-  app.add_flag("--cold-cache", cold, "host: evict the caches before every tick (slow: a pass over --evict-mib)");
-  app.add_option("--evict-mib", evict_mib, "host: size of the eviction buffer [MiB], above the last-level cache")
-      ->capture_default_str();
-  app.add_option("--rt-priority", rt_priority, "host: SCHED_FIFO priority (0: do not ask)")
-      ->check(CLI::Range(0, 99))
-      ->capture_default_str();
-  app.add_option("--cpu", cpu, "host: pin to this CPU (-1: do not pin; default: the last CPU)");
-  app.add_option("--histogram", histogram_path, "write the per-tick costs as CSV (tick,cost,phase) to FILE");
-  app.add_option("--stream-out", stream_out, "write the recorded stream (binary, for the Cortex-M7 image) to FILE");
-  app.add_option("--callgrind-tick", callgrind_tick,
-                 "host: run tick K alone under callgrind's collection, one dump per stage "
-                 "(run inside valgrind --tool=callgrind --collect-atstart=no --instr-atstart=no; "
-                 "tools/wcet/callgrind-tick.sh does it)");
-  app.add_option("--batch-units", sched.batch_units_per_tick,
-                 "offline training units per tick (0: the bank's default, 4)")
-      ->check(CLI::Range(0, 1000));
-  app.add_option("--batch-rows", sched.batch.accumulate_rows,
-                 "rows per accumulate unit, 1..50, row by row (0: 50 rows, one blocked update)")
-      ->check(CLI::Range(0, 50));
-  app.add_option("--batch-trial-rows", sched.batch.trial_rows, "rows per trial-error unit, 1..50 (0: 50)")
-      ->check(CLI::Range(0, 50));
-  app.add_option("--batch-factor-macs", sched.batch.factor_macs,
-                 "multiply-adds per unit of a resumable LDL' factorisation (0: one unit, Eigen's LDLT)")
-      ->check(CLI::Range(0, 10'000'000));
-  app.add_option("--batch-tick-budget", sched.batch.tick_budget,
-                 "packing: as many offline-training units per tick as fit this cost budget after the tick's "
-                 "online learning (counted rows, multiply-adds and trials weighed in Cortex-M7 instructions, "
-                 "nn::WorkCosts; needs --batch-factor-macs > 0); 0: --batch-units units per tick")
-      ->check(CLI::Range(0L, 100'000'000L));
-  app.add_option("--online-trials", sched.online_trials_per_tick,
-                 "online mu trials per tick for the three networks together, each at least one (0: no shared bound)")
-      ->check(CLI::Range(0, 100));
-  ww::add_target_flags(app, topt);
-  CLI11_PARSE(app, argc, argv);
-
-  if (sched.batch.tick_budget > 0 && (sched.batch.accumulate_rows == 0 || sched.batch.trial_rows == 0 ||
-                                      sched.batch.factor_macs == 0)) {
-    std::fprintf(stderr, "windhover-wcet: --batch-tick-budget needs --batch-rows, --batch-trial-rows and "
-                         "--batch-factor-macs (the units it packs)\n");
-    return 2;
-  }
+  ww::WcetOptions o;
+  if (const wt::CliParse p = ww::parse_wcet_options(argc, argv, o); !p.run) return wt::finish(p);
+  const std::string& target = o.target;
+  const bool json = o.json;
+  const bool cold = o.cold;
+  const std::size_t evict_mib = o.evict_mib;
+  const int rt_priority = o.rt_priority;
+  int cpu = o.cpu;
+  const std::string& histogram_path = o.histogram_path;
+  const std::string& stream_out = o.stream_out;
+  const long long callgrind_tick = o.callgrind_tick;
+  const ww::TargetOptions& topt = o.topt;
   ww::StreamConfig scfg;
-  scfg.scenario = wt::to_scenario(flags);
-  scfg.schedule = sched;
-  scfg.min_ticks = ticks != 0 ? ticks : (target == "cortex-m7" ? 4500 : 100'000);
-  scfg.cycle.clear();
-  {
-    std::size_t pos = 0;
-    while (pos <= episodes.size()) {
-      const std::size_t comma = episodes.find(',', pos);
-      const std::string item = episodes.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-      if (item == "plain") scfg.cycle.push_back(ww::Episode::kPlain);
-      else if (item == "stuck") scfg.cycle.push_back(ww::Episode::kStuck);
-      else if (item == "reset") scfg.cycle.push_back(ww::Episode::kReset);
-      else {
-        std::fprintf(stderr, "windhover-wcet: --episodes: unknown kind '%s' (plain, stuck, reset)\n", item.c_str());
-        return 2;
-      }
-      if (comma == std::string::npos) break;
-      pos = comma + 1;
-    }
-  }
+  scfg.scenario = o.scenario;
+  scfg.schedule = o.sched;
+  scfg.min_ticks = o.ticks != 0 ? o.ticks : (target == "cortex-m7" ? 4500 : 100'000);
+  scfg.cycle = o.cycle;
 
   const ww::Stream stream = ww::record_stream(scfg);
   if (!stream_out.empty()) {

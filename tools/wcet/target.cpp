@@ -65,19 +65,6 @@ int run_qemu(const TargetOptions& opt, const std::string& image, const fs::path&
 
 }  // namespace
 
-void add_target_flags(CLI::App& app, TargetOptions& opt) {
-  app.add_option("--image", opt.image,
-                 "cortex-m7: the windhover-wcet-image ELF (default: build-cortex-m7/bin/ beside this build)");
-  app.add_option("--qemu", opt.qemu, "cortex-m7: the QEMU system emulator")->capture_default_str();
-  app.add_option("--keep", opt.keep_dir, "cortex-m7: keep the stream, record and QEMU log files in DIR");
-  app.add_option("--cpu-mhz", opt.cpu_mhz, "cortex-m7: clock of the time estimate [MHz]")->capture_default_str();
-  app.add_option("--budget", opt.budget,
-                 "cortex-m7: maximum instructions per tick; exit 1 naming every phase that exceeds it");
-  app.add_option("--latency-budget", opt.latency_budget,
-                 "cortex-m7: maximum instructions from a tick's start to its rotor command (the tick "
-                 "without the learning after the command); exit 1 when a tick exceeds it");
-}
-
 int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOptions& opt, bool json) {
   (void)cfg;
   // Absolute: QEMU runs in the exchange directory.

@@ -21,6 +21,7 @@ struct TargetOptions {
   double latency_budget = 0;               ///< > 0: maximum instructions to the rotor command
 };
 
+/// --image --qemu --keep --cpu-mhz --budget (tools/wcet/options.cpp).
 void add_target_flags(CLI::App& app, TargetOptions& opt);
 
 /// Runs the stream on the image, prints the report (JSON with json). Exit code for main().

@@ -1,0 +1,38 @@
+#include "tools/pil/options.hpp"
+
+#include "tools/cli/scenario_cli.hpp"
+
+namespace windhover::tools {
+
+CliParse parse_pil_options(int argc, const char* const* argv, const std::string& default_image, PilOptions& o) {
+  CLI::App app{"windhover-pil: processor-in-the-loop flight (plant here, firmware image in QEMU, "
+               "CAN frames as SLCAN over the emulated UART, lockstep)"};
+  ScenarioFlags flags;
+  add_scenario_flags(app, flags);
+  QemuOptions& qemu = o.qemu;
+  qemu.image = default_image;
+  app.add_option("--image", qemu.image, "the firmware image (cmake --build --preset cortex-m7)")
+      ->capture_default_str();
+  app.add_option("--qemu", qemu.qemu, "the QEMU system emulator")->capture_default_str();
+  app.add_option("--board", qemu.board, "QEMU machine: mps2-an500 (Cortex-M7) or mps2-an386 (Cortex-M4F)")
+      ->check(CLI::IsMember({"mps2-an500", "mps2-an386"}))
+      ->capture_default_str();
+  app.add_option("--icount", qemu.icount_shift,
+                 "run QEMU with -icount shift=N,sleep=off (virtual time from instruction counts); "
+                 "lockstep needs no clock, so this only changes speed")
+      ->check(CLI::Range(0, 10));
+  app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
+      ->check(finite_range(0.1, 600.0))
+      ->capture_default_str();
+  app.add_option("--trace", o.trace_path, "write the bus traffic as a candump log to FILE");
+  app.add_flag("--compare-sitl", o.compare,
+               "also fly windhover-sim's flight of the same flags and report the first tick where "
+               "a rotor command differs");
+  app.add_flag("--json", o.json, "print one JSON summary object on stdout");
+  for (const char* flag : {"--trace", "--image"}) app.get_option(flag)->check(file_name());
+  CliParse p = parse_cli(app, argc, argv);
+  if (p.run) o.scenario = to_scenario(flags);
+  return p;
+}
+
+}  // namespace windhover::tools

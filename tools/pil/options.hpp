@@ -1,0 +1,26 @@
+// windhover-pil's command line (tools/pil/main.cpp), parsed apart from the flight so that the
+// parser can be tested and fuzzed on its own (tests/fuzz/fuzz_tool_cli.cpp).
+#pragma once
+
+#include <string>
+
+#include "tools/cli/cli_parse.hpp"
+#include "tools/pil/qemu_process.hpp"
+#include "tools/runner/scenario.hpp"
+
+namespace windhover::tools {
+
+struct PilOptions {
+  Scenario scenario;
+  QemuOptions qemu;  ///< image: the cortex-m7 preset's default build unless --image
+  std::string trace_path;
+  bool json = false;
+  bool compare = false;
+  double tick_timeout_s = 10.0;
+};
+
+/// Parses windhover-pil's argv into o (default_image: --image's default); nothing is printed,
+/// nothing exits, nothing throws.
+CliParse parse_pil_options(int argc, const char* const* argv, const std::string& default_image, PilOptions& o);
+
+}  // namespace windhover::tools
