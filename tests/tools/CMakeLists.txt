@@ -5,6 +5,15 @@ windhover_test(windhover_tools_tests
           test_scenario_cli.cpp test_output_file.cpp
   LIBS windhover_train windhover_csv_log windhover_campaign windhover_cli windhover_candump
   LABELS tools unit)
+# The programs' own command-line parsers (tools/*/options.cpp).
+if(TARGET windhover_canbench_options)
+  windhover_test(windhover_tool_options_tests
+    SOURCES test_tool_options.cpp
+    LIBS windhover_sim_options windhover_train_options windhover_replay_options windhover_campaign_options
+         windhover_wcet_options windhover_qformat_options windhover_canbench_options
+    LABELS tools unit)
+  target_compile_definitions(windhover_tool_options_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 windhover_test(windhover_tools_flight_tests
   SOURCES test_lockstep_flight.cpp test_warm_start.cpp
   LIBS windhover_train windhover_csv_log

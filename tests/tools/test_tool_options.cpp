@@ -1,0 +1,166 @@
+// The programs' own command-line parsers (tools/*/options.cpp, fuzzed by fuzz_tool_cli): what
+// they fill in, and what they say and return for refused command lines, without printing or
+// exiting.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "tools/bench/options.hpp"
+#include "tools/campaign/options.hpp"
+#include "tools/qformat/options.hpp"
+#include "tools/replay/options.hpp"
+#include "tools/sim/options.hpp"
+#include "tools/train/options.hpp"
+#include "tools/wcet/options.hpp"
+
+namespace wt = windhover::tools;
+
+namespace {
+
+/// argv of program followed by args (the strings outlive the call).
+struct Argv {
+  Argv(const char* program, std::vector<std::string> a) : args(std::move(a)) {
+    ptrs.push_back(program);
+    for (const std::string& s : args) ptrs.push_back(s.c_str());
+  }
+  [[nodiscard]] int argc() const { return static_cast<int>(ptrs.size()); }
+  std::vector<std::string> args;
+  std::vector<const char*> ptrs;
+};
+
+}  // namespace
+
+TEST(ToolOptions, SimFillsTheScenario) {
+  const Argv a("windhover-sim", {"--duration", "2.5", "--trajectory", "circular", "--csv", "f.csv", "--json"});
+  wt::SimOptions o;
+  const wt::CliParse p = wt::parse_sim_options(a.argc(), a.ptrs.data(), o);
+  ASSERT_TRUE(p.run) << p.err;
+  EXPECT_TRUE(p.err.empty() && p.out.empty());
+  EXPECT_DOUBLE_EQ(o.scenario.duration_s, 2.5);
+  EXPECT_EQ(o.csv_path, "f.csv");
+  EXPECT_TRUE(o.json);
+}
+
+TEST(ToolOptions, ACliErrorIsReturnedNotPrinted) {
+  const Argv a("windhover-sim", {"--duration", "nan"});
+  wt::SimOptions o;
+  const wt::CliParse p = wt::parse_sim_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_GE(p.exit_code, 100);  // CLI11's codes
+  EXPECT_NE(p.err.find("--duration: \"nan\" is not a number"), std::string::npos) << p.err;
+  EXPECT_TRUE(p.out.empty());
+}
+
+TEST(ToolOptions, HelpGoesToStdoutWithExitZero) {
+  const Argv a("windhover-qformat", {"--help"});
+  wt::QformatOptions o;
+  const wt::CliParse p = wt::parse_qformat_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_EQ(p.exit_code, 0);
+  EXPECT_NE(p.out.find("--check"), std::string::npos);
+  EXPECT_TRUE(p.err.empty());
+}
+
+TEST(ToolOptions, TrainRefusesAnEmptyWindowWithExit2) {
+  const Argv a("windhover-train", {"f.csv", "-o", "w.json", "--from", "10", "--to", "2"});
+  wt::TrainOptions o;
+  const wt::CliParse p = wt::parse_train_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.err, "windhover-train: --to 2 must be later than --from 10 (the window is empty)\n");
+}
+
+TEST(ToolOptions, EmptyInputNamesAreRefused) {
+  {
+    const Argv a("windhover-train", {"", "-o", "w.json"});
+    wt::TrainOptions o;
+    const wt::CliParse p = wt::parse_train_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run);
+    EXPECT_NE(p.err.find("flights: empty file name"), std::string::npos) << p.err;
+  }
+  {
+    const Argv a("windhover-replay", {""});
+    wt::ReplayToolOptions o;
+    const wt::CliParse p = wt::parse_replay_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run);
+    EXPECT_EQ(p.exit_code, 2);  // bad arguments exit like a bad trace
+    EXPECT_NE(p.err.find("TRACE: empty file name"), std::string::npos) << p.err;
+  }
+}
+
+TEST(ToolOptions, ReplayKeepsWhichScenarioFlagsWereGiven) {
+  const Argv a("windhover-replay", {"t.log", "--seed", "7", "--ticks", "snapshot"});
+  wt::ReplayToolOptions o;
+  const wt::CliParse p = wt::parse_replay_options(a.argc(), a.ptrs.data(), o);
+  ASSERT_TRUE(p.run) << p.err;
+  EXPECT_TRUE(o.is_given("--seed"));
+  EXPECT_FALSE(o.is_given("--trajectory"));
+  EXPECT_EQ(o.flags.seed, 7u);
+  EXPECT_TRUE(o.flags.options.empty());  // no pointer into the gone CLI::App
+  EXPECT_EQ(o.replay.ticks, wt::TickSource::kSnapshot);
+}
+
+TEST(ToolOptions, ReplayRefusesTargetCombinations) {
+  const Argv a("windhover-replay", {"t.log", "--image", "fw.elf"});
+  wt::ReplayToolOptions o;
+  const wt::CliParse p = wt::parse_replay_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.err, "windhover-replay: --image, --qemu and --tick-timeout need --target cortex-m7 or cortex-m4f\n");
+}
+
+TEST(ToolOptions, CampaignRefusesFilesWithExperiments) {
+  const Argv a("windhover-campaign", {WINDHOVER_SOURCE_DIR "/tools/scenarios/paper/1-undisturbed.toml",
+                                      "--experiments", "undisturbed"});
+  wt::CampaignOptions o;
+  const wt::CliParse p = wt::parse_campaign_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.err, "windhover-campaign: scenario files exclude --experiments/--payload/--wind\n");
+}
+
+TEST(ToolOptions, WcetEpisodesAndBudget) {
+  {
+    const Argv a("windhover-wcet", {"--episodes", "plain,reset"});
+    windhover::tools::wcet::WcetOptions o;
+    const wt::CliParse p = windhover::tools::wcet::parse_wcet_options(a.argc(), a.ptrs.data(), o);
+    ASSERT_TRUE(p.run) << p.err;
+    ASSERT_EQ(o.cycle.size(), 2u);
+    EXPECT_EQ(o.cycle[1], windhover::tools::wcet::Episode::kReset);
+  }
+  {
+    const Argv a("windhover-wcet", {"--episodes", "plain,,stuck"});
+    windhover::tools::wcet::WcetOptions o;
+    const wt::CliParse p = windhover::tools::wcet::parse_wcet_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run);
+    EXPECT_EQ(p.err, "windhover-wcet: --episodes: unknown kind '' (plain, stuck, reset)\n");
+  }
+}
+
+TEST(ToolOptions, QformatRefusesCheckWithUpdateAndEmptyFiles) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--check", "a", "--update", "b"}, std::vector<std::string>{"--check", ""}}) {
+    const Argv a("windhover-qformat", args);
+    wt::QformatOptions o;
+    const wt::CliParse p = wt::parse_qformat_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run) << args[0];
+    EXPECT_NE(p.exit_code, 0);
+  }
+}
+
+TEST(ToolOptions, CanbenchCountsAreWholeNumbers) {
+  // CLI11 alone wrapped "-1" to 2^64-1: --warmup -1 meant round trips without end.
+  for (const char* flag : {"--rounds", "--frames", "--warmup"}) {
+    const Argv a("windhover-canbench", {flag, "-1"});
+    wt::CanbenchOptions o;
+    const wt::CliParse p = wt::parse_canbench_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run) << flag;
+    EXPECT_NE(p.err.find("is not a whole number"), std::string::npos) << p.err;
+  }
+  const Argv a("windhover-canbench", {"--rounds", "5", "--warmup", "0"});
+  wt::CanbenchOptions o;
+  ASSERT_TRUE(wt::parse_canbench_options(a.argc(), a.ptrs.data(), o).run);
+  EXPECT_EQ(o.rounds, 5u);
+  EXPECT_EQ(o.warmup, 0u);
+}
