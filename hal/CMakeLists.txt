@@ -6,6 +6,12 @@ target_include_directories(windhover_hal_api INTERFACE ${PROJECT_SOURCE_DIR})
 add_library(windhover_hal_slcan STATIC slcan/slcan_codec.cpp slcan/slcan_port.cpp)
 target_link_libraries(windhover_hal_slcan PUBLIC windhover_hal_api
   PRIVATE windhover_firmware_flags windhover_warnings)
+# UBSan's vptr check (part of -fsanitize=undefined) in code built with RTTI looks up the typeinfo
+# of SlcanPort, which this -fno-rtti library does not emit (undefined reference at link time):
+# its users go without that one check in sanitizer builds.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
+  target_compile_options(windhover_hal_slcan INTERFACE -fno-sanitize=vptr)
+endif()
 
 # The flight image's start-up configuration (parsed by the image, written by windhover-pil).
 add_library(windhover_image_config STATIC board/mps2/image_config.cpp)

@@ -1,9 +1,23 @@
 #!/usr/bin/env bash
 # Every test: install what is missing, build the Cortex-M7 image and run its tests (link proof,
 # boot), build, run the whole CTest suite (the vcan tests boot
-# user-mode Linux once when the kernel has no CAN: tools/uml/run-in-uml.sh), then the math suite
-# and the neural-network, estimator and CAN (codec, candump reader) unit suites again under AddressSanitizer and
-# UndefinedBehaviorSanitizer.
+# user-mode Linux once when the kernel has no CAN: tools/uml/run-in-uml.sh).
+# Then the sanitizer stage: the whole project built again with the asan preset (Debug, so
+# assertions stay on, at -O1, AddressSanitizer + UndefinedBehaviorSanitizer), and every test
+# of the labels unit, math, functional, alloc, tools (the program command lines, bad input,
+# killed flights, golden replays, plots) and interop (python-can, DBC) run under it. The asan
+# test preset (CMakePresets.json) leaves out, by label:
+#   vcan, e2e    the user-mode Linux suite: its real-time flight measures lateness, which the
+#                sanitizers' slowdown would swamp, and the same programs' code runs under the
+#                sanitizers in the functional two-process tests (tests/canproc, tests/vcan's
+#                command-line tests);
+#   pil, image, wcet  the Cortex-M7 image in QEMU: the image is built by arm-none-eabi-g++
+#                without sanitizers, and wcet measures time;
+#   slurm        the campaign as a Slurm job array: it tests the cluster plumbing, and the
+#                campaign itself runs under the sanitizers in tools_campaign_cli.
+# windhover_alloc_tests (label alloc) is not built in sanitizer builds at all: its counting
+# allocator replaces malloc, which the sanitizers own (tests/alloc/CMakeLists.txt); the Eigen
+# no-malloc guard of the same label runs. No test at all is an error (--no-tests=error).
 # Last, the libFuzzer targets (tests/fuzz, docs/fuzzing.md): a clang build of the fuzzers and
 # the code they reach, and a bounded, deterministic run of each (CTest label fuzz).
 set -euo pipefail
@@ -25,12 +39,12 @@ ctest --preset default -j "$jobs"
 # ESC stop after the fc was killed, benchmark).
 if [ -f build/tests/vcan/vcan-report.txt ]; then cat build/tests/vcan/vcan-report.txt; fi
 
-if [ -f tests/math/CMakeLists.txt ] && grep -q windhover_math_tests tests/math/CMakeLists.txt; then
-  cmake --preset asan >/dev/null
-  cmake --build --preset asan -j "$jobs" --target windhover_math_tests windhover-qformat \
-    windhover_nn_tests windhover_estimation_tests windhover_can_tests
-  ctest --preset asan -L 'math|unit' -j "$jobs"
-fi
+cmake --preset asan >/dev/null
+asan_start=$SECONDS
+cmake --build --preset asan -j "$jobs"
+asan_built=$SECONDS
+ctest --preset asan --no-tests=error -j "$jobs"
+echo "asan stage: build $((asan_built - asan_start)) s, tests $((SECONDS - asan_built)) s"
 
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$jobs"
