@@ -242,7 +242,7 @@ TEST(Replay, AnomaliesMeetTheLiveReceiversAndAreListed) {
   // Tick 80: its 0x105 is repeated. Tick 100: its 0x100 is dropped. Tick 150: 0x101 and 0x102
   // are swapped (both still carry the tick's counter: the set completes).
   const auto find = [&](std::uint64_t k, const char* id) {
-    char ts[32];
+    char ts[64];  // room for any 64-bit tick: g++ -O1 warns (format-truncation) at 32
     std::snprintf(ts, sizeof ts, "(%010llu.%06llu) vcan0 %s#", static_cast<unsigned long long>(k / 100),
                   static_cast<unsigned long long>((k % 100) * 10000), id);
     for (std::size_t i = 0; i < lines.size(); ++i) {
