@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,9 +17,18 @@ namespace wt = windhover::tools;
 
 namespace {
 
+// The flags keep pointers to the App's options (to tell given flags from defaults), so the App
+// outlives every to_scenario() of them, as in the programs' main(). One App per parse: a parse
+// that destroyed its App left to_scenario() reading freed options (AddressSanitizer,
+// heap-use-after-free in ScenarioCli.FaultFlagReplacesTheFilesFaults).
+std::deque<CLI::App>& apps() {
+  static std::deque<CLI::App> all;
+  return all;
+}
+
 /// Parses args as a flying program does; returns CLI11's message ("" when accepted).
 std::string parse(std::vector<std::string> args, wt::ScenarioFlags& flags) {
-  CLI::App app{"test"};
+  CLI::App& app = apps().emplace_back("test");
   wt::add_scenario_flags(app, flags);
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try {

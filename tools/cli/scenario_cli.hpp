@@ -26,7 +26,9 @@ struct ScenarioFlags {
   std::string mass_handover = "off";
   std::string scenario_file;            ///< --scenario FILE (docs/scenario-format.md)
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
-  std::map<std::string, const CLI::Option*> options{};  ///< to tell given flags from defaults
+  /// To tell given flags from defaults: options of the CLI::App given to add_scenario_flags,
+  /// which must outlive every to_scenario() of these flags.
+  std::map<std::string, const CLI::Option*> options{};
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
   std::vector<std::string> faults;  ///< --fault SPEC, repeatable (sitl/fault_spec.hpp)
 };
