@@ -26,6 +26,9 @@ if(WINDHOVER_FUZZ)
   set(WINDHOVER_BUILD_TESTS OFF CACHE BOOL "Build the GoogleTest suites" FORCE)
 endif()
 option(WINDHOVER_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The benchmarks (tests/bench; run by hand, quoted in docs/timing.md). Off in the asan preset:
+# they are not tests, and a sanitizer's timings mean nothing.
+option(WINDHOVER_BENCHMARKS "Build the benchmarks of tests/bench" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 

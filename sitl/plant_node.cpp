@@ -6,14 +6,7 @@
 namespace windhover::sitl {
 
 void PlantNode::publish() noexcept {
-  const SensorReading r = plant_.sense();
-  can::SensorSample s;
-  s.pos_m = r.pos_m;
-  s.vel_mps = r.vel_mps;
-  s.acc_mps2 = r.acc_mps2;
-  s.att_rad = r.att_rad;
-  s.rate_radps = r.rate_radps;
-  s.tick = static_cast<std::uint32_t>(plant_.tick() % can::kTickModulus);
+  const can::SensorSample s = sensor_sample(plant_.sense(), plant_.tick());
   std::array<hal::CanFrame, can::kSensorFrameCount> frames;
   cnt_.clipped_fields += can::encode_sensor_frames(s, sensor_counter_, frames);
   sensor_counter_.advance();

@@ -5,11 +5,24 @@
 #include <cstdint>
 
 #include "firmware/can/e2e.hpp"
+#include "firmware/can/sensor_frames.hpp"
 #include "hal/can_port.hpp"
 #include "sitl/esc.hpp"
 #include "sitl/plant.hpp"
 
 namespace windhover::sitl {
+
+/// The sensor frames' content of reading r at plant tick `tick` (its tick field modulo 2^24).
+[[nodiscard]] inline can::SensorSample sensor_sample(const SensorReading& r, std::uint64_t tick) noexcept {
+  can::SensorSample s;
+  s.pos_m = r.pos_m;
+  s.vel_mps = r.vel_mps;
+  s.acc_mps2 = r.acc_mps2;
+  s.att_rad = r.att_rad;
+  s.rate_radps = r.rate_radps;
+  s.tick = static_cast<std::uint32_t>(tick % can::kTickModulus);
+  return s;
+}
 
 struct PlantNodeCounters {
   std::uint64_t snapshots_sent = 0;

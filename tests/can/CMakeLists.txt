@@ -14,7 +14,7 @@ windhover_test(windhover_can_tests
 target_compile_definitions(windhover_can_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Interoperability with python-can (Debian python3-can), an independent candump implementation.
-# Skipped (exit 77) when python-can is not installed.
+# Fails when python-can is not installed (tests/can/python_can.py): it never skips.
 add_executable(windhover_candump_interop_tool candump_interop_tool.cpp)
 target_link_libraries(windhover_candump_interop_tool PRIVATE windhover_can windhover_candump windhover_warnings)
 find_package(Python3 COMPONENTS Interpreter)
@@ -23,7 +23,7 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_python_can.py
             $<TARGET_FILE:windhover_candump_interop_tool>
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(candump_python_can_interop PROPERTIES LABELS "interop" SKIP_RETURN_CODE 77)
+  set_tests_properties(candump_python_can_interop PROPERTIES LABELS "interop")
 endif()
 
 # docs/windhover.dbc against the bus, read by Debian's python3-canmatrix (a third-party DBC

@@ -1,24 +1,17 @@
 #!/usr/bin/env python3
 """Cross-checks the project's candump writer and reader against python-can (an independent
-implementation of the format). Exit 77 (CTest skip) when python-can is not installed.
+implementation of the format). Missing python-can is a failure (python_can.py), not a skip.
 
 Known python-can 4.1 limitations, checked as such rather than hidden: its reader recognises an
 error frame only when CAN_ERR_BUSERROR (0x80) is set and then drops ID and data; its writer
 drops the length of remote frames and writes every error frame as 20000080#.
 """
-import os
 import subprocess
 import sys
 
-try:
-    import can
-except ImportError:
-    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != os.path.realpath("/usr/bin/python3") \
-            and not os.environ.get("WINDHOVER_NO_REEXEC"):
-        os.environ["WINDHOVER_NO_REEXEC"] = "1"
-        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-    print("python-can not installed: skipping")
-    sys.exit(77)
+import python_can
+
+can = python_can.require()
 
 tool = sys.argv[1]
 ours, expected_path, theirs = "interop_ours.log", "interop_expected.txt", "interop_theirs.log"

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "tests/functional/campaign_checks.hpp"
 #include "tools/campaign/campaign.hpp"
 #include "tools/runner/summary.hpp"
 
@@ -20,20 +21,16 @@ using tools::CampaignConfig;
 using tools::CampaignRow;
 using tools::Experiment;
 
-constexpr std::size_t kMseZ = 2;
-constexpr std::size_t kMseT = 3;
-constexpr std::size_t kMaxT = 7;
+using test::find;
+using test::kMaxT;
+using test::kMseT;
+using test::kMseZ;
+using test::seeds;
 
 std::uint64_t stability_seeds() {
   const char* s = std::getenv("WINDHOVER_STABILITY_SEEDS");
   const long n = s != nullptr ? std::strtol(s, nullptr, 10) : 0;
   return n >= 1 && n <= 100 ? static_cast<std::uint64_t>(n) : 3u;
-}
-
-std::vector<std::uint64_t> seeds(std::uint64_t n) {
-  std::vector<std::uint64_t> out;
-  for (std::uint64_t i = 1; i <= n; ++i) out.push_back(i);
-  return out;
 }
 
 struct Case {
@@ -58,16 +55,7 @@ TEST_P(BaselineStability, EveryTrajectoryEverySeedStaysBoundedAndFinite) {
   const std::uint64_t n = stability_seeds();
   cfg.seeds = seeds(n);
   cfg.all_seeds = true;
-  const auto rows = tools::run_campaign(e, cfg);
-  ASSERT_EQ(rows.size(), trajectory::kAllKinds.size());
-  for (const CampaignRow& r : rows) {
-    const std::string where = std::string(trajectory::name(r.trajectory));
-    EXPECT_EQ(r.stats.runs, n) << where;
-    EXPECT_EQ(r.stats.non_finite_commands, 0u) << where;
-    EXPECT_EQ(r.stats.estimator_resets, 0u) << where;
-    EXPECT_TRUE(std::isfinite(r.stats.max[kMaxT])) << where;
-    EXPECT_LT(r.stats.max[kMaxT], 6.0) << where;
-  }
+  test::expect_bounded_and_finite(tools::run_campaign(e, cfg), n);
 }
 
 constexpr auto kNone = sitl::PayloadProfile::kNone;
@@ -87,15 +75,6 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"rls_wind_step", estimation::Mode::kRls, kNone, sitl::WindProfile::kStep},
         Case{"rls_wind_sine", estimation::Mode::kRls, kNone, sitl::WindProfile::kSine}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
-
-const CampaignRow& find(const std::vector<CampaignRow>& rows, trajectory::Kind k, estimation::Mode m) {
-  for (const CampaignRow& r : rows) {
-    if (r.trajectory == k && r.estimator == m) return r;
-  }
-  static CampaignRow none;
-  ADD_FAILURE() << "row missing";
-  return none;
-}
 
 // Each baseline compensates: under the payload step its MSE_z and MSE_T are below nominal's in
 // every row (the estimators see what the controller without them cannot).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "tests/functional/campaign_checks.hpp"
 #include "tools/campaign/campaign.hpp"
 
 namespace {
@@ -14,23 +15,10 @@ using tools::CampaignConfig;
 using tools::CampaignRow;
 using tools::Experiment;
 
-constexpr std::size_t kMseT = 3;
-constexpr std::size_t kMaxT = 7;
-
-const CampaignRow& find(const std::vector<CampaignRow>& rows, trajectory::Kind k, estimation::Mode m) {
-  for (const CampaignRow& r : rows) {
-    if (r.trajectory == k && r.estimator == m) return r;
-  }
-  static CampaignRow none;
-  ADD_FAILURE() << "row missing";
-  return none;
-}
-
-std::vector<std::uint64_t> seeds(std::uint64_t n) {
-  std::vector<std::uint64_t> s;
-  for (std::uint64_t i = 1; i <= n; ++i) s.push_back(i);
-  return s;
-}
+using test::find;
+using test::kMaxT;
+using test::kMseT;
+using test::seeds;
 
 class NeuroTables : public ::testing::TestWithParam<const char*> {};
 
@@ -61,14 +49,9 @@ INSTANTIATE_TEST_SUITE_P(PaperExperiments, NeuroTables,
                            return n;
                          });
 
-// Payload step: neuro MSE_T within 10 % of the oracle floor in every row, and no worse than the
-// paper's neuro value + 10 %.
-TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
-  const Experiment e = *tools::experiment_from_name("payload-step");
-  CampaignConfig cfg;
-  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
-  cfg.seeds = seeds(3);
-  const auto rows = tools::run_campaign(e, cfg);
+// The payload-step bounds, every row: neuro MSE_T within 10 % of the oracle floor, no worse than
+// the paper's neuro value + 10 %, and no non-finite rotor command.
+void expect_payload_step_bounds(const std::vector<CampaignRow>& rows) {
   for (trajectory::Kind k : trajectory::kAllKinds) {
     const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
     const CampaignRow& orc = find(rows, k, estimation::Mode::kOracle);
@@ -77,7 +60,17 @@ TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
     EXPECT_LE(neu.stats.max[kMseT], 1.10 * orc.stats.mean[kMseT]) << where;
     EXPECT_GE(neu.stats.min[kMseT], 0.90 * orc.stats.mean[kMseT]) << where;
     EXPECT_LE(neu.stats.max[kMseT], 1.10 * (*neu.paper)[kMseT]) << where;
+    EXPECT_EQ(neu.stats.non_finite_commands, 0u) << where;
   }
+}
+
+// Payload step under the paper's (coarse) schedule, the SITL default: the bounds above.
+TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
+  const Experiment e = *tools::experiment_from_name("payload-step");
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
+  cfg.seeds = seeds(3);
+  expect_payload_step_bounds(tools::run_campaign(e, cfg));
 }
 
 // The same bounds under the schedule that fits the Cortex-M7's period (docs/timing.md, "Learning
@@ -92,17 +85,7 @@ TEST(NeuroPayloadStep, PeriodScheduleStaysCloseToTheOracleAndToThePaper) {
   cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
   cfg.seeds = seeds(3);
   cfg.override_grid = true;
-  const auto rows = tools::run_campaign(e, cfg);
-  for (trajectory::Kind k : trajectory::kAllKinds) {
-    const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
-    const CampaignRow& orc = find(rows, k, estimation::Mode::kOracle);
-    const std::string where = std::string(trajectory::name(k));
-    ASSERT_TRUE(neu.paper.has_value()) << where;
-    EXPECT_LE(neu.stats.max[kMseT], 1.10 * orc.stats.mean[kMseT]) << where;
-    EXPECT_GE(neu.stats.min[kMseT], 0.90 * orc.stats.mean[kMseT]) << where;
-    EXPECT_LE(neu.stats.max[kMseT], 1.10 * (*neu.paper)[kMseT]) << where;
-    EXPECT_EQ(neu.stats.non_finite_commands, 0u) << where;
-  }
+  expect_payload_step_bounds(tools::run_campaign(e, cfg));
 }
 
 // Tables 3 and 4, neuro columns, every cell, two-sided: within the paper's tolerance (10 %, or
@@ -169,16 +152,7 @@ TEST_P(NeuroStability, EveryTrajectoryEverySeedStaysBoundedAndFinite) {
   CampaignConfig cfg;
   cfg.estimators = {estimation::Mode::kNeuro};
   cfg.seeds = seeds(10);
-  const auto rows = tools::run_campaign(e, cfg);
-  ASSERT_EQ(rows.size(), trajectory::kAllKinds.size());
-  for (const CampaignRow& r : rows) {
-    const std::string where = std::string(trajectory::name(r.trajectory));
-    EXPECT_EQ(r.stats.runs, 10u) << where;
-    EXPECT_EQ(r.stats.non_finite_commands, 0u) << where;
-    EXPECT_EQ(r.stats.estimator_resets, 0u) << where;
-    EXPECT_TRUE(std::isfinite(r.stats.max[kMaxT])) << where;
-    EXPECT_LT(r.stats.max[kMaxT], 6.0) << where;
-  }
+  test::expect_bounded_and_finite(tools::run_campaign(e, cfg), 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -5,22 +5,15 @@ error dlc data. Exits 1 when the logs do not hold the same frames, frame for fra
 
 usage: check_logs.py OUT LOG [LOG...]   (OUT gets the canonical form of the first log)
 
-python-can lives in Debian's python3-can for /usr/bin/python3; another python3 first in PATH
-(pyenv) may lack it, so re-exec /usr/bin/python3 then. Missing python-can is a failure here,
-not a skip: the test that runs this is about agreeing with it.
+Missing python-can is a failure, not a skip (tests/can/python_can.py).
 """
 import os
 import sys
 
-try:
-    import can
-except ImportError:
-    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != os.path.realpath("/usr/bin/python3") \
-            and not os.environ.get("WINDHOVER_NO_REEXEC"):
-        os.environ["WINDHOVER_NO_REEXEC"] = "1"
-        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-    print("FAIL: python-can (Debian python3-can) is not installed")
-    sys.exit(1)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "can"))
+import python_can  # noqa: E402  (tests/can/python_can.py)
+
+can = python_can.require()
 
 
 def canonical(path):

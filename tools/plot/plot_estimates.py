@@ -12,10 +12,11 @@ Run with Debian's /usr/bin/python3 and python3-matplotlib (tools/setup-deps.sh i
 """
 
 import argparse
-import csv
 import json
 import math
 import sys
+
+from flight_csv import CsvError, read_flight
 
 G_MPS2 = 9.81  # firmware/control/vehicle.hpp kGravity_mps2
 TS_S = 0.01    # control period (paper, section 4)
@@ -23,60 +24,9 @@ TS_S = 0.01    # control period (paper, section 4)
 MASS_COLUMNS = ["t_s", "mass_true_kg", "mass_est_kg"]
 WIND_COLUMNS = MASS_COLUMNS + ["vz_mps", "dist_x_true_mps2", "dist_x_est_mps2",
                                "dist_y_true_mps2", "dist_y_est_mps2", "dist_z_true_mps2"]
-# Columns the logger leaves empty in the last row (no control step follows the last sample).
-CONTROLLER_COLUMNS = {"mass_est_kg", "dist_x_est_mps2", "dist_y_est_mps2"}
 
 TRUE_STYLE = {"color": "tab:blue", "linewidth": 1.6}
 EST_STYLE = {"color": "tab:red", "linewidth": 1.0}
-
-
-class CsvError(Exception):
-    pass
-
-
-def read_flight(path, columns):
-    """The named columns of a flight CSV as lists of floats (None where the logger left a
-    controller column empty in the last row)."""
-    try:
-        f = open(path, newline="", encoding="ascii")
-    except OSError as e:
-        raise CsvError(f"{path}: cannot open: {e.strerror}")
-    with f:
-        try:
-            rows = list(csv.reader(f))
-        except (csv.Error, UnicodeDecodeError) as e:
-            raise CsvError(f"{path}: not a CSV file: {e}")
-    if not rows or not rows[0]:
-        raise CsvError(f"{path}: empty file, expected the header of windhover-sim --csv")
-    header = rows[0]
-    missing = [c for c in columns if c not in header]
-    if missing:
-        raise CsvError(f"{path}:1: column(s) {', '.join(missing)} missing from the header")
-    index = {c: header.index(c) for c in columns}
-    data = {c: [] for c in columns}
-    body = rows[1:]
-    for n, row in enumerate(body, start=2):
-        if len(row) != len(header):
-            raise CsvError(f"{path}:{n}: {len(row)} fields, the header has {len(header)}")
-        last = n == len(body) + 1
-        for c in columns:
-            text = row[index[c]]
-            if text == "" and last and c in CONTROLLER_COLUMNS:
-                data[c].append(None)
-                continue
-            try:
-                v = float(text)
-            except ValueError:
-                raise CsvError(f"{path}:{n}: {c} \"{text}\" is not a number")
-            if not math.isfinite(v):
-                raise CsvError(f"{path}:{n}: {c} \"{text}\" is not finite")
-            data[c].append(v)
-    if len(body) < 2:
-        raise CsvError(f"{path}: {len(body)} data rows, a flight has at least two")
-    t = data["t_s"]
-    if any(b <= a for a, b in zip(t, t[1:])):
-        raise CsvError(f"{path}: t_s does not increase")
-    return data
 
 
 def onset_line(ax, label):

@@ -19,7 +19,6 @@ python3-matplotlib (tools/setup-deps.sh).
 """
 
 import argparse
-import csv
 import math
 import sys
 
@@ -28,11 +27,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from flight_csv import CsvError, read_flight  # noqa: E402
+
 KINDS = ["path3d", "xyz", "error", "estimates", "rotors"]
 COMPARE = ["path3d", "error", "xyz", "mass", "wind"]
 PALETTE = ["tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:cyan"]
 REF_STYLE = {"color": "black", "linewidth": 1.0, "linestyle": "--"}
-# Columns the logger leaves empty in the last row (no control step follows the last sample).
+# The columns a run's figures read.
 NEEDED = ["t_s", "x_m", "y_m", "z_m", "ref_x_m", "ref_y_m", "ref_z_m", "omega1_radps",
           "omega2_radps", "omega3_radps", "omega4_radps", "mass_true_kg", "mass_est_kg",
           "dist_x_true_mps2", "dist_x_est_mps2", "dist_y_true_mps2", "dist_y_est_mps2",
@@ -40,49 +41,12 @@ NEEDED = ["t_s", "x_m", "y_m", "z_m", "ref_x_m", "ref_y_m", "ref_z_m", "omega1_r
 SAVE = {"dpi": 110, "metadata": {"Software": None, "Creation Time": None}}
 
 
-class CsvError(Exception):
-    pass
-
-
-def read_flight(path):
-    try:
-        f = open(path, newline="", encoding="ascii")
-    except OSError as e:
-        raise CsvError(f"{path}: cannot open: {e.strerror}")
-    with f:
-        try:
-            rows = list(csv.reader(f))
-        except (csv.Error, UnicodeDecodeError) as e:
-            raise CsvError(f"{path}: not a CSV file: {e}")
-    if not rows or not rows[0]:
-        raise CsvError(f"{path}: empty file, expected the header of windhover-sim --csv")
-    header = rows[0]
-    missing = [c for c in NEEDED if c not in header]
-    if missing:
-        raise CsvError(f"{path}:1: column(s) {', '.join(missing)} missing from the header")
-    idx = {c: header.index(c) for c in NEEDED}
-    data = {c: [] for c in NEEDED}
-    for n, row in enumerate(rows[1:], start=2):
-        if len(row) != len(header):
-            raise CsvError(f"{path}:{n}: {len(row)} fields, the header has {len(header)}")
-        for c in NEEDED:
-            cell = row[idx[c]]
-            if cell == "":
-                data[c].append(None)  # controller columns of the last sample
-                continue
-            try:
-                v = float(cell)
-            except ValueError:
-                raise CsvError(f"{path}:{n}: column {c}: not a number: {cell!r}")
-            if not math.isfinite(v):
-                raise CsvError(f"{path}:{n}: column {c}: not finite: {cell!r}")
-            data[c].append(v)
-    if len(data["t_s"]) < 2:
-        raise CsvError(f"{path}: fewer than two samples")
+def read_run(path):
+    d = read_flight(path, NEEDED)
     if any(v is None for c in ("t_s", "x_m", "y_m", "z_m", "ref_x_m", "ref_y_m", "ref_z_m")
-           for v in data[c]):
+           for v in d[c]):
         raise CsvError(f"{path}: empty state or reference cell")
-    return data
+    return d
 
 
 def errors(d):
@@ -234,7 +198,7 @@ def main(argv):
             bad = [k for k in kinds if k not in KINDS]
             if bad:
                 raise CsvError(f"--kinds: unknown kind(s) {', '.join(bad)} (one of {', '.join(KINDS)})")
-            flights = [("flight", read_flight(a.csv))]
+            flights = [("flight", read_run(a.csv))]
             for k in kinds:
                 out = f"{a.prefix}_{k}.png"
                 if k == "path3d":
@@ -253,7 +217,7 @@ def main(argv):
                 if "=" not in spec:
                     raise CsvError(f"{spec}: expected LABEL=FLIGHT.csv")
                 label, path = spec.split("=", 1)
-                flights.append((label, read_flight(path)))
+                flights.append((label, read_run(path)))
             if a.what == "path3d":
                 plot_path3d(flights, a.out, a.title)
             elif a.what == "xyz":

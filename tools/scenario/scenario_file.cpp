@@ -476,58 +476,32 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
     }
   }
 
-  if (const toml::table* t = r.subtable("vehicle")) {
-    Reader v(*t, "vehicle", file);
-    read_vehicle(v, sc.vehicle);
-    v.finish();
-  }
+  // Each table is read by its own Reader, which refuses the keys it does not know.
+  const auto table = [&](const char* name, const auto& read) {
+    if (const toml::table* t = r.subtable(name)) {
+      Reader v(*t, name, file);
+      read(v);
+      v.finish();
+    }
+  };
+  table("vehicle", [&](Reader& v) { read_vehicle(v, sc.vehicle); });
   // The true plant is the believed vehicle unless [plant] says where it differs.
   sc.plant = airframe_of(sc.vehicle);
-  if (const toml::table* t = r.subtable("plant")) {
-    Reader v(*t, "plant", file);
-    read_plant(v, sc.plant);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("trajectory")) {
-    Reader v(*t, "trajectory", file);
-    read_trajectory(v, sc.trajectory);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("payload")) {
-    Reader v(*t, "payload", file);
-    read_payload(v, sc.payload);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("wind")) {
-    Reader v(*t, "wind", file);
-    read_wind(v, sc.wind);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("gains")) {
-    Reader v(*t, "gains", file);
-    read_gains(v, sc.gains);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("sensors")) {
-    Reader v(*t, "sensors", file);
+  table("plant", [&](Reader& v) { read_plant(v, sc.plant); });
+  table("trajectory", [&](Reader& v) { read_trajectory(v, sc.trajectory); });
+  table("payload", [&](Reader& v) { read_payload(v, sc.payload); });
+  table("wind", [&](Reader& v) { read_wind(v, sc.wind); });
+  table("gains", [&](Reader& v) { read_gains(v, sc.gains); });
+  table("sensors", [&](Reader& v) {
     sitl::SensorNoise& n = sc.sensor_noise;
     v.set("pos_sigma_m", n.pos_m, 0.0, 100.0);
     v.set("vel_sigma_mps", n.vel_mps, 0.0, 100.0);
     v.set("acc_sigma_mps2", n.acc_mps2, 0.0, 100.0);
     v.set("att_sigma_rad", n.att_rad, 0.0, 1.0);
     v.set("rate_sigma_radps", n.rate_radps, 0.0, 10.0);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("estimator")) {
-    Reader v(*t, "estimator", file);
-    read_estimator(v, sc);
-    v.finish();
-  }
-  if (const toml::table* t = r.subtable("campaign")) {
-    Reader v(*t, "campaign", file);
-    read_campaign(v, out.campaign);
-    v.finish();
-  }
+  });
+  table("estimator", [&](Reader& v) { read_estimator(v, sc); });
+  table("campaign", [&](Reader& v) { read_campaign(v, out.campaign); });
   r.finish();
   return out;
 }

@@ -10,6 +10,7 @@
 #include "firmware/can/sensor_frames.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/esc.hpp"
+#include "sitl/plant_node.hpp"
 
 namespace windhover::tools::wcet {
 
@@ -100,14 +101,7 @@ Stream record_stream(const StreamConfig& cfg) {
       tick.first = static_cast<std::uint32_t>(s.frames.size());
       tick.episode_start = k == 0;
 
-      const sitl::SensorReading r = plant.sense();
-      can::SensorSample smp;
-      smp.pos_m = r.pos_m;
-      smp.vel_mps = r.vel_mps;
-      smp.acc_mps2 = r.acc_mps2;
-      smp.att_rad = r.att_rad;
-      smp.rate_radps = r.rate_radps;
-      smp.tick = static_cast<std::uint32_t>(k % can::kTickModulus);
+      can::SensorSample smp = sitl::sensor_sample(plant.sense(), k);
       if (kind != Episode::kPlain && t_s >= cfg.stuck_from_s) {
         smp.pos_m = trajectory::reference_m(sc.trajectory, t_s);
         smp.vel_mps = {};

@@ -164,6 +164,20 @@ std::string_view command_line() noexcept {
   return {g_cmdline, block.size};
 }
 
+bool command_line_paths(const char*& first, const char*& second) noexcept {
+  static char paths[512];
+  const std::string_view cl = command_line();
+  if (cl.empty() || cl.size() >= sizeof paths) return false;
+  std::memcpy(paths, cl.data(), cl.size());
+  paths[cl.size()] = '\0';
+  char* space = std::strchr(paths, ' ');
+  if (space == nullptr) return false;
+  *space = '\0';
+  first = paths;
+  second = space + 1;
+  return true;
+}
+
 void exit(int code) noexcept {
   const std::uint32_t block[2] = {kAdpStoppedApplicationExit, static_cast<std::uint32_t>(code)};
   for (;;) semihost(kSysExitExtended, block);

@@ -54,6 +54,10 @@ void write_u64(std::uint64_t value) noexcept;
 /// The command line QEMU got with -semihosting-config arg=...; empty if none. The buffer is
 /// static (4 KiB); the view stays valid.
 std::string_view command_line() noexcept;
+/// A command line of two host paths, "FIRST SECOND": split at its first space into two
+/// NUL-terminated strings in a static buffer of 512 bytes. False if there is no command line, it
+/// does not fit, or it has no space (the timing and test images; the flight image reads options).
+bool command_line_paths(const char*& first, const char*& second) noexcept;
 /// Ends the program: QEMU exits with code.
 [[noreturn]] void exit(int code) noexcept;
 

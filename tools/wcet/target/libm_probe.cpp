@@ -4,7 +4,7 @@
 // Semihosting command line: "ARGS_FILE RESULTS_FILE"; ARGS_FILE holds little-endian doubles,
 // RESULTS_FILE gets six doubles per argument in the order above.
 #include <cmath>
-#include <cstring>
+#include <string_view>
 
 #include "hal/board/mps2/board.hpp"
 
@@ -25,15 +25,10 @@ int fail(std::string_view what) noexcept {
 }  // namespace
 
 extern "C" int app_main() {
-  static char args[512];
-  const std::string_view cl = sh::command_line();
-  if (cl.empty() || cl.size() >= sizeof args) return fail("usage: ARGS_FILE RESULTS_FILE");
-  std::memcpy(args, cl.data(), cl.size());
-  args[cl.size()] = '\0';
-  char* space = std::strchr(args, ' ');
-  if (space == nullptr) return fail("usage: ARGS_FILE RESULTS_FILE");
-  *space = '\0';
-  const std::int32_t in = sh::open(args, sh::kOpenReadBinary);
+  const char* args_path = nullptr;
+  const char* results_path = nullptr;
+  if (!sh::command_line_paths(args_path, results_path)) return fail("usage: ARGS_FILE RESULTS_FILE");
+  const std::int32_t in = sh::open(args_path, sh::kOpenReadBinary);
   if (in < 0) return fail("cannot open the argument file");
   const std::int32_t len = sh::length(in);
   if (len <= 0 || static_cast<std::size_t>(len) > sizeof g_args || len % 8 != 0) return fail("bad argument file");
@@ -50,7 +45,7 @@ extern "C" int app_main() {
     r[4] = std::asin(std::tanh(x));  // an argument in [-1, 1]
     r[5] = std::sqrt(std::fabs(x));
   }
-  const std::int32_t out = sh::open(space + 1, sh::kOpenWriteBinary);
+  const std::int32_t out = sh::open(results_path, sh::kOpenWriteBinary);
   if (out < 0) return fail("cannot open the results file");
   if (!sh::write(out, g_results, static_cast<std::uint32_t>(n * kFunctions * sizeof(double)))) {
     return fail("cannot write the results file");

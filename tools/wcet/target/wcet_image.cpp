@@ -182,16 +182,9 @@ int fail(std::string_view what) noexcept {
 
 extern "C" int app_main() {
   // Arguments: two paths separated by a space.
-  static char args[512];
-  const std::string_view cl = sh::command_line();
-  if (cl.empty() || cl.size() >= sizeof args) return fail("usage: STREAM_FILE RECORD_FILE");
-  std::memcpy(args, cl.data(), cl.size());
-  args[cl.size()] = '\0';
-  char* space = std::strchr(args, ' ');
-  if (space == nullptr) return fail("usage: STREAM_FILE RECORD_FILE");
-  *space = '\0';
-  const char* stream_path = args;
-  const char* record_path = space + 1;
+  const char* stream_path = nullptr;
+  const char* record_path = nullptr;
+  if (!sh::command_line_paths(stream_path, record_path)) return fail("usage: STREAM_FILE RECORD_FILE");
 
   const std::int32_t in = sh::open(stream_path, sh::kOpenReadBinary);
   if (in < 0) return fail("cannot open the stream file");
