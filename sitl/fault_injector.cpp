@@ -1,6 +1,7 @@
 #include "sitl/fault_injector.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
@@ -34,6 +35,8 @@ void rewrite(hal::CanFrame& f, std::uint32_t raw_a, std::uint32_t raw_b) {
 }
 
 constexpr double kUsPerS = 1e6;
+// reorder: a held frame goes out on its own after one control period.
+constexpr std::uint64_t kHoldLimit_us = 10'000;
 
 }  // namespace
 
@@ -175,10 +178,23 @@ void FaultInjector::offer(const hal::CanFrame& in, LinkDirection dir, std::uint6
   }
 }
 
+std::size_t FaultInjector::pending(LinkDirection dir) const noexcept {
+  const Lane& lane = lanes_[static_cast<int>(dir)];
+  return lane.queue.size() + (lane.holding ? 1u : 0u);
+}
+
+std::uint64_t FaultInjector::next_due_us(LinkDirection dir) const noexcept {
+  const Lane& lane = lanes_[static_cast<int>(dir)];
+  std::uint64_t due = std::numeric_limits<std::uint64_t>::max();
+  if (!lane.queue.empty()) due = lane.queue.front().due_us;
+  if (lane.holding && lane.held.due_us + kHoldLimit_us < due) due = lane.held.due_us + kHoldLimit_us;
+  return due;
+}
+
 bool FaultInjector::release(LinkDirection dir, std::uint64_t t_us, hal::ReceivedFrame& out) {
   Lane& lane = lanes_[static_cast<int>(dir)];
   // A frame held for reordering is not kept for ever: after a control period it goes out.
-  if (lane.holding && t_us >= lane.held.due_us + 10'000) {
+  if (lane.holding && t_us >= lane.held.due_us + kHoldLimit_us) {
     enqueue(lane, lane.held.frame, lane.held.due_us, lane.held.stamp_us);
     lane.holding = false;
   }

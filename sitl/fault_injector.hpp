@@ -48,6 +48,11 @@ class FaultInjector {
 
   [[nodiscard]] const FaultCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] bool empty() const noexcept { return specs_.empty(); }
+  /// Frames of direction dir offered but not yet released (delayed, or held for reordering).
+  [[nodiscard]] std::size_t pending(LinkDirection dir) const noexcept;
+  /// The earliest flight time [us] at which release(dir, ...) hands out a frame (a delayed
+  /// frame falls due, a held one times out); UINT64_MAX when nothing is pending.
+  [[nodiscard]] std::uint64_t next_due_us(LinkDirection dir) const noexcept;
 
  private:
   struct Pending {

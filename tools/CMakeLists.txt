@@ -16,6 +16,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/qformat/CMakeLists.txt)
   add_subdirectory(qformat)  # windhover-qformat: prints the fixed-point format table
 endif()
 add_subdirectory(canproc)     # the two-process programs' drivers (and their SocketCAN side)
+add_subdirectory(faultproxy)  # windhover-faultproxy: seeded faults between two interfaces
 if(TARGET windhover_hal_socketcan)
   add_subdirectory(fc)        # windhover-fc: the firmware on SocketCAN
   add_subdirectory(plant)     # windhover-plant: the plant process on SocketCAN

@@ -48,7 +48,7 @@ windhover_fuzzer(sensor_frames RUNS 30000 MAX_LEN 1024
 # the first input byte chooses the program (fuzz_tool_cli.cpp, docs/fuzzing.md).
 set(_tool_cli_libs windhover_sim_options windhover_pil_options windhover_campaign_options
   windhover_faults_options windhover_train_options windhover_replay_options windhover_wcet_options
-  windhover_qformat_options)
+  windhover_qformat_options windhover_faultproxy_options)
 set(_tool_cli_socketcan 0)
 if(TARGET windhover_fc_options AND TARGET windhover_plant_options AND TARGET windhover_canbench_options)
   list(APPEND _tool_cli_libs windhover_fc_options windhover_plant_options windhover_canbench_options)

@@ -1,10 +1,10 @@
 // libFuzzer target: the command-line parser of every program (tools/*/options.cpp:
-// parse_sim_options, parse_pil_options, ... parse_canbench_options), each a function that
+// parse_sim_options, parse_pil_options, ... parse_faultproxy_options), each a function that
 // fills an options struct and returns a CliParse, as main() calls it.
 //
-// One target for all programs (docs/fuzzing.md): the first input byte, modulo 11, chooses the
+// One target for all programs (docs/fuzzing.md): the first input byte, modulo 12, chooses the
 // program (0 sim, 1 pil, 2 fc, 3 plant, 4 campaign, 5 faults, 6 train, 7 replay, 8 wcet,
-// 9 qformat, 10 canbench); the rest is the argument list, split at NUL bytes, after the
+// 9 qformat, 10 canbench, 11 faultproxy); the rest is the argument list, split at NUL bytes, after the
 // program name. The harness runs in an empty temporary directory holding one valid scenario
 // file, s.toml, and a directory d, and skips arguments naming a path with '/', so file flags
 // reach only s.toml, d, and missing files.
@@ -29,6 +29,7 @@
 
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tools/campaign/options.hpp"
+#include "tools/faultproxy/options.hpp"
 #include "tools/faults/options.hpp"
 #include "tools/pil/options.hpp"
 #include "tools/qformat/options.hpp"
@@ -158,6 +159,22 @@ wt::CliParse qformat(const Argv& a) {
   return p;
 }
 
+wt::CliParse faultproxy(const Argv& a) {
+  wt::FaultProxyOptions o;
+  wt::CliParse p = wt::parse_faultproxy_options(static_cast<int>(a.size()), a.data(), o);
+  if (p.run) {
+    FUZZ_CHECK(!o.fc_iface.empty() && !o.plant_iface.empty() && o.fc_iface != o.plant_iface);
+    FUZZ_CHECK(o.mode == "lockstep" || o.mode == "realtime");
+    FUZZ_CHECK(finite_in(o.relay.start_timeout_s, 0.0, 86400.0));
+    FUZZ_CHECK(finite_in(o.relay.idle_exit_s, 0.0, 86400.0));
+    for (const auto& f : o.faults) {
+      FUZZ_CHECK(f.start_s >= 0.0 && f.end_s > f.start_s);
+      FUZZ_CHECK(f.probability >= 0.0 && f.probability <= 1.0);
+    }
+  }
+  return p;
+}
+
 #if WINDHOVER_FUZZ_SOCKETCAN
 wt::CliParse fc(const Argv& a) {
   wt::FcOptions o;
@@ -226,9 +243,10 @@ constexpr Program kPrograms[] = {
 #else
     {"windhover-canbench", nullptr},
 #endif
+    {"windhover-faultproxy", &faultproxy},
 };
 constexpr std::size_t kProgramCount = sizeof kPrograms / sizeof kPrograms[0];
-static_assert(kProgramCount == 11);
+static_assert(kProgramCount == 12);
 
 constexpr const char* kHint = "Run with --help for more information.";
 

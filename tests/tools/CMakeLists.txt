@@ -11,6 +11,7 @@ if(TARGET windhover_canbench_options)
     SOURCES test_tool_options.cpp
     LIBS windhover_sim_options windhover_train_options windhover_replay_options windhover_campaign_options
          windhover_wcet_options windhover_qformat_options windhover_canbench_options
+         windhover_faultproxy_options
     LABELS tools unit)
   target_compile_definitions(windhover_tool_options_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
@@ -71,7 +72,7 @@ endforeach()
 # missing/empty/binary/truncated files, output paths in missing directories, full disks; each
 # refused with one error line naming it, exit 1..127, no hang, no file left behind.
 set(_bad_input_programs)
-foreach(_p sim fc plant pil replay wcet campaign train faults qformat canbench)
+foreach(_p sim fc plant pil replay wcet campaign train faults qformat canbench faultproxy)
   if(TARGET windhover-${_p})
     list(APPEND _bad_input_programs ${_p}=$<TARGET_FILE:windhover-${_p}>)
   endif()

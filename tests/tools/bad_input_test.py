@@ -13,7 +13,7 @@ checks that it
     windhover-replay lists up to 8 malformed lines of a trace before its summary line) that
     names what was wrong (the flag, the value or the file),
   - leaves no file behind in its working directory (no partial output passed off as complete).
-windhover-fc, windhover-plant and windhover-canbench must refuse bad flags before they touch the
+windhover-fc, windhover-plant, windhover-canbench and windhover-faultproxy must refuse bad flags before they touch the
 bus: the cases use an interface that does not exist, so a case that reached the bus would name it
 instead.
 """
@@ -335,6 +335,30 @@ def run_all(progs, work):
     # A bad interface name is refused before any socket call.
     c("canbench", ["--iface", ""], "interface name")
     c("canbench", ["--iface", "a" * 16], "interface name")
+
+    # windhover-faultproxy: bad flags are refused before a socket is opened (the interfaces do
+    # not exist); a missing interface is named with its flag.
+    proxy = ["--fc-iface", "nosuchcan8", "--plant-iface", "nosuchcan9"]
+    for args, needle in [
+        (proxy + ["--no-such-flag"], "--no-such-flag"),
+        (proxy + ["extra"], "extra"),
+        (["--plant-iface", "nosuchcan9"], "--fc-iface"),
+        (["--fc-iface", "nosuchcan8"], "--plant-iface"),
+        (["--fc-iface", "nosuchcan8", "--plant-iface", "nosuchcan8"], "nosuchcan8"),
+        (["--fc-iface", "", "--plant-iface", "nosuchcan9"], "interface name"),
+        (proxy + ["--fault", "drop:2"], "--fault"),
+        (proxy + ["--fault", "burst@5"], "--fault"),
+        (proxy + ["--fault", ""], "--fault"),
+        (proxy + ["--seed", "abc"], "--seed"),
+        (proxy + ["--seed", "-1"], "--seed"),
+        (proxy + ["--seed", "1e99"], "--seed"),
+        (proxy + ["--idle-exit", "nan"], "--idle-exit"),
+        (proxy + ["--start-timeout", "-5"], "--start-timeout"),
+        (proxy + ["--mode", "fast"], "--mode"),
+    ]:
+        c("faultproxy", args, needle)
+    c("faultproxy", proxy, "--fc-iface", want_exit=2)  # the interface is missing
+    c("faultproxy", ["--fc-iface", "a" * 16, "--plant-iface", "nosuchcan9"], "interface name", want_exit=2)
 
 
 if __name__ == "__main__":

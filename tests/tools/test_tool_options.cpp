@@ -8,6 +8,7 @@
 
 #include "tools/bench/options.hpp"
 #include "tools/campaign/options.hpp"
+#include "tools/faultproxy/options.hpp"
 #include "tools/qformat/options.hpp"
 #include "tools/replay/options.hpp"
 #include "tools/sim/options.hpp"
@@ -163,4 +164,64 @@ TEST(ToolOptions, CanbenchCountsAreWholeNumbers) {
   ASSERT_TRUE(wt::parse_canbench_options(a.argc(), a.ptrs.data(), o).run);
   EXPECT_EQ(o.rounds, 5u);
   EXPECT_EQ(o.warmup, 0u);
+}
+
+TEST(ToolOptions, FaultproxyTakesTwoInterfacesFaultsAndASeed) {
+  const Argv a("windhover-faultproxy", {"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--fault",
+                                        "burst@5-5.5", "--fault", "drop:0.1", "--seed", "42",
+                                        "--mode", "realtime", "--idle-exit", "2", "--json"});
+  wt::FaultProxyOptions o;
+  const wt::CliParse p = wt::parse_faultproxy_options(a.argc(), a.ptrs.data(), o);
+  ASSERT_TRUE(p.run) << p.err;
+  EXPECT_EQ(o.fc_iface, "vcan0");
+  EXPECT_EQ(o.plant_iface, "vcan1");
+  ASSERT_EQ(o.faults.size(), 2u);
+  EXPECT_EQ(windhover::sitl::to_string(o.faults[0]), "burst@5-5.5");
+  EXPECT_EQ(windhover::sitl::to_string(o.faults[1]), "drop:0.1");
+  EXPECT_EQ(o.seed, 42u);
+  EXPECT_EQ(o.relay_mode(), wt::RelayMode::kRealtime);
+  EXPECT_DOUBLE_EQ(o.relay.idle_exit_s, 2.0);
+  EXPECT_TRUE(o.json);
+}
+
+TEST(ToolOptions, FaultproxyRefusesBadInputOnOneLine) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* says;
+  };
+  const std::vector<Case> cases = {
+      {{"--plant-iface", "vcan1"}, "--fc-iface is required"},
+      {{"--fc-iface", "vcan0"}, "--plant-iface is required"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan0"}, "both name 'vcan0'"},
+      {{"--fc-iface", "", "--plant-iface", "vcan1"}, "need an interface name"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--fault", "drop:2"},
+       "--fault: bad fault 'drop:2': probability '2' is not a number in [0, 1]"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--seed", "abc"}, "is not a whole number"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--seed", "-1"}, "is not a whole number"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--idle-exit", "nan"}, "is not a number"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--mode", "fast"}, "--mode"},
+      {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--iface", "vcan0"}, "--iface"},
+  };
+  for (const Case& c : cases) {
+    const Argv a("windhover-faultproxy", c.args);
+    wt::FaultProxyOptions o;
+    const wt::CliParse p = wt::parse_faultproxy_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run) << c.says;
+    EXPECT_GT(p.exit_code, 0);
+    EXPECT_LT(p.exit_code, 128);
+    EXPECT_NE(p.err.find(c.says), std::string::npos) << p.err;
+    std::string line = p.err;
+    const std::string hint = "Run with --help for more information.\n";
+    if (line.size() > hint.size() && line.compare(line.size() - hint.size(), hint.size(), hint) == 0) {
+      line.resize(line.size() - hint.size());
+    }
+    EXPECT_EQ(line.find('\n'), line.size() - 1) << p.err;  // one line
+    EXPECT_TRUE(p.out.empty());
+  }
+  const Argv h("windhover-faultproxy", {"--help"});
+  wt::FaultProxyOptions o;
+  const wt::CliParse p = wt::parse_faultproxy_options(h.argc(), h.ptrs.data(), o);
+  EXPECT_EQ(p.exit_code, 0);
+  EXPECT_NE(p.out.find("--plant-iface"), std::string::npos);
+  EXPECT_TRUE(p.err.empty());
 }

@@ -1,4 +1,5 @@
-# End-to-end tier: the real processes over a real (virtual) CAN bus, vcan0.
+# End-to-end tier: the real processes over a real (virtual) CAN bus, vcan0 (and vcan1 for
+# windhover-faultproxy's flights between two interfaces).
 #
 # The suite is one gtest binary run as ONE CTest test through tools/uml/run-in-uml.sh: on a
 # kernel with CAN it runs directly on vcan0; on a kernel without (the development and CI
@@ -6,13 +7,14 @@
 # It never skips: without vcan0 and without UML the runner exits 125 and the test fails.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(windhover_vcan_tests test_socketcan_port.cpp test_two_process.cpp test_replay_vcan.cpp
-  test_bench.cpp child_process.cpp)
+  test_bench.cpp test_fault_proxy.cpp child_process.cpp)
 target_link_libraries(windhover_vcan_tests PRIVATE windhover_canproc windhover_candump windhover_replay windhover_sitl
   nlohmann_json::nlohmann_json GTest::gtest_main windhover_warnings)
 target_compile_definitions(windhover_vcan_tests PRIVATE
   WINDHOVER_BIN_DIR="$<TARGET_FILE_DIR:windhover-fc>"
   WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(windhover_vcan_tests windhover-fc windhover-plant windhover-sim windhover-canbench windhover-replay)
+add_dependencies(windhover_vcan_tests windhover-fc windhover-plant windhover-sim windhover-canbench windhover-replay
+  windhover-faultproxy)
 add_test(NAME vcan_suite
   COMMAND ${PROJECT_SOURCE_DIR}/tools/uml/run-in-uml.sh $<TARGET_FILE:windhover_vcan_tests>
           --gtest_color=no)

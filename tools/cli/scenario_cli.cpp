@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "tools/scenario/scenario_file.hpp"
-#include "sitl/fault_spec.hpp"
+#include "tools/cli/fault_cli.hpp"
 
 namespace windhover::tools {
 
@@ -56,19 +56,7 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                  "not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  app.add_option("--fault", f.faults,
-                 "inject a fault, repeatable: drop:P, burst, delay:MS, duplicate:P, reorder:P, "
-                 "bitflip:P, freeze, esc-link, sensor-bias:SIGNAL:VALUE, each optionally "
-                 "@START-END [s] (e.g. drop:0.1@0-15, burst@5-5.2); seeded by --seed; replaces "
-                 "a scenario file's faults; see docs/faults.md")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
-      ->check(CLI::Validator(
-          [](std::string& spec) {
-            std::string error;
-            return sitl::parse_fault_spec(spec, error) ? std::string{} : error;
-          },
-          "SPEC", "fault spec"));
+  add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
                            "--mass-handover", "--fault"}) {
     f.options[flag] = app.get_option(flag);
@@ -113,11 +101,7 @@ Scenario to_scenario(const ScenarioFlags& f) {
   if (given("--duration")) sc.duration_s = f.duration_s;
   if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
   if (given("--fault")) {
-    sc.faults.clear();
-    for (const std::string& spec : f.faults) {
-      std::string error;
-      if (auto parsed = sitl::parse_fault_spec(spec, error)) sc.faults.push_back(*parsed);
-    }
+    sc.faults = to_fault_specs(f.faults);
   }
   // The scale flags act on the plant the file describes (the paper's by default).
   const bool scaled = given("--plant-mass-scale") || given("--plant-inertia-scale") ||

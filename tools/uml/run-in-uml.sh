@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Runs one command where a CAN interface vcan0 is up, and exits with the command's status.
+# Runs one command where the CAN interfaces vcan0 and vcan1 are up, and exits with the
+# command's status (vcan1: the plant's side of windhover-faultproxy's two-interface flights).
 #
 #   tools/uml/run-in-uml.sh [--mem SIZE] [--] CMD [ARG...]
 #
 # Where the host already has vcan0 (a kernel with CAN), CMD runs directly. Otherwise (a kernel
 # without AF_CAN, as on the development and CI machines) it boots user-mode Linux once with
-# the host file system as its root, loads can, can-raw, can-dev and vcan, brings up vcan0,
+# the host file system as its root, loads can, can-raw, can-dev and vcan, brings up vcan0 and vcan1,
 # runs CMD in the current directory with the caller's PATH, HOME and WINDHOVER_*/GTEST_*
 # variables, and halts. UML's own exit status does not carry CMD's, so the init script writes
 # it to a file on the host file system and this script exits with it.
@@ -22,7 +23,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --mem) mem="$2"; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
@@ -43,6 +44,12 @@ case "$mode" in
   *) echo "run-in-uml.sh: WINDHOVER_VCAN must be auto, host or uml, not '$mode'" >&2; exit 125 ;;
 esac
 if [ "$mode" != uml ] && host_has_vcan0; then
+  # vcan1 as well, if it is missing and this user may create it; otherwise the tests that need
+  # it say so.
+  if [ ! -e /sys/class/net/vcan1 ]; then
+    { ip link add dev vcan1 type vcan && ip link set up vcan1; } 2>/dev/null ||
+      echo "run-in-uml.sh: the host has vcan0 but no vcan1, and it cannot be created here" >&2
+  fi
   exec "$@"
 fi
 if [ "$mode" = host ]; then
@@ -99,6 +106,8 @@ for m in net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko driver
 done
 ip link add dev vcan0 type vcan || fail "ip link add vcan0 failed"
 ip link set up vcan0 || fail "ip link set up vcan0 failed"
+ip link add dev vcan1 type vcan || fail "ip link add vcan1 failed"
+ip link set up vcan1 || fail "ip link set up vcan1 failed"
 # Lets a logger ask for a large receive buffer (candump -r): a syscall costs tens of
 # microseconds in here, and a reader that falls behind a fast lockstep flight loses frames.
 echo 16777216 > /proc/sys/net/core/rmem_max
