@@ -41,22 +41,26 @@ struct ProxyFlight {
 // fc on vcan0, the proxy between vcan0 and vcan1, the plant on vcan1, in that order, each
 // waiting for the one before to say it is ready; and the in-process flight with the same flags.
 ProxyFlight fly_through_proxy(const fs::path& dir, const std::vector<std::string>& flight,
-                              const std::vector<std::string>& faults) {
+                              const std::vector<std::string>& faults, const std::string& mode = "lockstep") {
   ProxyFlight r;
   std::vector<std::string> sim = {bin("windhover-sim"), "--json"};
   sim.insert(sim.end(), flight.begin(), flight.end());
   for (const std::string& f : faults) sim.insert(sim.end(), {"--fault", f});
   r.sim_rc = testing::run(sim, dir / "sim.json", dir / "sim.err", seconds(120));
 
-  std::vector<std::string> fc = {bin("windhover-fc"), "--iface", "vcan0", "--mode", "lockstep", "--json",
+  std::vector<std::string> fc = {bin("windhover-fc"), "--iface", "vcan0", "--mode", mode, "--json",
                                  "--start-timeout", "60", "--idle-exit", "1"};
   fc.insert(fc.end(), flight.begin(), flight.end());
   std::vector<std::string> proxy = {bin("windhover-faultproxy"), "--fc-iface", "vcan0", "--plant-iface", "vcan1",
-                                    "--mode", "lockstep", "--json", "--idle-exit", "1", "--start-timeout", "60"};
+                                    "--mode", mode, "--json", "--idle-exit", "1", "--start-timeout", "60"};
   for (const std::string& f : faults) proxy.insert(proxy.end(), {"--fault", f});
-  std::vector<std::string> plant = {bin("windhover-plant"), "--iface", "vcan1", "--mode", "lockstep", "--json",
+  std::vector<std::string> plant = {bin("windhover-plant"), "--iface", "vcan1", "--mode", mode, "--json",
                                     "--start-timeout", "60"};
   plant.insert(plant.end(), flight.begin(), flight.end());
+  if (mode == "realtime") {
+    fc.insert(fc.end(), {"--rt-priority", "50"});
+    plant.insert(plant.end(), {"--rt-priority", "60"});
+  }
 
   Child fc_p(fc, dir / "fc.json", dir / "fc.err");
   if (!fc_p.wait_for_stderr("ready on", seconds(30))) {
@@ -87,7 +91,10 @@ std::uint64_t u(const nlohmann::json& j) { return j.get<std::uint64_t>(); }
 
 // What crossed the proxy: every frame the other side sent was read, and the counters add up
 // (relayed + still held = offered - dropped + duplicated).
-void expect_consistent(const nlohmann::json& proxy, const nlohmann::json& plant, const nlohmann::json& fc) {
+// realtime: the fc runs on after the plant's last tick until its idle exit, and what the proxy
+// relays to the plant then reaches nobody.
+void expect_consistent(const nlohmann::json& proxy, const nlohmann::json& plant, const nlohmann::json& fc,
+                       bool realtime = false) {
   const nlohmann::json& to_fc = proxy["to_flight_controller"];
   const nlohmann::json& to_plant = proxy["to_plant"];
   EXPECT_EQ(u(to_fc["received"]), u(plant["port"]["frames_sent"]));
@@ -101,7 +108,11 @@ void expect_consistent(const nlohmann::json& proxy, const nlohmann::json& plant,
   }
   EXPECT_EQ(u(to_fc["relayed"]), u(fc["port"]["frames_received"]));
   // The plant's filters take RawCommand and NodeStatus, not the fc's failsafe status frames.
-  EXPECT_EQ(u(to_plant["relayed"]), u(plant["port"]["frames_received"]) + u(fc["flight"]["status_frames"]));
+  if (realtime) {
+    EXPECT_GE(u(to_plant["relayed"]), u(plant["port"]["frames_received"]));
+  } else {
+    EXPECT_EQ(u(to_plant["relayed"]), u(plant["port"]["frames_received"]) + u(fc["flight"]["status_frames"]));
+  }
   for (const char* k : {"frames", "dropped", "delayed", "duplicated", "reordered", "bitflips", "frozen", "biased"}) {
     EXPECT_EQ(u(proxy["fault_counters"][k]),
               u(to_fc["fault_counters"][k]) + u(to_plant["fault_counters"][k])) << k;
@@ -159,6 +170,36 @@ TEST(FaultProxy, FrozenSensorValuesOnTheProxyEngageTheFcsFailsafeAsInProcess) {
   EXPECT_EQ(r.proxy["faults"], nlohmann::json::array({"freeze@6-15"}));
   EXPECT_EQ(r.proxy["seed"], 1);
   expect_consistent(r.proxy, r.plant, r.fc);
+}
+
+TEST(FaultProxy, ARealtimeBurstOnTheProxyEngagesTheFcsFailsafe) {
+  // 500 ms without frames either way from 5 s: beyond the 250 ms sensor timeout.
+  const fs::path dir = testing::test_dir("proxy-burst");
+  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "6"}, {"burst@5-5.5"}, "realtime");
+  ASSERT_EQ(r.plant_rc, 0);
+  const nlohmann::json& fs = r.fc["failsafe"];
+  testing::Report() << "realtime burst@5-5.5 on windhover-faultproxy: fc failsafe " << fs["reason"] << " at "
+                    << fs["engaged_at_s"] << " s (in-process " << r.sim["failsafe"]["reason"] << " at "
+                    << r.sim["failsafe"]["engaged_at_s"] << " s); proxy to fc "
+                    << r.proxy["to_flight_controller"]["fault_counters"].dump() << ", to plant "
+                    << r.proxy["to_plant"]["fault_counters"].dump() << "; plant stale ticks "
+                    << r.plant["realtime"]["stale_ticks"] << "\n";
+  ASSERT_TRUE(fs["engaged"].get<bool>()) << fs.dump();
+  EXPECT_EQ(fs["reason"], "sensor_missing");
+  // The fc's flight time starts at its first step, a few ms after the plant's first frame
+  // (the proxy's flight time 0); host stalls may add a few ticks of unusable data before.
+  const double at = fs["engaged_at_s"].get<double>();
+  EXPECT_GE(at, 5.0);
+  EXPECT_LE(at, 5.0 + 0.26 + 0.1);
+  const nlohmann::json& to_fc = r.proxy["to_flight_controller"]["fault_counters"];
+  const nlohmann::json& to_plant = r.proxy["to_plant"]["fault_counters"];
+  // About 50 ticks of 10 frames and 50 commands (and NodeStatus) lost; no other fault.
+  EXPECT_GE(u(to_fc["dropped"]), 45u * 10u);
+  EXPECT_LE(u(to_fc["dropped"]), 55u * 10u);
+  EXPECT_GE(u(to_plant["dropped"]), 45u);
+  EXPECT_LE(u(to_plant["dropped"]), 100u);  // commands, NodeStatus and the failsafe's status frames
+  EXPECT_EQ(u(to_fc["frozen"]) + u(to_fc["delayed"]) + u(to_fc["duplicated"]), 0u);
+  expect_consistent(r.proxy, r.plant, r.fc, /*realtime=*/true);
 }
 
 }  // namespace

@@ -59,7 +59,7 @@ std::unique_ptr<sc::SocketCanPort> open_side(const std::string& iface, const cha
   sc::Options opt;
   opt.iface = iface;  // every data frame, and error frames (counted, not relayed)
   sc::SocketCanPort::OpenResult r = sc::SocketCanPort::open(opt);
-  if (!r.port) std::fprintf(stderr, "%s: %s %s\n", kProgram, flag, r.error.c_str());
+  if (!r.port) std::fprintf(stderr, "%s: %s %s: %s\n", kProgram, flag, iface.c_str(), r.error.c_str());
   return std::move(r.port);
 }
 
