@@ -258,6 +258,25 @@ TEST(FaultRelay, RealtimeDelayIsOnTheClockFromThePlantsFirstFrame) {
   EXPECT_EQ(r.relay.flight_time_us(), 20'000u);
 }
 
+TEST(FaultRelay, RealtimeHeldFrameGoesOutOnItsOwnAfterOnePeriod) {
+  Rig r({"reorder:1"}, 1, RelayMode::kRealtime);
+  r.clock.set_us(1'000);
+  r.plant_peer->send(r.plant_tick(0)[0]);
+  r.relay.pump();
+  EXPECT_EQ(r.relay.pending(LinkDirection::kToFlightController), 1u);
+  EXPECT_EQ(r.relay.next_due_us(), 11'000u);  // held for at most one control period
+  r.clock.set_us(10'999);
+  r.relay.pump();
+  Rig::drain(*r.fc_peer, r.at_fc);
+  EXPECT_TRUE(r.at_fc.empty());
+  r.clock.set_us(11'000);
+  r.relay.pump();
+  Rig::drain(*r.fc_peer, r.at_fc);
+  EXPECT_EQ(r.at_fc.size(), 1u);
+  EXPECT_EQ(r.relay.stats(LinkDirection::kToFlightController).faults.reordered, 1u);
+  expect_counters_add_up(r, LinkDirection::kToFlightController);
+}
+
 // A world for run_relay: the simulated clock moves only while the relay waits, to the next
 // scripted event or by the wait's timeout.
 class ScriptEnv final : public RelayEnv {
