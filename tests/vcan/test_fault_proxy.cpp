@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <signal.h>
+
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -170,6 +172,21 @@ TEST(FaultProxy, FrozenSensorValuesOnTheProxyEngageTheFcsFailsafeAsInProcess) {
   EXPECT_EQ(r.proxy["faults"], nlohmann::json::array({"freeze@6-15"}));
   EXPECT_EQ(r.proxy["seed"], 1);
   expect_consistent(r.proxy, r.plant, r.fc);
+}
+
+TEST(FaultProxy, SigtermEndsAProxyThatWouldWaitForeverWithItsSummary) {
+  const fs::path dir = testing::test_dir("proxy-sigterm");
+  Child proxy({bin("windhover-faultproxy"), "--fc-iface", "vcan0", "--plant-iface", "vcan1", "--idle-exit", "0",
+               "--fault", "drop:0.5", "--seed", "9", "--json"},
+              dir / "proxy.json", dir / "proxy.err");
+  ASSERT_TRUE(proxy.wait_for_stderr("ready,", seconds(30))) << proxy.err();
+  proxy.signal(SIGTERM);
+  EXPECT_EQ(proxy.wait(seconds(30)), 0) << proxy.err();
+  const nlohmann::json j = read_json(dir / "proxy.json");
+  EXPECT_EQ(j["exit"], "signal");
+  EXPECT_EQ(j["seed"], 9);
+  EXPECT_EQ(j["faults"], nlohmann::json::array({"drop:0.5"}));
+  EXPECT_EQ(j["to_flight_controller"]["relayed"], 0);
 }
 
 TEST(FaultProxy, ARealtimeBurstOnTheProxyEngagesTheFcsFailsafe) {
