@@ -15,6 +15,7 @@
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/fault_injector.hpp"
 #include "sitl/fault_spec.hpp"
+#include "tools/canproc/tick_done.hpp"
 #include "tools/faultproxy/relay.hpp"
 
 namespace windhover::tools {
@@ -85,9 +86,16 @@ struct Rig {
     relay.pump();
     drain(*plant_peer, at_plant);
   }
-  static void drain(hal::CanPort& p, std::vector<hal::CanFrame>& into) {
+  /// Frames read by a peer; the plant's SIM_TICK_DONE frames are counted apart.
+  void drain(hal::CanPort& p, std::vector<hal::CanFrame>& into) {
     hal::ReceivedFrame rf;
-    while (p.receive(rf)) into.push_back(rf.frame);
+    while (p.receive(rf)) {
+      if (is_tick_done(rf.frame)) {
+        ++tick_done_at_plant;
+      } else {
+        into.push_back(rf.frame);
+      }
+    }
   }
 
   hal::SimClock clock;
@@ -101,12 +109,14 @@ struct Rig {
   FaultRelay relay;
   can::AliveCounter counter{};
   std::vector<hal::CanFrame> sent_by_plant, sent_by_fc, at_fc, at_plant;
+  std::uint64_t tick_done_at_plant = 0;
 };
 
-// Frames relayed + frames still held = frames offered - dropped + duplicated, per direction.
+// Frames relayed + frames still held = frames offered - dropped + duplicated + those passed
+// around the faults (lockstep: the truth pair), per direction.
 void expect_counters_add_up(const Rig& r, LinkDirection dir) {
   const RelayDirectionStats& st = r.relay.stats(dir);
-  EXPECT_EQ(st.faults.frames, st.received);
+  EXPECT_EQ(st.faults.frames + st.unfaulted, st.received);
   EXPECT_EQ(st.relayed + r.relay.pending(dir), st.received - st.faults.dropped + st.faults.duplicated);
   EXPECT_EQ(st.send_failures, 0u);
 }
@@ -127,18 +137,22 @@ TEST(FaultRelay, WithoutFaultsEveryFrameCrossesUnchangedAndInOrder) {
   const auto& to_plant = r.relay.stats(LinkDirection::kToPlant);
   EXPECT_EQ(to_fc.received, 300u);
   EXPECT_EQ(to_fc.relayed, 300u);
+  EXPECT_EQ(to_fc.unfaulted, 60u);  // lockstep: the truth pairs go around the faults
   EXPECT_EQ(to_plant.received, 30u);
   EXPECT_EQ(to_plant.relayed, 30u);
+  EXPECT_EQ(to_plant.tick_done, 30u);  // one per answer, beside the answer
+  EXPECT_EQ(r.tick_done_at_plant, 30u);
   expect_counters_add_up(r, LinkDirection::kToFlightController);
   expect_counters_add_up(r, LinkDirection::kToPlant);
   EXPECT_EQ(r.relay.flight_time_us(), 29u * 10'000u);  // the plant's last tick
 }
 
 TEST(FaultRelay, DropOneRelaysNothingInEitherDirection) {
-  Rig r({"drop:1"});
+  Rig r({"drop:1"}, 1, RelayMode::kRealtime);
   for (std::uint32_t k = 0; k < 20; ++k) r.exchange(k);
   EXPECT_TRUE(r.at_fc.empty());
   EXPECT_TRUE(r.at_plant.empty());
+  EXPECT_EQ(r.tick_done_at_plant, 0u);  // realtime: no handshake to keep
   for (const LinkDirection d : {LinkDirection::kToFlightController, LinkDirection::kToPlant}) {
     const auto& st = r.relay.stats(d);
     EXPECT_GT(st.received, 0u);
@@ -147,6 +161,20 @@ TEST(FaultRelay, DropOneRelaysNothingInEitherDirection) {
     expect_counters_add_up(r, d);
   }
   EXPECT_EQ(r.injector.counters().dropped, 220u);  // 20 ticks of 10 frames + 20 commands
+}
+
+TEST(FaultRelay, DropOneInLockstepKeepsOnlyTheHandshake) {
+  // No sensor frame and no command crosses; the truth pairs still end the fc's ticks and the
+  // plant still learns that each tick was answered.
+  Rig r({"drop:1"});
+  for (std::uint32_t k = 0; k < 20; ++k) r.exchange(k);
+  EXPECT_EQ(r.at_fc.size(), 40u);
+  for (const auto& f : r.at_fc) EXPECT_TRUE(f.id == 0x1F0 || f.id == 0x1F1) << f.id;
+  EXPECT_TRUE(r.at_plant.empty());
+  EXPECT_EQ(r.tick_done_at_plant, 20u);
+  EXPECT_EQ(r.injector.counters().dropped, 180u);  // 20 snapshots of 8 frames + 20 commands
+  expect_counters_add_up(r, LinkDirection::kToFlightController);
+  expect_counters_add_up(r, LinkDirection::kToPlant);
 }
 
 TEST(FaultRelay, MixedFaultsCountersAddUpPerDirectionAndToTheInjectorsTotal) {
@@ -172,9 +200,11 @@ TEST(FaultRelay, MixedFaultsCountersAddUpPerDirectionAndToTheInjectorsTotal) {
   EXPECT_EQ(a.faults.delayed + b.faults.delayed, all.delayed);
   EXPECT_EQ(a.relayed, r.at_fc.size());
   EXPECT_EQ(b.relayed, r.at_plant.size());
-  // The delay window covers ticks 50..99 only: 550 frames, less those dropped first.
-  EXPECT_LE(all.delayed, 550u);
-  EXPECT_GE(all.delayed + all.dropped, 550u);
+  EXPECT_EQ(b.tick_done, 150u);
+  // The delay window covers ticks 50..99 only: 8 sensor frames and a command each (the truth
+  // pairs go around the faults), less those dropped first.
+  EXPECT_LE(all.delayed, 450u);
+  EXPECT_GE(all.delayed + all.dropped, 450u);
 }
 
 TEST(FaultRelay, TheSameSeedGivesTheSameFramesAndAnotherSeedOthers) {
@@ -213,8 +243,11 @@ TEST(FaultRelay, LockstepWindowsFollowThePlantsTickNotTheClock) {
     if (k < 5 || k >= 10) want.push_back(k);
   }
   EXPECT_EQ(ticks, want);
-  EXPECT_EQ(r.at_fc.size(), 15u * 10u);  // whole ticks only: no frame of 5..9 got through
-  EXPECT_EQ(r.at_plant.size(), 15u);     // nor a command answering them
+  // Whole ticks only: no sensor frame of 5..9 got through, only their truth pairs; nor a
+  // command answering them, but the plant learnt of every answer.
+  EXPECT_EQ(r.at_fc.size(), 15u * 10u + 5u * 2u);
+  EXPECT_EQ(r.at_plant.size(), 15u);
+  EXPECT_EQ(r.tick_done_at_plant, 20u);
   EXPECT_EQ(r.clock.now_us(), 0u);
 }
 
@@ -242,17 +275,17 @@ TEST(FaultRelay, RealtimeDelayIsOnTheClockFromThePlantsFirstFrame) {
   r.clock.set_us(5'000'000);
   for (const auto& f : r.plant_tick(0)) r.plant_peer->send(f);
   r.relay.pump();
-  Rig::drain(*r.fc_peer, r.at_fc);
+  r.drain(*r.fc_peer, r.at_fc);
   EXPECT_TRUE(r.at_fc.empty());
   EXPECT_EQ(r.relay.pending(LinkDirection::kToFlightController), 10u);
   EXPECT_EQ(r.relay.next_due_us(), 5'020'000u);
   r.clock.set_us(5'019'999);
   r.relay.pump();
-  Rig::drain(*r.fc_peer, r.at_fc);
+  r.drain(*r.fc_peer, r.at_fc);
   EXPECT_TRUE(r.at_fc.empty());
   r.clock.set_us(5'020'000);
   r.relay.pump();
-  Rig::drain(*r.fc_peer, r.at_fc);
+  r.drain(*r.fc_peer, r.at_fc);
   EXPECT_EQ(r.at_fc.size(), 10u);
   EXPECT_EQ(r.relay.next_due_us(), FaultRelay::kNever);
   EXPECT_EQ(r.relay.flight_time_us(), 20'000u);
@@ -267,11 +300,11 @@ TEST(FaultRelay, RealtimeHeldFrameGoesOutOnItsOwnAfterOnePeriod) {
   EXPECT_EQ(r.relay.next_due_us(), 11'000u);  // held for at most one control period
   r.clock.set_us(10'999);
   r.relay.pump();
-  Rig::drain(*r.fc_peer, r.at_fc);
+  r.drain(*r.fc_peer, r.at_fc);
   EXPECT_TRUE(r.at_fc.empty());
   r.clock.set_us(11'000);
   r.relay.pump();
-  Rig::drain(*r.fc_peer, r.at_fc);
+  r.drain(*r.fc_peer, r.at_fc);
   EXPECT_EQ(r.at_fc.size(), 1u);
   EXPECT_EQ(r.relay.stats(LinkDirection::kToFlightController).faults.reordered, 1u);
   expect_counters_add_up(r, LinkDirection::kToFlightController);
@@ -339,8 +372,8 @@ TEST(FaultRelay, RunWaitsForADelayedFrameOnTheClockAndEndsOnNoTrafficOrStop) {
       for (const auto& f : r.plant_tick(0)) r.plant_peer->send(f);
     });
     EXPECT_EQ(run_relay(r.relay, env, {.start_timeout_s = 0.0, .idle_exit_s = 1.0}), RelayExit::kIdle);
-    Rig::drain(*r.fc_peer, r.at_fc);
-    Rig::drain(*r.plant_peer, r.at_plant);
+    r.drain(*r.fc_peer, r.at_fc);
+    r.drain(*r.plant_peer, r.at_plant);
     EXPECT_EQ(r.at_fc.size(), 10u);  // released at 30 ms after the plant's first frame
     EXPECT_EQ(r.at_plant.size(), 1u);  // before the plant started: flight time 0, due 30 ms
     EXPECT_EQ(r.relay.pending(LinkDirection::kToFlightController), 0u);

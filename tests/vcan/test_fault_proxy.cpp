@@ -103,17 +103,28 @@ void expect_consistent(const nlohmann::json& proxy, const nlohmann::json& plant,
   EXPECT_EQ(u(to_plant["received"]), u(fc["port"]["frames_sent"]));
   for (const nlohmann::json* d : {&to_fc, &to_plant}) {
     const nlohmann::json& c = (*d)["fault_counters"];
-    EXPECT_EQ(u(c["frames"]), u((*d)["received"]));
+    EXPECT_EQ(u(c["frames"]) + u((*d)["unfaulted"]), u((*d)["received"]));
     EXPECT_EQ(u((*d)["relayed"]) + u((*d)["pending"]),
               u((*d)["received"]) - u(c["dropped"]) + u(c["duplicated"]));
     EXPECT_EQ(u((*d)["send_failures"]), 0u);
   }
   EXPECT_EQ(u(to_fc["relayed"]), u(fc["port"]["frames_received"]));
   // The plant's filters take RawCommand and NodeStatus, not the fc's failsafe status frames.
+  // Lockstep: the plant also reads one SIM_TICK_DONE per fc answer, and the fc stepped once per
+  // plant tick, on its snapshot or its truth pair.
   if (realtime) {
     EXPECT_GE(u(to_plant["relayed"]), u(plant["port"]["frames_received"]));
+    EXPECT_EQ(u(to_plant["tick_done"]), 0u);
   } else {
-    EXPECT_EQ(u(to_plant["relayed"]), u(plant["port"]["frames_received"]) + u(fc["flight"]["status_frames"]));
+    // What the plant did not take are the fc's status frames that were relayed (not dropped).
+    const std::uint64_t sent_to_plant = u(to_plant["relayed"]) + u(to_plant["tick_done"]);
+    EXPECT_GE(sent_to_plant, u(plant["port"]["frames_received"]));
+    EXPECT_LE(sent_to_plant, u(plant["port"]["frames_received"]) + u(fc["flight"]["status_frames"]));
+    if (u(to_plant["fault_counters"]["dropped"]) == 0) {
+      EXPECT_EQ(sent_to_plant, u(plant["port"]["frames_received"]) + u(fc["flight"]["status_frames"]));
+    }
+    EXPECT_EQ(u(to_plant["tick_done"]), u(plant["lockstep"]["tick_done_frames"]));
+    EXPECT_EQ(u(fc["steps"]), u(plant["ticks"]));
   }
   for (const char* k : {"frames", "dropped", "delayed", "duplicated", "reordered", "bitflips", "frozen", "biased"}) {
     EXPECT_EQ(u(proxy["fault_counters"][k]),
@@ -171,6 +182,35 @@ TEST(FaultProxy, FrozenSensorValuesOnTheProxyEngageTheFcsFailsafeAsInProcess) {
   EXPECT_EQ(u(r.proxy["to_plant"]["fault_counters"]["frozen"]), 0u);
   EXPECT_EQ(r.proxy["faults"], nlohmann::json::array({"freeze@6-15"}));
   EXPECT_EQ(r.proxy["seed"], 1);
+  expect_consistent(r.proxy, r.plant, r.fc);
+}
+
+TEST(FaultProxy, ABurstOnTheProxyInLockstepIsTheInProcessFlight) {
+  // 500 ms without frames either way from 5 s: the sensor timeout engages hold, the ESCs stop
+  // after 200 ms without commands. The handshake (truth pair, SIM_TICK_DONE) keeps lockstep.
+  const fs::path dir = testing::test_dir("proxy-burst-lockstep");
+  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "6.5"}, {"burst@5-5.5"});
+  ASSERT_EQ(r.plant_rc, 0);
+  const nlohmann::json& fs = r.fc["failsafe"];
+  testing::Report() << "lockstep burst@5-5.5 on windhover-faultproxy: fc failsafe " << fs["reason"] << " at "
+                    << fs["engaged_at_s"] << " s (in-process " << r.sim["failsafe"]["reason"] << " at "
+                    << r.sim["failsafe"]["engaged_at_s"] << " s), mse_t " << r.plant["mse_t"] << " max_t "
+                    << r.plant["max_t"] << " (in-process " << r.sim["mse_t"] << ", " << r.sim["max_t"]
+                    << "), fc truth-only steps " << r.fc["lockstep"]["truth_only_steps"] << ", ESC timeouts "
+                    << r.plant["esc"]["timeouts"] << "; proxy to fc "
+                    << r.proxy["to_flight_controller"]["fault_counters"].dump() << ", to plant "
+                    << r.proxy["to_plant"]["fault_counters"].dump() << "\n";
+  ASSERT_TRUE(fs["engaged"].get<bool>()) << fs.dump();
+  EXPECT_EQ(fs["reason"], "sensor_missing");
+  EXPECT_EQ(fs["engaged_at_s"], r.sim["failsafe"]["engaged_at_s"]);
+  EXPECT_EQ(r.plant["mse_t"], r.sim["mse_t"]);
+  EXPECT_EQ(r.plant["max_t"], r.sim["max_t"]);
+  EXPECT_EQ(r.plant["lockstep"]["command_timeouts"], 0);  // no wall-clock wait decided anything
+  EXPECT_EQ(r.plant["esc"]["timeouts"], 1);
+  // Ticks 500..549 lost, and the first snapshot after the gap is refused as out of sequence.
+  EXPECT_EQ(u(r.fc["lockstep"]["truth_only_steps"]), 51u);
+  EXPECT_EQ(u(r.proxy["to_flight_controller"]["fault_counters"]["dropped"]), 50u * 8u);
+  EXPECT_EQ(u(r.proxy["to_plant"]["fault_counters"]["dropped"]) >= 50u, true);
   expect_consistent(r.proxy, r.plant, r.fc);
 }
 

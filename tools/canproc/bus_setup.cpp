@@ -1,5 +1,7 @@
 #include "tools/canproc/bus_setup.hpp"
 
+#include "tools/canproc/tick_done.hpp"
+
 #include <cstdio>
 
 #include "firmware/can/dronecan.hpp"
@@ -56,6 +58,7 @@ std::vector<Filter> plant_filters(bool own_frames) {
   std::vector<Filter> f;
   f.push_back({dc::message_id(0, dc::kRawCommandTypeId, 0), kAnySourceMask, true});
   f.push_back({dc::message_id(0, dc::kNodeStatusTypeId, 0), kAnySourceMask, true});
+  f.push_back({kTickDoneId, 0x7FF, false});  // from windhover-faultproxy, lockstep
   if (own_frames) add_sensor_and_truth(f);
   return f;
 }

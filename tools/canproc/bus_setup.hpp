@@ -32,7 +32,8 @@ void add_process_flags(CLI::App& app, ProcessFlags& flags);
 /// when it logs, its own RawCommand and NodeStatus (own frames pass the filters too).
 std::vector<hal::socketcan::Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames);
 /// Filters of the plant: RawCommand and NodeStatus from any node (an ESC obeys whoever
-/// commands it; the heartbeat tells whether the flight controller lives), and, when it logs,
+/// commands it; the heartbeat tells whether the flight controller lives), a fault proxy's
+/// SIM_TICK_DONE (tools/canproc/tick_done.hpp), and, when it logs,
 /// its own sensor and truth frames.
 std::vector<hal::socketcan::Filter> plant_filters(bool own_frames);
 

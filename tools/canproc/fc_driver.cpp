@@ -76,9 +76,19 @@ FcExit FcDriver::run_lockstep(const FcDriverSettings& s, app::FlightTask& fc, Fc
   for (;;) {
     FcExit why = FcExit::kIdle;
     const std::int64_t wait_us = res.steps == 0 ? start_us : idle_us;
-    if (!pump_until(wait_us, [&] { return w_.sensor_ready(); }, why, /*one_set=*/true)) {
+    if (!pump_until(wait_us, [&] { return w_.sensor_ready() || (truth_seen && w_.truth_ready()); }, why,
+                    /*one_set=*/true)) {
       if (why == FcExit::kIdle && res.steps == 0) return FcExit::kNoPlant;
       return why;
+    }
+    if (!w_.sensor_ready()) {
+      // The tick's truth pair came and its snapshot did not: the tick is over.
+      ++res.truth_only_steps;
+      w_.consume();
+      if (listener_ != nullptr) listener_->before_step(res.steps);
+      fc.step();
+      ++res.steps;
+      continue;
     }
     // The truth pair follows the snapshot on the bus; step with it, as the in-process run
     // does, unless it does not come (a plant without truth frames). Once the plant has sent a

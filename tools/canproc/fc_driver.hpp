@@ -3,7 +3,9 @@
 //
 // lockstep: a control step runs when the tick's frame set is complete (sensor snapshot, then
 //   the truth pair, or the truth grace expired), so the fc follows the plant tick by tick, as
-//   fast as both can go.
+//   fast as both can go. Once the plant has sent a truth pair, the pair also ends a tick whose
+//   snapshot did not complete (frames lost, e.g. by windhover-faultproxy, which passes the
+//   truth pair unfaulted): the step runs without it, as in-process.
 // realtime: the fc arms on the first complete snapshot and then runs its own fixed-period loop
 //   on an absolute clock, phase-shifted after the plant's publish.
 //
@@ -36,6 +38,7 @@ const char* to_string(FcExit e) noexcept;
 struct FcLockstepResult {
   std::uint64_t steps = 0;
   std::uint64_t truth_grace_expired = 0;  ///< steps run without the tick's truth pair
+  std::uint64_t truth_only_steps = 0;     ///< steps run on the tick's truth pair, its snapshot incomplete
 };
 
 struct FcRealtimeResult {

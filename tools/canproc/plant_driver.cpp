@@ -6,6 +6,7 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "firmware/trajectory/trajectory.hpp"
+#include "tools/canproc/tick_done.hpp"
 
 namespace windhover::tools {
 namespace {
@@ -67,6 +68,10 @@ nlohmann::json PlantDriver::heartbeat_json() const {
 void PlantDriver::on_frame(const hal::ReceivedFrame& rf) noexcept {
   w_.last_frame_us = rf.timestamp_us;
   if (rf.frame.error && errors_ != nullptr) errors_->on_error_frame(rf.frame);
+  if (is_tick_done(rf.frame)) {
+    ++w_.tick_done;
+    return;
+  }
   dc::RawCommand cmd;
   dc::TransferInfo info;
   if (dc::decode_raw_command(rf.frame, cmd, info) == dc::Status::kOk) {
@@ -87,12 +92,12 @@ void PlantDriver::pump() noexcept {
   q_.pump([this](const hal::ReceivedFrame& rf) { on_frame(rf); });
 }
 
-// Pumps frames until a RawCommand beyond `have` arrived or timeout_us passes (0: just drain).
+// Pumps frames until an answer beyond `have` arrived or timeout_us passes (0: just drain).
 bool PlantDriver::wait_for_command(std::uint64_t have, std::int64_t timeout_us, PlantOutcome& fail) {
   const std::uint64_t start = env_.now_us();
   for (;;) {
     pump();
-    if (w_.raw_commands > have) return true;
+    if (answers() > have) return true;
     if (env_.stop_requested()) {
       fail = PlantOutcome::kSignal;
       return false;
@@ -124,11 +129,12 @@ PlantOutcome PlantDriver::run_lockstep(const PlantDriverSettings& s, PlantFlight
   const std::uint64_t last = last_tick(f.scenario);
   const std::int64_t step_timeout_us = ms_to_us(s.step_timeout_ms);
   bool fc_lost = false;
+  lockstep_ = true;
   for (std::uint64_t k = 0;; ++k) {
     clock.set_us(k * T);
     f.node.publish();
     f.sample(k);
-    const std::uint64_t have = w_.raw_commands;
+    const std::uint64_t have = answers();
     PlantOutcome fail = PlantOutcome::kFlown;
     if (k == last) {
       // The fc answers the last snapshot too; wait for it so both logs end the same way.

@@ -3,7 +3,8 @@
 //
 // lockstep: publish tick k, wait for a rotor command (with a timeout: a flight controller that
 //   does not answer is declared lost, and the plant flies on, its ESCs timing out), apply it,
-//   integrate; time is simulated, so a run is deterministic.
+//   integrate; time is simulated, so a run is deterministic. Behind windhover-faultproxy the
+//   tick's answer is the proxy's SIM_TICK_DONE, which the faults do not touch.
 // realtime: tick k is published at S + k*Ts on the driver's clock (absolute sleeps); commands
 //   that arrived by S + k*Ts + window are applied, stamped with their receive time.
 //
@@ -48,6 +49,7 @@ struct BusWatch {
   std::uint8_t last_health = 0;
   std::uint8_t last_node = 0;
   std::uint64_t last_frame_us = 0;
+  std::uint64_t tick_done = 0;         ///< SIM_TICK_DONE frames (a fault proxy between, lockstep)
 };
 
 struct PlantLockstepStats {
@@ -117,6 +119,11 @@ class PlantDriver {
   void on_frame(const hal::ReceivedFrame& rf) noexcept;
   void pump() noexcept;
   bool wait_for_command(std::uint64_t have, std::int64_t timeout_us, PlantOutcome& fail);
+  /// The ticks the fc has answered: RawCommands, or in lockstep, once a fault proxy's
+  /// SIM_TICK_DONE has been seen, those (tools/canproc/tick_done.hpp).
+  [[nodiscard]] std::uint64_t answers() const noexcept {
+    return lockstep_ && w_.tick_done > 0 ? w_.tick_done : w_.raw_commands;
+  }
 
   QueuedPort q_;
   DriverEnv& env_;
@@ -125,6 +132,7 @@ class PlantDriver {
   std::FILE* diag_;
   BusWatch w_;
   FlightTimeListener* listener_ = nullptr;
+  bool lockstep_ = false;
 };
 
 }  // namespace windhover::tools

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/can/dronecan.hpp"
 #include "firmware/can/e2e.hpp"
 #include "firmware/can/signal_table.hpp"
 #include "firmware/control/period.hpp"
+#include "tools/canproc/tick_done.hpp"
 #include "tools/runner/failsafe_summary.hpp"
 
 namespace windhover::tools {
@@ -31,6 +33,18 @@ void operator+=(sitl::FaultCounters& a, const sitl::FaultCounters& d) {
 }
 
 std::int64_t to_us(double s) { return static_cast<std::int64_t>(std::llround(s * 1e6)); }
+
+bool is_truth_frame(const hal::CanFrame& f) {
+  if (f.extended || f.remote || f.error || f.len != can::kE2eFrameLen) return false;
+  const std::size_t i = can::frame_index(f.id);
+  return i >= can::kSensorFrameCount && i < can::kFrameCount;
+}
+
+bool is_raw_command(const hal::CanFrame& f) {
+  can::dronecan::RawCommand cmd;
+  can::dronecan::TransferInfo info;
+  return can::dronecan::decode_raw_command(f, cmd, info) == can::dronecan::Status::kOk;
+}
 
 }  // namespace
 
@@ -82,10 +96,32 @@ void FaultRelay::take(const hal::ReceivedFrame& rf, LinkDirection dir) noexcept 
     }
     if (mode_ == RelayMode::kLockstep) follow_plant_tick(rf.frame);
   }
+  if (mode_ == RelayMode::kLockstep && dir == LinkDirection::kToFlightController && is_truth_frame(rf.frame)) {
+    release(dir);  // what was due goes out first, in order
+    ++st.unfaulted;
+    send(fc_, rf.frame, st);
+    return;
+  }
   const sitl::FaultCounters before = inj_.counters();
   inj_.offer(rf.frame, dir, flight_time_us());
   st.faults += inj_.counters() - before;
   release(dir);
+  if (mode_ == RelayMode::kLockstep && dir == LinkDirection::kToPlant && is_raw_command(rf.frame)) {
+    // The fc has answered the tick; the plant learns it, whatever became of the command.
+    if (plant_.send(tick_done_frame()) == hal::SendStatus::kOk) {
+      ++st.tick_done;
+    } else {
+      ++st.send_failures;
+    }
+  }
+}
+
+void FaultRelay::send(hal::CanPort& to, const hal::CanFrame& f, RelayDirectionStats& st) noexcept {
+  if (to.send(f) == hal::SendStatus::kOk) {
+    ++st.relayed;
+  } else {
+    ++st.send_failures;
+  }
 }
 
 void FaultRelay::release(LinkDirection dir) noexcept {
@@ -93,13 +129,7 @@ void FaultRelay::release(LinkDirection dir) noexcept {
   hal::CanPort& to = dir == LinkDirection::kToFlightController ? fc_ : plant_;
   const std::uint64_t t = flight_time_us();
   hal::CanFrame f;
-  while (inj_.release(dir, t, f)) {
-    if (to.send(f) == hal::SendStatus::kOk) {
-      ++st.relayed;
-    } else {
-      ++st.send_failures;
-    }
-  }
+  while (inj_.release(dir, t, f)) send(to, f, st);
 }
 
 std::size_t FaultRelay::pump() noexcept {
@@ -161,6 +191,8 @@ nlohmann::json direction_json(const FaultRelay& relay, sitl::LinkDirection dir) 
           {"pending", relay.pending(dir)},
           {"send_failures", st.send_failures},
           {"error_frames", st.error_frames},
+          {"unfaulted", st.unfaulted},
+          {"tick_done", st.tick_done},
           {"fault_counters", faults_json(st.faults)}};
 }
 

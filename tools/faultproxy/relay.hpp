@@ -10,6 +10,10 @@
 //   (0x107); the frames of a snapshot before its 0x107 count as the tick after the last one
 //   seen. A delayed frame is released with the first frame of a later tick whose time has
 //   reached its due time: in lockstep a delay is rounded up to whole ticks.
+//   The lockstep handshake stays out of the faults' reach: the truth pair (0x1F0, 0x1F1,
+//   harness-only) passes unfaulted and ends the fc's tick even when the snapshot did not come
+//   through, and for every RawCommand the fc sends the plant gets a SIM_TICK_DONE
+//   (tools/canproc/tick_done.hpp) whatever became of the command.
 //
 // The relay works on any hal::CanPort and hal::Clock, so tests run it over in-memory buses
 // with a simulated clock; run_relay's waiting and stopping come in through RelayEnv.
@@ -33,6 +37,8 @@ struct RelayDirectionStats {
   std::uint64_t relayed = 0;        ///< frames sent on the other side (duplicates included)
   std::uint64_t send_failures = 0;  ///< frames the destination port refused
   std::uint64_t error_frames = 0;   ///< error frames read on the source side (never relayed)
+  std::uint64_t unfaulted = 0;      ///< lockstep, towards the fc: truth frames passed around the faults
+  std::uint64_t tick_done = 0;      ///< lockstep, towards the plant: SIM_TICK_DONE frames sent
   sitl::FaultCounters faults{};     ///< what the injector did to this direction
 };
 
@@ -68,6 +74,7 @@ class FaultRelay {
  private:
   void take(const hal::ReceivedFrame& rf, sitl::LinkDirection dir) noexcept;
   void release(sitl::LinkDirection dir) noexcept;
+  static void send(hal::CanPort& to, const hal::CanFrame& f, RelayDirectionStats& st) noexcept;
   void follow_plant_tick(const hal::CanFrame& f) noexcept;
 
   hal::CanPort& fc_;
@@ -109,8 +116,8 @@ struct RelaySettings {
 /// fails, or nothing came within start_timeout_s.
 RelayExit run_relay(FaultRelay& relay, RelayEnv& env, const RelaySettings& s);
 
-/// "to_flight_controller" / "to_plant": received, relayed, pending, send_failures,
-/// error_frames, fault_counters {frames, dropped, delayed, duplicated, reordered, bitflips,
+/// "to_flight_controller" / "to_plant": received, relayed (unfaulted and tick_done frames
+/// included / not included), pending, send_failures, error_frames, unfaulted, tick_done, fault_counters {frames, dropped, delayed, duplicated, reordered, bitflips,
 /// frozen, biased}.
 nlohmann::json direction_json(const FaultRelay& relay, sitl::LinkDirection dir);
 

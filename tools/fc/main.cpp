@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     wt::FcLockstepResult ls;
     why = driver.run_lockstep(s.drive, fc, ls);
     steps = ls.steps;
-    j["lockstep"] = {{"truth_grace_expired", ls.truth_grace_expired}};
+    j["lockstep"] = {{"truth_grace_expired", ls.truth_grace_expired}, {"truth_only_steps", ls.truth_only_steps}};
   }
   const bool log_ok = bus.close_log(kProgram, s.proc);
   j["exit"] = wt::to_string(why);

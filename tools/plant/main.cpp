@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
                      {"ticks_without_command", st.ticks_without_command},
                      {"preflight_publishes", st.preflight_publishes},
                      {"final_answers", st.final_answers},
-                     {"fc_returns", st.fc_returns}};
+                     {"fc_returns", st.fc_returns},
+                     {"tick_done_frames", driver.watch().tick_done}};
   }
   // Wall time of the flight itself (pre-flight wait included), before lingering for the log.
   const double wall_s = static_cast<double>(env.now_us() - started_us) / 1e6;
