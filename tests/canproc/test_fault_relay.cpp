@@ -251,6 +251,30 @@ TEST(FaultRelay, LockstepWindowsFollowThePlantsTickNotTheClock) {
   EXPECT_EQ(r.clock.now_us(), 0u);
 }
 
+TEST(FaultRelay, LockstepDelayIsRoundedUpToWholePlantTicks) {
+  // delay:15 = 1.5 ticks: the frames of tick k go out with the plant's tick k+2, both ways,
+  // while the truth pairs and the plant's SIM_TICK_DONE keep every tick's handshake.
+  Rig r({"delay:15"});
+  for (std::uint32_t j = 0; j < 10; ++j) {
+    r.exchange(j);
+    std::vector<std::uint32_t> snapshots;
+    for (const auto& f : r.at_fc) {
+      if (f.id == 0x107) snapshots.push_back(sample_tick(f));
+    }
+    const std::size_t want = j >= 2 ? j - 1 : 0;  // ticks 0..j-2
+    ASSERT_EQ(snapshots.size(), want) << "after tick " << j;
+    if (want > 0) {
+      EXPECT_EQ(snapshots.back(), j - 2);
+    }
+    EXPECT_EQ(r.at_plant.size(), want) << "commands after tick " << j;
+    EXPECT_EQ(r.tick_done_at_plant, j + 1);
+  }
+  EXPECT_EQ(r.relay.pending(LinkDirection::kToFlightController), 16u);  // ticks 8 and 9
+  EXPECT_EQ(r.relay.pending(LinkDirection::kToPlant), 2u);
+  expect_counters_add_up(r, LinkDirection::kToFlightController);
+  expect_counters_add_up(r, LinkDirection::kToPlant);
+}
+
 TEST(FaultRelay, FreezeActsOnTheSensorFramesTowardsTheFcOnly) {
   Rig r({"freeze@0.1-1"});
   for (std::uint32_t k = 0; k < 30; ++k) r.exchange(k);

@@ -196,7 +196,8 @@ TEST(FaultProxy, ABurstOnTheProxyInLockstepIsTheInProcessFlight) {
                     << fs["engaged_at_s"] << " s (in-process " << r.sim["failsafe"]["reason"] << " at "
                     << r.sim["failsafe"]["engaged_at_s"] << " s), mse_t " << r.plant["mse_t"] << " max_t "
                     << r.plant["max_t"] << " (in-process " << r.sim["mse_t"] << ", " << r.sim["max_t"]
-                    << "), fc truth-only steps " << r.fc["lockstep"]["truth_only_steps"] << ", ESC timeouts "
+                    << "), fc truth-only steps " << r.fc["lockstep"]["truth_only_steps"] << ", SIM_TICK_DONE "
+                    << r.proxy["to_plant"]["tick_done"] << ", ESC timeouts "
                     << r.plant["esc"]["timeouts"] << "; proxy to fc "
                     << r.proxy["to_flight_controller"]["fault_counters"].dump() << ", to plant "
                     << r.proxy["to_plant"]["fault_counters"].dump() << "\n";

@@ -55,18 +55,6 @@ class SocketPairEnv final : public wt::RelayEnv {
   const sc::SocketCanPort& b_;
 };
 
-// Faults after which a tick's frames do not all arrive in that tick: in lockstep the fc waits
-// for its snapshot and the plant for its command (docs/faults.md).
-bool withholds_frames(const windhover::sitl::FaultSpec& f) {
-  using windhover::sitl::FaultKind;
-  switch (f.kind) {
-    case FaultKind::kFreeze:
-    case FaultKind::kSensorBias:
-    case FaultKind::kDuplicate: return false;
-    default: return true;
-  }
-}
-
 std::unique_ptr<sc::SocketCanPort> open_side(const std::string& iface, const char* flag) {
   sc::Options opt;
   opt.iface = iface;  // every data frame, and error frames (counted, not relayed)
@@ -90,17 +78,6 @@ int main(int argc, char** argv) {
   sc::MonotonicClock clock;
   wt::FaultRelay relay(*fc_port, *plant_port, injector, o.relay_mode(), clock);
   SocketPairEnv env(*fc_port, *plant_port);
-  if (o.relay_mode() == wt::RelayMode::kLockstep) {
-    for (const windhover::sitl::FaultSpec& f : o.faults) {
-      if (withholds_frames(f)) {
-        std::fprintf(stderr,
-                     "%s: warning: in lockstep, %s withholds frames of a tick, which stalls the fc/plant "
-                     "exchange (docs/faults.md); --mode realtime flies it\n",
-                     kProgram, windhover::sitl::to_string(f).c_str());
-        break;
-      }
-    }
-  }
   std::fprintf(stderr, "%s: ready, relaying %s (fc) <-> %s (plant) in %s mode, %zu fault(s), seed %llu\n",
                kProgram, o.fc_iface.c_str(), o.plant_iface.c_str(), o.mode.c_str(), o.faults.size(),
                static_cast<unsigned long long>(o.seed));
