@@ -14,26 +14,18 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "vcan_test_util.hpp"
 
 namespace windhover {
 namespace {
+
+using testing::bin;
+using testing::read_json;
 
 namespace fs = std::filesystem;
 using std::chrono::seconds;
 using testing::Child;
 using testing::slurp;
-
-std::string bin(const std::string& name) { return std::string(WINDHOVER_BIN_DIR) + "/" + name; }
-
-nlohmann::json read_json(const fs::path& p) {
-  const std::string s = slurp(p);
-  try {
-    return nlohmann::json::parse(s);
-  } catch (const nlohmann::json::exception& e) {
-    ADD_FAILURE() << p << " is not one JSON object: " << e.what() << "\n" << s;
-    return nlohmann::json::object();
-  }
-}
 
 struct ProxyFlight {
   int sim_rc = -1, fc_rc = -1, proxy_rc = -1, plant_rc = -1;
@@ -230,35 +222,10 @@ TEST(FaultProxy, SigtermEndsAProxyThatWouldWaitForeverWithItsSummary) {
   EXPECT_EQ(j["to_flight_controller"]["relayed"], 0);
 }
 
-TEST(FaultProxy, ARealtimeBurstOnTheProxyEngagesTheFcsFailsafe) {
-  // 500 ms without frames either way from 5 s: beyond the 250 ms sensor timeout.
-  const fs::path dir = testing::test_dir("proxy-burst");
-  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "6"}, {"burst@5-5.5"}, "realtime");
-  ASSERT_EQ(r.plant_rc, 0);
-  const nlohmann::json& fs = r.fc["failsafe"];
-  testing::Report() << "realtime burst@5-5.5 on windhover-faultproxy: fc failsafe " << fs["reason"] << " at "
-                    << fs["engaged_at_s"] << " s (in-process " << r.sim["failsafe"]["reason"] << " at "
-                    << r.sim["failsafe"]["engaged_at_s"] << " s); proxy to fc "
-                    << r.proxy["to_flight_controller"]["fault_counters"].dump() << ", to plant "
-                    << r.proxy["to_plant"]["fault_counters"].dump() << "; plant stale ticks "
-                    << r.plant["realtime"]["stale_ticks"] << "\n";
-  ASSERT_TRUE(fs["engaged"].get<bool>()) << fs.dump();
-  EXPECT_EQ(fs["reason"], "sensor_missing");
-  // The fc's flight time starts at its first step, a few ms after the plant's first frame
-  // (the proxy's flight time 0); host stalls may add a few ticks of unusable data before.
-  const double at = fs["engaged_at_s"].get<double>();
-  EXPECT_GE(at, 5.0);
-  EXPECT_LE(at, 5.0 + 0.26 + 0.1);
-  const nlohmann::json& to_fc = r.proxy["to_flight_controller"]["fault_counters"];
-  const nlohmann::json& to_plant = r.proxy["to_plant"]["fault_counters"];
-  // About 50 ticks of 10 frames and 50 commands (and NodeStatus) lost; no other fault.
-  EXPECT_GE(u(to_fc["dropped"]), 45u * 10u);
-  EXPECT_LE(u(to_fc["dropped"]), 55u * 10u);
-  EXPECT_GE(u(to_plant["dropped"]), 45u);
-  EXPECT_LE(u(to_plant["dropped"]), 100u);  // commands, NodeStatus and the failsafe's status frames
-  EXPECT_EQ(u(to_fc["frozen"]) + u(to_fc["delayed"]) + u(to_fc["duplicated"]), 0u);
-  expect_consistent(r.proxy, r.plant, r.fc, /*realtime=*/true);
-}
+// No real-time flight through the proxy here: three processes in real time under user-mode
+// Linux did not fly reliably on the development machine (docs/faults.md, "Real time through the
+// proxy"), so such a test could only pass by luck. The proxy's real-time clock, windows and
+// delays are tested on simulated clocks (tests/canproc/test_fault_relay.cpp).
 
 }  // namespace
 }  // namespace windhover

@@ -9,13 +9,14 @@
 #include <string>
 
 #include "child_process.hpp"
+#include "vcan_test_util.hpp"
 
 namespace windhover {
 namespace {
 
-using std::chrono::seconds;
+using testing::bin;
 
-std::string bin(const std::string& name) { return std::string(WINDHOVER_BIN_DIR) + "/" + name; }
+using std::chrono::seconds;
 
 struct Result {
   int rc;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "vcan_test_util.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "tools/io/candump_log.hpp"
 #include "tools/replay/replay.hpp"
@@ -21,16 +22,13 @@
 namespace windhover {
 namespace {
 
+using testing::iface;
+using testing::bin;
+
 namespace fs = std::filesystem;
 using std::chrono::seconds;
 using testing::Child;
 using testing::slurp;
-
-std::string iface() {
-  const char* e = std::getenv("WINDHOVER_VCAN_IFACE");
-  return e != nullptr ? e : "vcan0";
-}
-std::string bin(const std::string& name) { return std::string(WINDHOVER_BIN_DIR) + "/" + name; }
 
 bool is_fc_output(const hal::CanFrame& f, std::uint8_t node) {
   can::dronecan::RawCommand cmd;

@@ -11,16 +11,14 @@
 #include "firmware/can/dronecan.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "tools/canproc/bus_setup.hpp"
+#include "vcan_test_util.hpp"
 
 namespace windhover {
 namespace {
 
-namespace sc = hal::socketcan;
+using testing::iface;
 
-std::string iface() {
-  const char* e = std::getenv("WINDHOVER_VCAN_IFACE");
-  return e != nullptr ? e : "vcan0";
-}
+namespace sc = hal::socketcan;
 
 std::unique_ptr<sc::SocketCanPort> open_or_fail(sc::Options opt) {
   opt.iface = iface();
