@@ -7,6 +7,22 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# A compiler cache for the host builds (on in the host presets; off for the images, whose stack
+# report reads the compiler's .su and .ci files, which a cache hit would not write). Paths under
+# the source tree are hashed relative to it and the build directory is not hashed, so a fresh
+# clone hits what another checkout compiled.
+option(WINDHOVER_CCACHE "Compile through ccache when it is installed" OFF)
+if(WINDHOVER_CCACHE)
+  find_program(WINDHOVER_CCACHE_PROGRAM ccache)
+  if(WINDHOVER_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+        CCACHE_NOHASHDIR=1 CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+        ${WINDHOVER_CCACHE_PROGRAM})
+  else()
+    message(STATUS "WINDHOVER_CCACHE: ccache not found, compiling without a cache")
+  endif()
+endif()
+
 # Warnings are errors in the presets developers and CI use (CMakePresets.json), not in a plain
 # user build: another compiler version's false positive must not break a packager's build.
 option(WINDHOVER_WERROR "Treat warnings on project code as errors" OFF)
