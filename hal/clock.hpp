@@ -1,6 +1,6 @@
 // A monotonic time source: the simulated clock of the in-memory bus (hal/mem/sim_clock.hpp)
 // and CLOCK_MONOTONIC (hal/socketcan) implement it. Bus backends stamp received frames with
-// it and the two-process drivers (tools/canproc) wait on it; the flight task itself takes no
+// it and the two-process drivers (tools/lib/canproc) wait on it; the flight task itself takes no
 // clock: it counts control periods (one step() per period).
 #pragma once
 

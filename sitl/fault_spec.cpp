@@ -38,21 +38,23 @@ bool parse_number(std::string_view text, double& out) {
 
 std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
 
+// The registry of fault kinds: what the parser accepts and what the help texts and errors list.
 struct KindName {
   FaultKind kind;
   std::string_view name;
-  int args;  // ':'-separated arguments after the name
+  int args;                 // ':'-separated arguments after the name
+  std::string_view syntax;  // as the grammar lists it
 };
 constexpr std::array<KindName, 9> kKinds{{
-    {FaultKind::kDrop, "drop", 1},
-    {FaultKind::kBurst, "burst", 0},
-    {FaultKind::kDelay, "delay", 1},
-    {FaultKind::kDuplicate, "duplicate", 1},
-    {FaultKind::kReorder, "reorder", 1},
-    {FaultKind::kBitflip, "bitflip", 1},
-    {FaultKind::kFreeze, "freeze", 0},
-    {FaultKind::kEscLink, "esc-link", 0},
-    {FaultKind::kSensorBias, "sensor-bias", 2},
+    {FaultKind::kDrop, "drop", 1, "drop:P"},
+    {FaultKind::kBurst, "burst", 0, "burst"},
+    {FaultKind::kDelay, "delay", 1, "delay:MS"},
+    {FaultKind::kDuplicate, "duplicate", 1, "duplicate:P"},
+    {FaultKind::kReorder, "reorder", 1, "reorder:P"},
+    {FaultKind::kBitflip, "bitflip", 1, "bitflip:P"},
+    {FaultKind::kFreeze, "freeze", 0, "freeze"},
+    {FaultKind::kEscLink, "esc-link", 0, "esc-link"},
+    {FaultKind::kSensorBias, "sensor-bias", 2, "sensor-bias:SIGNAL:VALUE"},
 }};
 
 // The shortest %g text that reads back as v.
@@ -67,6 +69,15 @@ std::string fmt(double v) {
 
 }  // namespace
 
+std::string fault_kinds_syntax() {
+  std::string out;
+  for (const KindName& k : kKinds) {
+    if (!out.empty()) out += ", ";
+    out += k.syntax;
+  }
+  return out;
+}
+
 std::string_view sensor_signal_name(std::size_t index) noexcept {
   return index < kSensorSignalCount ? kSignalNames[index] : std::string_view{};
 }
@@ -74,9 +85,8 @@ std::string_view sensor_signal_name(std::size_t index) noexcept {
 std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& error) {
   const std::string_view whole = spec;
   auto fail = [&](const std::string& why) -> std::optional<FaultSpec> {
-    error = "bad fault " + quoted(whole) + ": " + why +
-            " (expected drop:P, burst, delay:MS, duplicate:P, reorder:P, bitflip:P, freeze, "
-            "esc-link or sensor-bias:SIGNAL:VALUE, optionally @START-END in seconds)";
+    error = "bad fault " + quoted(whole) + ": " + why + " (expected one of " + fault_kinds_syntax() +
+            ", optionally @START-END in seconds)";
     return std::nullopt;
   };
   if (spec.empty()) return fail("empty");

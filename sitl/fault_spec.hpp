@@ -45,6 +45,10 @@ struct FaultSpec {
   [[nodiscard]] bool active(double t_s) const noexcept { return t_s >= start_s && t_s < end_s; }
 };
 
+/// Every kind's syntax, comma-separated ("drop:P, burst, delay:MS, ..."), from the one table
+/// the parser uses.
+std::string fault_kinds_syntax();
+
 /// Parses one SPEC; on failure returns nullopt and says what is wrong in error.
 std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& error);
 

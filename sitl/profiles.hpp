@@ -4,6 +4,7 @@
 // plant.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -14,32 +15,57 @@ namespace windhover::sitl {
 enum class PayloadProfile : std::uint8_t { kNone, kStep, kSine, kRamp, kDrop, kBreakpoints };
 enum class WindProfile : std::uint8_t { kNone, kStep, kSine, kGusts, kBreakpoints };
 
+/// The registry of profiles: every name a scenario file takes, and whether the command line's
+/// --payload / --wind select it (the profiles that need no parameters of their own).
+template <class Profile>
+struct ProfileName {
+  Profile profile;
+  std::string_view name;
+  bool on_command_line;
+};
+
+inline constexpr std::array<ProfileName<PayloadProfile>, 6> kPayloadProfiles{{
+    {PayloadProfile::kNone, "none", true},
+    {PayloadProfile::kStep, "step", true},    // (34): mass tripled at t = 4 s
+    {PayloadProfile::kSine, "sine", true},    // (35)
+    {PayloadProfile::kRamp, "ramp", false},
+    {PayloadProfile::kDrop, "drop", false},
+    {PayloadProfile::kBreakpoints, "breakpoints", false},
+}};
+inline constexpr std::array<ProfileName<WindProfile>, 5> kWindProfiles{{
+    {WindProfile::kNone, "none", true},
+    {WindProfile::kStep, "step", true},  // (36)-(43): step at t = 4 s with noise
+    {WindProfile::kSine, "sine", true},  // (44)
+    {WindProfile::kGusts, "gusts", false},
+    {WindProfile::kBreakpoints, "breakpoints", false},
+}};
+
 namespace detail {
-inline constexpr std::string_view kPayloadNames[] = {"none", "step", "sine",
-                                                     "ramp", "drop", "breakpoints"};
-inline constexpr std::string_view kWindNames[] = {"none", "step", "sine", "gusts", "breakpoints"};
+template <class Profile, std::size_t N>
+constexpr std::string_view name_in(const std::array<ProfileName<Profile>, N>& table, Profile p) noexcept {
+  for (const ProfileName<Profile>& e : table) {
+    if (e.profile == p) return e.name;
+  }
+  return "unknown";
+}
+template <class Profile, std::size_t N>
+constexpr std::optional<Profile> find_in(const std::array<ProfileName<Profile>, N>& table,
+                                         std::string_view n) noexcept {
+  for (const ProfileName<Profile>& e : table) {
+    if (e.name == n) return e.profile;
+  }
+  return std::nullopt;
+}
 }  // namespace detail
 
-constexpr std::string_view name(PayloadProfile p) noexcept {
-  const auto i = static_cast<std::size_t>(p);
-  return i < std::size(detail::kPayloadNames) ? detail::kPayloadNames[i] : "unknown";
-}
-constexpr std::string_view name(WindProfile w) noexcept {
-  const auto i = static_cast<std::size_t>(w);
-  return i < std::size(detail::kWindNames) ? detail::kWindNames[i] : "unknown";
-}
+constexpr std::string_view name(PayloadProfile p) noexcept { return detail::name_in(kPayloadProfiles, p); }
+constexpr std::string_view name(WindProfile w) noexcept { return detail::name_in(kWindProfiles, w); }
 
 constexpr std::optional<PayloadProfile> payload_from_name(std::string_view n) noexcept {
-  for (std::size_t i = 0; i < std::size(detail::kPayloadNames); ++i) {
-    if (detail::kPayloadNames[i] == n) return static_cast<PayloadProfile>(i);
-  }
-  return std::nullopt;
+  return detail::find_in(kPayloadProfiles, n);
 }
 constexpr std::optional<WindProfile> wind_from_name(std::string_view n) noexcept {
-  for (std::size_t i = 0; i < std::size(detail::kWindNames); ++i) {
-    if (detail::kWindNames[i] == n) return static_cast<WindProfile>(i);
-  }
-  return std::nullopt;
+  return detail::find_in(kWindProfiles, n);
 }
 
 }  // namespace windhover::sitl

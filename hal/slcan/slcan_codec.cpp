@@ -1,29 +1,12 @@
 #include "hal/slcan/slcan_codec.hpp"
 
+#include "hal/hex.hpp"
+
 namespace windhover::hal::slcan {
 
 namespace {
 
 constexpr char kHex[] = "0123456789ABCDEF";
-
-int hex_value(char c) noexcept {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
-
-/// n hex digits of s as a number; false if one is not a hex digit.
-bool parse_hex(std::string_view s, std::uint32_t& out) noexcept {
-  std::uint32_t v = 0;
-  for (char c : s) {
-    const int d = hex_value(c);
-    if (d < 0) return false;
-    v = (v << 4) | static_cast<std::uint32_t>(d);
-  }
-  out = v;
-  return true;
-}
 
 }  // namespace
 

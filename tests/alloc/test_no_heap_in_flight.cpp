@@ -10,7 +10,7 @@
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "tests/alloc/counting_allocator.hpp"
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 namespace {
 

@@ -18,6 +18,6 @@ target_link_libraries(windhover_replay_bench PRIVATE windhover_replay benchmark:
   windhover_warnings)
 
 # Micro-benchmarks of the estimators' kernels and their growth with hidden size, window and
-# data set (docs/timing.md; tools/wcet/growth.sh makes the table and plot).
+# data set (docs/timing.md; tools/scripts/wcet/growth.sh makes the table and plot).
 add_executable(windhover_growth_bench bench_growth.cpp)
 target_link_libraries(windhover_growth_bench PRIVATE windhover_nn benchmark::benchmark windhover_warnings)

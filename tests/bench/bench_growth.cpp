@@ -3,7 +3,7 @@
 // trainer, N samples < P), one offline LM epoch in the P x P form (the batch trainer: accumulate
 // J'J, solve, trial error over the data set), against hidden size (10, 20, 40), online window
 // (4, 8, 16) and offline data-set size (100, 200, 400). A benchmark, not a test: run it by hand,
-// quote medians (tools/wcet/growth.sh runs it and writes the table and plot of docs/timing.md).
+// quote medians (tools/scripts/wcet/growth.sh runs it and writes the table and plot of docs/timing.md).
 //   build/bin/windhover_growth_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // 40 hidden units make the P x P matrices (P = 241) larger than Eigen's fixed-size limit for
 // objects that could sit on the stack; here they are on the heap (make_unique).

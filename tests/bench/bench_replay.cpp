@@ -10,9 +10,9 @@
 #include <sstream>
 #include <string>
 
-#include "tools/io/candump_log.hpp"
-#include "tools/replay/replay.hpp"
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/io/candump_log.hpp"
+#include "tools/lib/replay/replay.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 namespace {
 

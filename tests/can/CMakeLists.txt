@@ -1,4 +1,4 @@
-# tests for can: the frame codec (firmware/can) and the candump log (tools/io)
+# tests for can: the frame codec (firmware/can) and the candump log (tools/lib/io)
 windhover_test(windhover_can_tests
   SOURCES
     test_dronecan.cpp

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "firmware/can/codec.hpp"
-#include "tools/io/candump_log.hpp"
+#include "tools/lib/io/candump_log.hpp"
 
 using namespace windhover;
 

@@ -1,5 +1,5 @@
 // candump log writer and reader: exact output format, round trips, and every malformed case.
-#include "tools/io/candump_log.hpp"
+#include "tools/lib/io/candump_log.hpp"
 
 #include <gtest/gtest.h>
 

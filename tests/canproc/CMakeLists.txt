@@ -1,4 +1,4 @@
-# The two-process drivers (tools/canproc) on the in-memory bus with a simulated clock: no
+# The two-process drivers (tools/lib/canproc) on the in-memory bus with a simulated clock: no
 # process, no CAN interface, no user-mode Linux.
 windhover_test(windhover_canproc_tests
   SOURCES test_fc_driver.cpp test_plant_driver.cpp

@@ -12,7 +12,7 @@
 
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
-#include "tools/canproc/driver_env.hpp"
+#include "tools/lib/canproc/driver_env.hpp"
 
 namespace windhover::tools::testing {
 

@@ -15,8 +15,8 @@
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/fault_injector.hpp"
 #include "sitl/fault_spec.hpp"
-#include "tools/canproc/tick_done.hpp"
-#include "tools/faultproxy/relay.hpp"
+#include "tools/lib/canproc/tick_done.hpp"
+#include "tools/lib/faults/relay.hpp"
 
 namespace windhover::tools {
 namespace {

@@ -1,7 +1,7 @@
 // FcDriver on the in-memory bus with a simulated clock: lockstep order and the in-process
 // commands, the truth grace, a missing plant, the real-time loop and bus-off. The plant is a
 // scripted peer around the real PlantNode.
-#include "tools/canproc/fc_driver.hpp"
+#include "tools/lib/canproc/fc_driver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include "firmware/can/dronecan.hpp"
 #include "firmware/control/period.hpp"
 #include "tests/canproc/sim_env.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/runner/plant_rig.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/plant_rig.hpp"
 
 namespace windhover::tools {
 namespace {

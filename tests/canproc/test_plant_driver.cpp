@@ -2,7 +2,7 @@
 // flight, a missing flight controller, a late command (within and beyond the step timeout),
 // the real-time command window and bus-off. The flight controller is a scripted peer around
 // the real FlightTask.
-#include "tools/canproc/plant_driver.hpp"
+#include "tools/lib/canproc/plant_driver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,8 +14,8 @@
 #include "firmware/app/flight_task.hpp"
 #include "firmware/control/period.hpp"
 #include "tests/canproc/sim_env.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/runner/plant_rig.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/plant_rig.hpp"
 
 namespace windhover::tools {
 namespace {

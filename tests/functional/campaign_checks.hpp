@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/campaign/campaign.hpp"
+#include "tools/lib/campaign/campaign.hpp"
 
 namespace windhover::test {
 

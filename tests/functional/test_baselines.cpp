@@ -5,14 +5,15 @@
 // CI flies seeds 1..3 (every seed, also where it changes nothing); the full grid of 10 seeds:
 //   WINDHOVER_STABILITY_SEEDS=10 ctest --test-dir build -R BaselineStability
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
 #include "tests/functional/campaign_checks.hpp"
-#include "tools/campaign/campaign.hpp"
-#include "tools/runner/summary.hpp"
+#include "tools/lib/campaign/campaign.hpp"
+#include "tools/lib/runner/summary.hpp"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "firmware/can/dronecan.hpp"
-#include "tools/io/candump_log.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/io/trace_writer.hpp"
+#include "tools/lib/io/candump_log.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/io/trace_writer.hpp"
 
 namespace windhover {
 namespace {

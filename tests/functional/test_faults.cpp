@@ -3,14 +3,15 @@
 // documented time, reports each transition on the bus, and stops the motors after the blind
 // hold; nothing out of range ever leaves the firmware; faults are repeatable by seed.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
 
 #include "firmware/can/status_frame.hpp"
 #include "firmware/safety/failsafe.hpp"
-#include "tools/runner/scenario.hpp"
-#include "tools/runner/summary.hpp"
+#include "tools/lib/scenario/scenario.hpp"
+#include "tools/lib/runner/summary.hpp"
 
 namespace windhover {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tests/functional/campaign_checks.hpp"
-#include "tools/campaign/campaign.hpp"
+#include "tools/lib/campaign/campaign.hpp"
 
 namespace {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "tools/campaign/paper_tables.hpp"
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/campaign/paper_tables.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 namespace windhover {
 namespace {

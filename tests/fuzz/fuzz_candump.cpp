@@ -1,4 +1,4 @@
-// libFuzzer target: the candump log reader (tools/io/candump_log.hpp), line parser and file
+// libFuzzer target: the candump log reader (tools/lib/io/candump_log.hpp), line parser and file
 // reader, against its writer.
 //
 // The input is a log file. Properties: the reader ends (every next() consumes a line); an
@@ -12,7 +12,7 @@
 #include <string_view>
 
 #include "tests/fuzz/fuzz_check.hpp"
-#include "tools/io/candump_log.hpp"
+#include "tools/lib/io/candump_log.hpp"
 
 namespace wt = windhover::tools;
 

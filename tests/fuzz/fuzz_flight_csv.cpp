@@ -1,4 +1,4 @@
-// libFuzzer target: windhover-train's reader of recorded flights (tools/train/recorded_flight.hpp,
+// libFuzzer target: windhover-train's reader of recorded flights (tools/lib/train/recorded_flight.hpp,
 // the CSV of windhover-sim --csv).
 //
 // The input is the file. Properties: no exception escapes; a refused file leaves the output as
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "tests/fuzz/fuzz_check.hpp"
-#include "tools/train/recorded_flight.hpp"
+#include "tools/lib/train/recorded_flight.hpp"
 
 namespace wt = windhover::tools;
 

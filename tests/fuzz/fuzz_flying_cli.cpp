@@ -1,4 +1,4 @@
-// libFuzzer target: the command-line parser every flying program shares (tools/cli/
+// libFuzzer target: the command-line parser every flying program shares (tools/lib/cli/
 // scenario_cli.hpp: --scenario --trajectory --payload --wind --estimator --esc --seed
 // --duration --mass-handover and the --plant-*-scale flags), through CLI11 as the programs
 // use it.
@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "tests/fuzz/fuzz_check.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace wt = windhover::tools;
 

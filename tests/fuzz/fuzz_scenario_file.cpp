@@ -1,4 +1,4 @@
-// libFuzzer target: the scenario-file parser (tools/scenario/scenario_file.hpp, TOML through
+// libFuzzer target: the scenario-file parser (tools/lib/scenario/scenario_file.hpp, TOML through
 // toml++; docs/scenario-format.md).
 //
 // The input is the file's text. Properties: the only exception is ScenarioFileError, and its
@@ -13,7 +13,7 @@
 #include <string_view>
 
 #include "tests/fuzz/fuzz_check.hpp"
-#include "tools/scenario/scenario_file.hpp"
+#include "tools/lib/scenario/scenario_file.hpp"
 
 namespace wt = windhover::tools;
 

@@ -15,6 +15,8 @@
 // 0 with the help on stdout and nothing on stderr; an accepted command line holds only values
 // in the documented ranges (finite durations, seeds, counts), per program below.
 #include <sys/stat.h>
+
+#include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +31,7 @@
 
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tools/campaign/options.hpp"
+#include "tools/lib/campaign/campaign_run.hpp"
 #include "tools/faultproxy/options.hpp"
 #include "tools/faults/options.hpp"
 #include "tools/pil/options.hpp"

@@ -1,4 +1,4 @@
-// libFuzzer target: the estimator weights file reader (tools/io/weights_file.hpp).
+// libFuzzer target: the estimator weights file reader (tools/lib/io/weights_file.hpp).
 //
 // The input is the file's text. Properties: no exception escapes; a refused file leaves the
 // output as it was and says why; an accepted one has finite parameters only, writes back
@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "tests/fuzz/fuzz_check.hpp"
-#include "tools/io/weights_file.hpp"
+#include "tools/lib/io/weights_file.hpp"
 
 namespace wt = windhover::tools;
 

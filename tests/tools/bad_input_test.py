@@ -110,7 +110,7 @@ def run_all(progs, work):
         if name in progs:
             check(name, progs[name], args, needle, work, inp, **kw)
 
-    # The flags every flying program takes (tools/cli/scenario_cli.cpp).
+    # The flags every flying program takes (tools/lib/cli/scenario_cli.cpp).
     scenario_cases = [
         (["--no-such-flag"], "--no-such-flag"),
         (["--duration", "abc"], "not a number"),

@@ -1,6 +1,6 @@
 // LockstepFlight (run_scenario's flight, with its task reachable before and after the run):
 // it flies once and leaves the task readable.
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 #include <gtest/gtest.h>
 

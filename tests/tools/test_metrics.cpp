@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "tools/campaign/campaign.hpp"
-#include "tools/runner/metrics.hpp"
+#include "tools/lib/campaign/campaign.hpp"
+#include "tools/lib/runner/metrics.hpp"
 
 namespace windhover::tools {
 namespace {

@@ -1,4 +1,4 @@
-// Output files appear only when complete (tools/io/output_file.hpp): the CSV log, the trace and
+// Output files appear only when complete (tools/lib/io/output_file.hpp): the CSV log, the trace and
 // the weights file are written under a temporary name and renamed by a successful close.
 #include <gtest/gtest.h>
 
@@ -7,10 +7,10 @@
 #include <string>
 
 #include "tests/tools/temp_path.hpp"
-#include "tools/io/csv_log.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/io/trace_writer.hpp"
-#include "tools/io/weights_file.hpp"
+#include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/io/trace_writer.hpp"
+#include "tools/lib/io/weights_file.hpp"
 
 namespace wt = windhover::tools;
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // The recorded-flight reader: it reads what windhover-sim --csv writes, value for value, and
 // refuses every malformed file with the file, line and cause.
-#include "tools/train/recorded_flight.hpp"
+#include "tools/lib/train/recorded_flight.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "tests/tools/temp_path.hpp"
-#include "tools/io/csv_log.hpp"
-#include "tools/runner/lockstep_flight.hpp"
+#include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
 
 namespace windhover::tools {
 namespace {

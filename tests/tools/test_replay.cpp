@@ -15,10 +15,10 @@
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "temp_path.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/io/trace_writer.hpp"
-#include "tools/replay/replay.hpp"
-#include "tools/replay/trace_header.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/io/trace_writer.hpp"
+#include "tools/lib/replay/replay.hpp"
+#include "tools/lib/io/trace_header.hpp"
 
 namespace windhover::tools {
 namespace {

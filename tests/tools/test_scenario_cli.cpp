@@ -1,6 +1,8 @@
-// The shared flying flags (tools/cli/scenario_cli.hpp): what the fuzz target fuzz_flying_cli
+// The shared flying flags (tools/lib/cli/scenario_cli.hpp): what the fuzz target fuzz_flying_cli
 // found, and the messages of refused numbers.
 #include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <deque>
@@ -11,7 +13,7 @@
 
 #include <unistd.h>
 
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace wt = windhover::tools;
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <string>
 
-#include "tools/campaign/campaign.hpp"
-#include "tools/scenario/scenario_file.hpp"
+#include "tools/lib/campaign/campaign.hpp"
+#include "tools/lib/scenario/scenario_file.hpp"
 
 namespace {
 

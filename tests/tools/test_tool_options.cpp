@@ -3,6 +3,8 @@
 // exiting.
 #include <gtest/gtest.h>
 
+#include <CLI/CLI.hpp>
+
 #include <string>
 #include <vector>
 

@@ -1,6 +1,6 @@
 // The training data windhover-train rebuilds from a recorded flight against the firmware's own
 // estimator bank: same periods, same tapped delay lines, same normalisation.
-#include "tools/train/training_set.hpp"
+#include "tools/lib/train/training_set.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@
 #include "firmware/can/esc_scaling.hpp"
 #include "firmware/control/mixer.hpp"
 #include "tests/tools/temp_path.hpp"
-#include "tools/io/csv_log.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/io/weights_file.hpp"
+#include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/io/weights_file.hpp"
 
 namespace windhover::tools {
 namespace {

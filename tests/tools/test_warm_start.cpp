@@ -12,10 +12,10 @@
 #include <ostream>
 
 #include "tests/tools/temp_path.hpp"
-#include "tools/io/csv_log.hpp"
-#include "tools/io/weights_file.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/train/training_set.hpp"
+#include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/io/weights_file.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/train/training_set.hpp"
 
 namespace windhover::tools {
 namespace {

@@ -1,6 +1,6 @@
 // The estimator weights file: exact round trip, and every malformed file refused with a message
 // that names the problem, leaving the caller's weights as they were.
-#include "tools/io/weights_file.hpp"
+#include "tools/lib/io/weights_file.hpp"
 
 #include <gtest/gtest.h>
 

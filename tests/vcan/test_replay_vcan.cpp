@@ -15,9 +15,9 @@
 #include "child_process.hpp"
 #include "vcan_test_util.hpp"
 #include "firmware/can/dronecan.hpp"
-#include "tools/io/candump_log.hpp"
-#include "tools/replay/replay.hpp"
-#include "tools/replay/trace_header.hpp"
+#include "tools/lib/io/candump_log.hpp"
+#include "tools/lib/replay/replay.hpp"
+#include "tools/lib/io/trace_header.hpp"
 
 namespace windhover {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
-#include "tools/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
 #include "vcan_test_util.hpp"
 
 namespace windhover {

@@ -25,8 +25,8 @@
 #include "firmware/control/period.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "sitl/esc.hpp"
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/io/candump_log.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/io/candump_log.hpp"
 
 namespace windhover {
 namespace {

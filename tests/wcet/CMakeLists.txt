@@ -12,7 +12,7 @@ set_tests_properties(wcet.host_json PROPERTIES LABELS "wcet" TIMEOUT 300)
 # The image is built in the cortex-m7 preset's tree (tools/test.sh builds that tree first; the
 # fixture configures and builds it when it is missing or stale).
 set(WCET_IMAGE ${PROJECT_SOURCE_DIR}/build-cortex-m7/bin/windhover-wcet-image.elf)
-add_test(NAME wcet.image_build COMMAND ${PROJECT_SOURCE_DIR}/tools/wcet/build-image.sh)
+add_test(NAME wcet.image_build COMMAND ${PROJECT_SOURCE_DIR}/tools/scripts/wcet/build-image.sh)
 set_tests_properties(wcet.image_build PROPERTIES LABELS "wcet;image" TIMEOUT 1200 FIXTURES_SETUP wcet_image)
 add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})

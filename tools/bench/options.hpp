@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "tools/cli/cli_parse.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
 
 namespace windhover::tools {
 

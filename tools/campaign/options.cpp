@@ -1,30 +1,18 @@
 #include "tools/campaign/options.hpp"
 
+#include <CLI/CLI.hpp>
+
+#include "tools/lib/campaign/campaign_run.hpp"
+
 #include <algorithm>
 #include <exception>
 #include <thread>
 
 #include "firmware/estimation/estimator_slot.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/scenario/names.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
-
-std::optional<Shard> parse_shard(const std::string& s) {
-  const auto slash = s.find('/');
-  if (slash == std::string::npos) return std::nullopt;
-  try {
-    std::size_t used = 0;
-    Shard sh;
-    sh.k = std::stoul(s.substr(0, slash), &used);
-    if (used != slash) return std::nullopt;
-    const std::string rest = s.substr(slash + 1);
-    sh.n = std::stoul(rest, &used);
-    if (used != rest.size() || sh.n < 1 || sh.k < 1 || sh.k > sh.n) return std::nullopt;
-    return sh;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
 
 CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptions& o) {
   CLI::App app{"windhover-campaign: fly scenarios x estimators x seeds and print the tables (the "
@@ -41,15 +29,14 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
                      "payload-step, payload-sine, wind-step, wind-sine")
           ->delimiter(',');
   auto* payload_opt = app.add_option("--payload", o.payload, "fly one custom experiment: payload none, step, sine")
-                          ->check(CLI::IsMember({"none", "step", "sine"}));
+                          ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)));
   auto* wind_opt = app.add_option("--wind", o.wind, "fly one custom experiment: wind none, step, sine")
-                       ->check(CLI::IsMember({"none", "step", "sine"}));
+                       ->check(CLI::IsMember(command_line_names(sitl::kWindProfiles)));
   auto* estimators_opt = app.add_option("--estimators", o.estimators,
                                         "estimators to fly, comma separated (default: each file's [campaign] "
                                         "list, else all of them)")
                              ->delimiter(',')
-                             ->check(CLI::IsMember(std::vector<std::string>(estimation::kModeNames.begin(),
-                                                                             estimation::kModeNames.end())))
+                             ->check(CLI::IsMember(names_of(estimation::kModeNames)))
                              ->capture_default_str();
   auto* seeds_opt = app.add_option("--seeds", o.seeds,
                                    "seeds 1..N: the wind noise and the networks' initial weights (default: "

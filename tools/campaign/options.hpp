@@ -8,17 +8,9 @@
 #include <vector>
 
 #include "sitl/airframe.hpp"
-#include "tools/cli/cli_parse.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
 
 namespace windhover::tools {
-
-struct Shard {
-  std::size_t k = 1;  ///< 1-based
-  std::size_t n = 1;
-};
-
-/// "K/N" with 1 <= K <= N, else nothing.
-std::optional<Shard> parse_shard(const std::string& s);
 
 struct CampaignOptions {
   std::vector<std::string> files;

@@ -1,11 +1,6 @@
-# windhover-faultproxy: seeded faults between two SocketCAN interfaces (docs/faults.md).
-# The relay runs on any hal::CanPort (unit-tested on the in-memory bus, tests/unit); the command
-# line is parsed apart from the sockets (tests/fuzz fuzzes it).
-add_library(windhover_faultproxy_relay STATIC relay.cpp)
-target_include_directories(windhover_faultproxy_relay PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_faultproxy_relay PUBLIC windhover_faults windhover_hal_api windhover_can
-  windhover_failsafe_summary nlohmann_json::nlohmann_json PRIVATE windhover_warnings)
-
+# windhover-faultproxy: seeded faults between two SocketCAN interfaces (docs/faults.md). The
+# relay is tools/lib/faults; the command line is parsed apart from the sockets (tests/fuzz
+# fuzzes it).
 add_library(windhover_faultproxy_options STATIC options.cpp)
 target_link_libraries(windhover_faultproxy_options PUBLIC windhover_cli_faults windhover_faultproxy_relay
   PRIVATE windhover_warnings)

@@ -2,7 +2,7 @@
 // from the flight controller's side to the plant's and back, through the seeded fault layer
 // (sitl::FaultInjector) that windhover-sim and the fc/plant processes use in-process. The
 // relay, its flight time and its exit are FaultRelay's and run_relay's
-// (tools/faultproxy/relay.hpp); here: the flags, the two sockets, waiting on both, the summary.
+// (tools/lib/faults/relay.hpp); here: the flags, the two sockets, waiting on both, the summary.
 #include <nlohmann/json.hpp>
 #include <poll.h>
 
@@ -15,12 +15,12 @@
 #include <string>
 
 #include "hal/socketcan/socketcan_port.hpp"
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/canproc/rt_timing.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/rt_timing.hpp"
 #include "tools/faultproxy/options.hpp"
-#include "tools/faultproxy/relay.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/runner/failsafe_summary.hpp"
+#include "tools/lib/faults/relay.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/runner/failsafe_summary.hpp"
 
 namespace wt = windhover::tools;
 namespace sc = windhover::hal::socketcan;

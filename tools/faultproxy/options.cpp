@@ -1,7 +1,9 @@
 #include "tools/faultproxy/options.hpp"
 
-#include "tools/cli/checks.hpp"
-#include "tools/cli/fault_cli.hpp"
+#include <CLI/CLI.hpp>
+
+#include "tools/lib/cli/checks.hpp"
+#include "tools/lib/cli/fault_cli.hpp"
 
 namespace windhover::tools {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "sitl/fault_spec.hpp"
-#include "tools/cli/cli_parse.hpp"
-#include "tools/faultproxy/relay.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/faults/relay.hpp"
 
 namespace windhover::tools {
 

@@ -3,5 +3,5 @@ add_library(windhover_faults_options STATIC options.cpp)
 target_link_libraries(windhover_faults_options PUBLIC windhover_cli PRIVATE windhover_warnings)
 
 add_executable(windhover-faults main.cpp)
-target_link_libraries(windhover-faults PRIVATE windhover_faults_options windhover_runner windhover_cli CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(windhover-faults PRIVATE windhover_faults_options windhover_fault_campaign nlohmann_json::nlohmann_json
   windhover_warnings)

@@ -1,8 +1,11 @@
 #include "tools/faults/options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/fault_spec.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/scenario/names.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
 
@@ -47,10 +50,10 @@ CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& 
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   app.add_option("--estimator", o.estimator, "nominal, neuro or oracle")
-      ->check(CLI::IsMember({"nominal", "neuro", "oracle"}))
+      ->check(CLI::IsMember(names_of(estimation::kModeNames)))
       ->capture_default_str();
   app.add_option("--payload", o.payload, "payload profile: none, step, sine")
-      ->check(CLI::IsMember({"none", "step", "sine"}))
+      ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "flight time [s]")
       ->check(finite_range(0.01, 3600.0))

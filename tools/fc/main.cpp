@@ -3,7 +3,7 @@
 // RawCommands and NodeStatus back.
 //
 // Flags, wiring and the summary; when to step (lockstep or realtime) is FcDriver's
-// (tools/canproc/fc_driver.hpp), the port, log and process set-up open_process_bus's.
+// (tools/lib/canproc/fc_driver.hpp), the port, log and process set-up open_process_bus's.
 
 #include <nlohmann/json.hpp>
 
@@ -12,15 +12,15 @@
 #include <string>
 
 #include "firmware/app/flight_task.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/canproc/fc_driver.hpp"
-#include "tools/canproc/socket_process.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/fc_driver.hpp"
+#include "tools/lib/canproc/socket_process.hpp"
 #include "tools/fc/options.hpp"
-#include "tools/io/weights_file.hpp"
-#include "tools/runner/scenario.hpp"
-#include "tools/canproc/fault_link.hpp"
-#include "tools/runner/failsafe_summary.hpp"
+#include "tools/lib/io/weights_file.hpp"
+#include "tools/lib/scenario/scenario.hpp"
+#include "tools/lib/canproc/fault_link.hpp"
+#include "tools/lib/runner/failsafe_summary.hpp"
 
 namespace wt = windhover::tools;
 using windhover::app::FlightTask;
@@ -31,14 +31,6 @@ constexpr const char* kProgram = "windhover-fc";
 constexpr int kExitSetup = 2;       // bad interface, unwritable log
 constexpr int kExitNoPlant = 1;     // no sensor snapshot within --start-timeout
 
-nlohmann::json flight_counters_json(const windhover::app::FlightCounters& c) {
-  return {{"snapshots", c.snapshots},           {"missed_snapshots", c.missed_snapshots},
-          {"rejected_frames", c.rejected_frames}, {"foreign_frames", c.foreign_frames},
-          {"tilt_singular", c.tilt_singular},   {"roll_guarded", c.roll_guarded},
-          {"pitch_guarded", c.pitch_guarded},   {"saturated_rotors", c.saturated_rotors},
-          {"clipped_commands", c.clipped_commands}, {"send_failures", c.send_failures},
-          {"status_frames", c.status_frames}};
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -109,7 +101,7 @@ int main(int argc, char** argv) {
   const bool log_ok = bus.close_log(kProgram, s.proc);
   j["exit"] = wt::to_string(why);
   j["steps"] = steps;
-  j["flight"] = flight_counters_json(fc.counters());
+  j["flight"] = wt::flight_counters_json(fc.counters());
   j["failsafe"] = wt::failsafe_json(fc.guard().failsafe(), fc.guard().counters());
   if (!scenario.faults.empty()) {
     j["faults"] = wt::fault_specs_json(scenario.faults);

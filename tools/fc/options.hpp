@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/canproc/fc_driver.hpp"
-#include "tools/cli/cli_parse.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/fc_driver.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools {
 

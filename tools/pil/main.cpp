@@ -9,11 +9,12 @@
 #include <memory>
 #include <string>
 
-#include "tools/io/output_file.hpp"
+#include "tools/lib/io/output_file.hpp"
 #include "tools/pil/options.hpp"
-#include "tools/io/trace_writer.hpp"
-#include "tools/pil/pil_flight.hpp"
-#include "tools/runner/summary.hpp"
+#include "tools/lib/io/trace_writer.hpp"
+#include "tools/lib/pil/image_path.hpp"
+#include "tools/lib/pil/pil_flight.hpp"
+#include "tools/lib/runner/summary.hpp"
 
 namespace wt = windhover::tools;
 
@@ -67,7 +68,7 @@ nlohmann::json compare_json(const wt::PilResult& pil, const wt::RunResult& sitl,
 
 int main(int argc, char** argv) {
   wt::PilOptions o;
-  if (const wt::CliParse p = wt::parse_pil_options(argc, argv, WINDHOVER_DEFAULT_IMAGE, o); !p.run) {
+  if (const wt::CliParse p = wt::parse_pil_options(argc, argv, wt::default_image_path("cortex-m7", wt::ImageKind::kFlight), o); !p.run) {
     return wt::finish(p);
   }
   const wt::Scenario& sc = o.scenario;

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "tools/cli/cli_parse.hpp"
-#include "tools/pil/qemu_process.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/pil/qemu_process.hpp"
+#include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools {
 

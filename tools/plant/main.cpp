@@ -5,7 +5,7 @@
 // flying (falling) on its own when the flight controller dies.
 //
 // Flags, wiring and the summary; when to publish, apply and integrate (lockstep or realtime) is
-// PlantDriver's (tools/canproc/plant_driver.hpp), the port, log and process set-up
+// PlantDriver's (tools/lib/canproc/plant_driver.hpp), the port, log and process set-up
 // open_process_bus's.
 
 #include <nlohmann/json.hpp>
@@ -17,14 +17,14 @@
 
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/plant_node.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/canproc/fault_link.hpp"
-#include "tools/canproc/plant_driver.hpp"
-#include "tools/canproc/socket_process.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/fault_link.hpp"
+#include "tools/lib/canproc/plant_driver.hpp"
+#include "tools/lib/canproc/socket_process.hpp"
 #include "tools/plant/options.hpp"
-#include "tools/runner/plant_rig.hpp"
-#include "tools/runner/summary.hpp"
+#include "tools/lib/runner/plant_rig.hpp"
+#include "tools/lib/runner/summary.hpp"
 
 namespace wt = windhover::tools;
 

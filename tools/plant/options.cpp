@@ -1,6 +1,8 @@
 #include "tools/plant/options.hpp"
 
-#include "tools/cli/scenario_cli.hpp"
+#include <CLI/CLI.hpp>
+
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
 

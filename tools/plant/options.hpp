@@ -2,10 +2,10 @@
 // parser can be tested and fuzzed on its own (tests/fuzz/fuzz_tool_cli.cpp).
 #pragma once
 
-#include "tools/canproc/bus_setup.hpp"
-#include "tools/canproc/plant_driver.hpp"
-#include "tools/cli/cli_parse.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/plant_driver.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools {
 

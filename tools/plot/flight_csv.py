@@ -1,4 +1,4 @@
-"""The reader of a windhover-sim --csv flight log (tools/io/csv_log.cpp) that the plot scripts
+"""The reader of a windhover-sim --csv flight log (tools/lib/io/csv_log.cpp) that the plot scripts
 share: the named columns as lists of floats, every refusal a CsvError naming the file, the line
 and the cause."""
 

@@ -6,7 +6,7 @@
                                                           estimate, under wind (Fig. 19)
   plot_estimates.py stats FLIGHT.csv [--from S] [--to S]  the means docs/figures.md quotes (JSON)
 
-FLIGHT.csv is the per-tick log of `windhover-sim --csv` (tools/io/csv_log.cpp). A missing
+FLIGHT.csv is the per-tick log of `windhover-sim --csv` (tools/lib/io/csv_log.cpp). A missing
 or malformed file is refused with one line naming the file, line and cause, and exit code 2.
 Run with Debian's /usr/bin/python3 and python3-matplotlib (tools/setup-deps.sh installs it).
 """

@@ -12,7 +12,7 @@
       one plot with every flight (e.g. nominal, neuro, oracle): KIND is path3d, error, xyz,
       mass or wind.
 
-FLIGHT.csv is the per-tick log of `windhover-sim --csv` (tools/io/csv_log.cpp). A missing or
+FLIGHT.csv is the per-tick log of `windhover-sim --csv` (tools/lib/io/csv_log.cpp). A missing or
 malformed file is refused with one line naming the file, line and cause, and exit code 2.
 The images are deterministic (no dates in the metadata). Debian's /usr/bin/python3 with
 python3-matplotlib (tools/setup-deps.sh).

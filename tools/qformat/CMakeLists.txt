@@ -6,4 +6,4 @@ add_library(windhover_qformat_options STATIC options.cpp)
 target_link_libraries(windhover_qformat_options PUBLIC windhover_cli_core PRIVATE windhover_warnings)
 
 add_executable(windhover-qformat main.cpp)
-target_link_libraries(windhover-qformat PRIVATE windhover_qformat_options windhover_math CLI11::CLI11 windhover_warnings)
+target_link_libraries(windhover-qformat PRIVATE windhover_qformat_options windhover_report windhover_cli_core windhover_warnings)

@@ -1,6 +1,8 @@
 #include "tools/qformat/options.hpp"
 
-#include "tools/cli/checks.hpp"
+#include <CLI/CLI.hpp>
+
+#include "tools/lib/cli/checks.hpp"
 
 namespace windhover::tools {
 

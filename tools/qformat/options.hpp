@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "tools/cli/cli_parse.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
 
 namespace windhover::tools {
 

@@ -1,5 +1,7 @@
 #include "tools/replay/options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 
 namespace windhover::tools {
@@ -11,6 +13,17 @@ constexpr int kExitBadTrace = 2;
 
 bool ReplayToolOptions::is_given(const std::string& flag) const {
   return std::find(given.begin(), given.end(), flag) != given.end();
+}
+
+void override_given_flags(const ReplayToolOptions& o, ScenarioFlags& flags) {
+  const ScenarioFlags& cli = o.flags;
+  if (o.is_given("--trajectory")) flags.trajectory = cli.trajectory;
+  if (o.is_given("--payload")) flags.payload = cli.payload;
+  if (o.is_given("--wind")) flags.wind = cli.wind;
+  if (o.is_given("--estimator")) flags.estimator = cli.estimator;
+  if (o.is_given("--esc")) flags.esc = cli.esc;
+  if (o.is_given("--seed")) flags.seed = cli.seed;
+  if (o.is_given("--duration")) flags.duration_s = cli.duration_s;
 }
 
 CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptions& o) {
@@ -54,7 +67,7 @@ CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptio
       ->capture_default_str();
   app.add_option("--image", o.image_path,
                  "the flight image for --target (default: build-cortex-m7/bin/windhover-fw.elf, or "
-                 "build-cortex-m4f/... for cortex-m4f, in the source tree)");
+                 "build-cortex-m4f/... for cortex-m4f, beside this build)");
   app.add_option("--qemu", o.qemu.qemu, "the QEMU system emulator for --target")->capture_default_str();
   app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
       ->check(finite_range(0.1, 600.0))

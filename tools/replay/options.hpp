@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/cli_parse.hpp"
-#include "tools/cli/scenario_cli.hpp"
-#include "tools/pil/qemu_process.hpp"
-#include "tools/replay/replay.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
+#include "tools/lib/pil/qemu_process.hpp"
+#include "tools/lib/replay/replay.hpp"
 
 namespace windhover::tools {
 
@@ -29,6 +29,9 @@ struct ReplayToolOptions {
   std::vector<std::string> given;
   [[nodiscard]] bool is_given(const std::string& flag) const;
 };
+
+/// The scenario flags given on o's command line written over flags (read from the trace's header).
+void override_given_flags(const ReplayToolOptions& o, ScenarioFlags& flags);
 
 /// Parses windhover-replay's argv into o; nothing is printed, nothing exits, nothing throws.
 /// Bad arguments exit 2 like a bad trace (CLI11's own codes are 100 and up); --help exits 0.

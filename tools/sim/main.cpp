@@ -9,15 +9,15 @@
 #include <system_error>
 #include <vector>
 
-#include "tools/io/csv_log.hpp"
-#include "tools/io/output_file.hpp"
-#include "tools/runner/lockstep_flight.hpp"
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 #include "tools/sim/options.hpp"
-#include "tools/runner/summary.hpp"
-#include "tools/io/trace_writer.hpp"
-#include "tools/io/weights_file.hpp"
-#include "tools/replay/trace_header.hpp"
+#include "tools/lib/runner/summary.hpp"
+#include "tools/lib/io/trace_writer.hpp"
+#include "tools/lib/io/weights_file.hpp"
+#include "tools/lib/io/trace_header.hpp"
 
 namespace wt = windhover::tools;
 

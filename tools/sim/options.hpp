@@ -4,13 +4,13 @@
 
 #include <string>
 
-#include "tools/cli/cli_parse.hpp"
-#include "tools/runner/scenario.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools {
 
 struct SimOptions {
-  Scenario scenario;  ///< the scenario flags (tools/cli/scenario_cli.hpp) as a flight
+  Scenario scenario;  ///< the scenario flags (tools/lib/cli/scenario_cli.hpp) as a flight
   std::string csv_path;
   std::string trace_path;
   bool json = false;

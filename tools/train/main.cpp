@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "tools/io/output_file.hpp"
-#include "tools/io/weights_file.hpp"
+#include "tools/lib/io/output_file.hpp"
+#include "tools/lib/io/weights_file.hpp"
 #include "tools/train/options.hpp"
-#include "tools/train/recorded_flight.hpp"
-#include "tools/train/training_set.hpp"
+#include "tools/lib/train/recorded_flight.hpp"
+#include "tools/lib/train/training_set.hpp"
 
 namespace wt = windhover::tools;
 using nlohmann::json;

@@ -1,8 +1,10 @@
 #include "tools/train/options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
 
-#include "tools/cli/scenario_cli.hpp"
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/cli_parse.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
 
 namespace windhover::tools {
 

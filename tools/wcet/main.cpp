@@ -3,65 +3,20 @@
 // host (monotonic clock) or on the Cortex-M7 image in QEMU (instruction counts).
 #include <nlohmann/json.hpp>
 
-#include <valgrind/callgrind.h>
-
 #include <cstdio>
 #include <string>
 
+#include "tools/lib/timing/callgrind_tick.hpp"
+#include "tools/lib/timing/host_report.hpp"
+#include "tools/lib/timing/host_timing.hpp"
+#include "tools/lib/timing/replay.hpp"
+#include "tools/lib/timing/stream.hpp"
+#include "tools/lib/timing/target.hpp"
 #include "tools/wcet/options.hpp"
-#include "tools/wcet/host_timing.hpp"
-#include "tools/wcet/replay.hpp"
-#include "tools/wcet/stream.hpp"
-#include "tools/wcet/target.hpp"
 
 namespace wt = windhover::tools;
 namespace ww = windhover::tools::wcet;
 namespace hal = windhover::hal;
-
-namespace {
-
-/// Under callgrind: one dump per stage of one tick (the dumps' totals are its instructions).
-class CallgrindProbe final : public ww::CountingProbe {
- public:
-  void begin_tick() noexcept override {
-    CountingProbe::begin_tick();
-    CALLGRIND_ZERO_STATS;
-    CALLGRIND_TOGGLE_COLLECT;
-    current_ = -1;
-  }
-  void enter(hal::Stage s) noexcept override {
-    dump();
-    current_ = static_cast<int>(s);
-    CountingProbe::enter(s);
-  }
-  void end_tick() noexcept override {
-    dump();
-    CALLGRIND_TOGGLE_COLLECT;
-  }
-
- private:
-  void dump() noexcept {
-    if (current_ < 0) {
-      CALLGRIND_ZERO_STATS;
-      return;
-    }
-    const std::string tag = "stage:" + std::string(hal::name(static_cast<hal::Stage>(current_)));
-    CALLGRIND_DUMP_STATS_AT(tag.c_str());
-  }
-  int current_ = -1;
-};
-
-nlohmann::json summary_json(const ww::Summary& s, const char* suffix) {
-  nlohmann::json j;
-  j[std::string("min") + suffix] = s.min;
-  j[std::string("median") + suffix] = s.median;
-  j[std::string("p99") + suffix] = s.p99;
-  j[std::string("p999") + suffix] = s.p999;
-  j[std::string("max") + suffix] = s.max;
-  return j;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   ww::WcetOptions o;
@@ -98,15 +53,7 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(k), stream.ticks.size());
       return 2;
     }
-    CallgrindProbe probe;
-    ww::ReplayOptions opt;
-    opt.first_tick = k;
-    opt.last_tick = k;
-    CALLGRIND_START_INSTRUMENTATION;
-    std::string phase;
-    (void)ww::replay(scfg, stream, &probe, &probe, opt,
-                     [&phase](std::uint64_t, const ww::TickPhase& p) { phase = ww::describe(p); });
-    CALLGRIND_STOP_INSTRUMENTATION;
+    const std::string phase = ww::callgrind_tick(scfg, stream, k);
     std::printf("tick %llu: %s\n", static_cast<unsigned long long>(k), phase.c_str());
     return 0;
   }
@@ -141,76 +88,16 @@ int main(int argc, char** argv) {
   }
 
   if (!histogram_path.empty()) {
-    std::FILE* f = std::fopen(histogram_path.c_str(), "w");
-    if (f == nullptr) {
+    if (!ww::write_histogram_csv(histogram_path, table, phases)) {
       std::fprintf(stderr, "windhover-wcet: cannot write --histogram %s\n", histogram_path.c_str());
       return 2;
     }
-    std::fprintf(f, "tick,us,phase\n");
-    for (std::size_t i = 0; i < table.tick.size(); ++i) {
-      std::fprintf(f, "%llu,%.3f,\"%s\"\n", static_cast<unsigned long long>(table.tick_index[i]), table.tick[i],
-                   phases[i].c_str());
-    }
-    std::fclose(f);
   }
 
-  const ww::Summary all = ww::summarize(table.tick);
   if (json) {
-    nlohmann::json j;
-    j["target"] = "host";
-    j["ticks"] = all.n;
-    j["min_us"] = all.min;
-    j["median_us"] = all.median;
-    j["p99_us"] = all.p99;
-    j["p999_us"] = all.p999;
-    j["max_us"] = all.max;
-    j["worst_tick"] = table.worst_tick;
-    j["worst_phase"] = table.worst_phase;
-    nlohmann::json stages = nlohmann::json::object();
-    for (std::size_t i = 0; i < hal::kStageCount; ++i) {
-      const ww::Summary s = ww::summarize(table.stage[i]);
-      nlohmann::json js = summary_json(s, "_us");
-      js["ticks"] = s.n;
-      js["in_worst_tick_us"] = table.worst_stages[i];
-      stages[std::string(hal::kStageNames[i])] = js;
-    }
-    j["stages"] = stages;
-    const ww::Summary lat = ww::summarize(table.latency);
-    nlohmann::json jl = summary_json(lat, "_us");
-    jl["worst_tick"] = table.worst_latency_tick;
-    j["command_latency"] = jl;
-    std::printf("%s\n", j.dump().c_str());
-    return 0;
+    std::printf("%s\n", ww::host_timing_json(table).dump().c_str());
+  } else {
+    ww::print_host_timing(stdout, table, stream, cold, rt, pacer.describe());
   }
-
-  std::printf("windhover-wcet --target host: %llu ticks of %zu episodes%s\n",
-              static_cast<unsigned long long>(all.n), stream.episodes.size(), cold ? " (cold cache)" : "");
-  for (const std::string& line : rt) std::printf("  %s\n", line.c_str());
-  std::printf("  %s\n", pacer.describe().c_str());
-  std::printf("replay: every rotor command equals the recording's\n");
-  std::printf("tick [us]: min %.2f  median %.2f  p99 %.2f  p99.9 %.2f  max %.2f\n", all.min, all.median,
-              all.p99, all.p999, all.max);
-  std::printf("worst tick %llu: %s\n", static_cast<unsigned long long>(table.worst_tick), table.worst_phase.c_str());
-  const ww::Summary lat = ww::summarize(table.latency);
-  std::printf("command latency [us] (the tick up to the rotor command and NodeStatus; learning runs after it): "
-              "median %.2f  p99.9 %.2f  max %.2f (tick %llu)\n",
-              lat.median, lat.p999, lat.max, static_cast<unsigned long long>(table.worst_latency_tick));
-  std::printf("\n%-18s %8s %9s %9s %9s %9s %12s\n", "stage [us]", "ticks", "median", "p99", "p99.9", "max",
-              "worst tick");
-  for (std::size_t i = 0; i < hal::kStageCount; ++i) {
-    const ww::Summary s = ww::summarize(table.stage[i]);
-    std::printf("%-18s %8llu %9.2f %9.2f %9.2f %9.2f %12.2f\n", std::string(hal::kStageNames[i]).c_str(),
-                static_cast<unsigned long long>(s.n), s.median, s.p99, s.p999, s.max, table.worst_stages[i]);
-  }
-  std::printf("\n%-28s %8s %9s %9s %9s %10s\n", "phase [us]", "ticks", "median", "p99.9", "max", "worst at");
-  for (std::size_t c = 0; c < ww::kPhaseCategoryCount; ++c) {
-    const ww::Summary s = ww::summarize(table.by_phase[c]);
-    std::printf("%-28s %8llu %9.2f %9.2f %9.2f %10llu\n",
-                std::string(ww::name(static_cast<ww::PhaseCategory>(c))).c_str(),
-                static_cast<unsigned long long>(s.n), s.median, s.p999, s.max,
-                static_cast<unsigned long long>(table.worst_in_phase[c]));
-  }
-  std::printf("\nhistogram of the tick time:\n");
-  for (const std::string& line : ww::histogram(table.tick, "us")) std::printf("%s\n", line.c_str());
   return 0;
 }

@@ -1,6 +1,8 @@
 #include "tools/wcet/options.hpp"
 
-#include "tools/cli/scenario_cli.hpp"
+#include <CLI/CLI.hpp>
+
+#include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools::wcet {
 
@@ -53,7 +55,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   app.add_option("--callgrind-tick", o.callgrind_tick,
                  "host: run tick K alone under callgrind's collection, one dump per stage "
                  "(run inside valgrind --tool=callgrind --collect-atstart=no --instr-atstart=no; "
-                 "tools/wcet/callgrind-tick.sh does it)");
+                 "tools/scripts/wcet/callgrind-tick.sh does it)");
   app.add_option("--batch-units", sched.batch_units_per_tick,
                  "offline training units per tick (0: the bank's default, 4)")
       ->check(CLI::Range(0, 1000));

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "tools/cli/cli_parse.hpp"
-#include "tools/runner/scenario.hpp"
-#include "tools/wcet/stream.hpp"
-#include "tools/wcet/target.hpp"
+#include "tools/lib/cli/cli_parse.hpp"
+#include "tools/lib/scenario/scenario.hpp"
+#include "tools/lib/timing/stream.hpp"
+#include "tools/lib/timing/target.hpp"
 
 namespace windhover::tools::wcet {
 

@@ -1,6 +1,6 @@
 // windhover-libm-probe: evaluates the libm functions the flight task calls (tanh, exp, sin,
 // cos, asin, sqrt) on the Cortex-M7 image's C library (newlib) for arguments read from a host
-// file, so that tools/wcet/libm_compare.py can set them bit for bit against the host's (glibc).
+// file, so that tools/scripts/wcet/libm_compare.py can set them bit for bit against the host's (glibc).
 // Semihosting command line: "ARGS_FILE RESULTS_FILE"; ARGS_FILE holds little-endian doubles,
 // RESULTS_FILE gets six doubles per argument in the order above.
 #include <cmath>

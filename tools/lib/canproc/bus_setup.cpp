@@ -1,0 +1,89 @@
+#include "tools/lib/canproc/bus_setup.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/lib/canproc/tick_done.hpp"
+
+#include <cstdio>
+
+#include "firmware/can/dronecan.hpp"
+#include "firmware/can/signal_table.hpp"
+
+namespace windhover::tools {
+namespace {
+
+namespace dc = can::dronecan;
+using hal::socketcan::Filter;
+
+// Type ID and service bit of a DroneCAN message ID: any priority, any source node.
+constexpr std::uint32_t kAnySourceMask = 0x00FFFF80u;
+// Type ID, service bit and source node: any priority.
+constexpr std::uint32_t kOneSourceMask = 0x00FFFFFFu;
+
+static_assert(can::kIdSensPosXy == 0x100 && can::kSensorFrameCount == 8,
+              "the sensor filter assumes the snapshot is 0x100..0x107");
+static_assert(can::kIdSimTruthMass == 0x1F0 && can::kTruthFrameCount == 2,
+              "the truth filter assumes 0x1F0..0x1F1");
+
+void add_sensor_and_truth(std::vector<Filter>& f) {
+  f.push_back({can::kIdSensPosXy, 0x7F8u, false});     // 0x100..0x107
+  f.push_back({can::kIdSimTruthMass, 0x7FEu, false});  // 0x1F0..0x1F1
+}
+
+}  // namespace
+
+void add_process_flags(CLI::App& app, ProcessFlags& fl) {
+  app.add_option("--iface", fl.iface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
+      ->capture_default_str();
+  app.add_option("--mode", fl.mode,
+                 "lockstep: one tick per sensor snapshot/rotor command exchange, deterministic; "
+                 "realtime: fixed 10 ms periods on the wall clock")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--log", fl.log_path,
+                 "write every frame this process sees or sends to FILE, candump -l format, "
+                 "kernel timestamps");
+  app.add_flag("--json", fl.json, "print one JSON summary object on stdout");
+}
+
+std::vector<Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames) {
+  std::vector<Filter> f;
+  add_sensor_and_truth(f);
+  if (own_frames) {
+    f.push_back({dc::message_id(0, dc::kRawCommandTypeId, node_id), kOneSourceMask, true});
+    f.push_back({dc::message_id(0, dc::kNodeStatusTypeId, node_id), kOneSourceMask, true});
+  }
+  return f;
+}
+
+std::vector<Filter> plant_filters(bool own_frames) {
+  std::vector<Filter> f;
+  f.push_back({dc::message_id(0, dc::kRawCommandTypeId, 0), kAnySourceMask, true});
+  f.push_back({dc::message_id(0, dc::kNodeStatusTypeId, 0), kAnySourceMask, true});
+  f.push_back({kTickDoneId, 0x7FF, false});  // from windhover-faultproxy, lockstep
+  if (own_frames) add_sensor_and_truth(f);
+  return f;
+}
+
+nlohmann::json port_json(const hal::socketcan::PortStats& s) {
+  return {{"frames_sent", s.frames_sent},
+          {"frames_received", s.frames_received},
+          {"own_frames_seen", s.own_frames_seen},
+          {"send_queue_full", s.send_queue_full},
+          {"send_errors", s.send_errors},
+          {"send_refused_bus_off", s.send_refused_bus_off},
+          {"error_frames", s.error_frames},
+          {"bus_off_events", s.bus_off_events},
+          {"bus_off", s.bus_off},
+          {"restarts", s.restarts},
+          {"controller_problems", s.controller_problems},
+          {"protocol_errors", s.protocol_errors},
+          {"other_errors", s.other_errors},
+          {"kernel_drops", s.kernel_drops},
+          {"malformed", s.malformed},
+          {"receive_errors", s.receive_errors}};
+}
+
+}  // namespace windhover::tools

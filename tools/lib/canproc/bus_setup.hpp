@@ -1,0 +1,42 @@
+// What windhover-fc and windhover-plant share about the bus: the flags every two-process
+// program takes, the receive filters of each side, and the port statistics in the summary.
+#pragma once
+
+#include "tools/lib/cli/cli_fwd.hpp"
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/socketcan/socketcan_port.hpp"
+
+namespace windhover::tools {
+
+enum class ProcessMode : std::uint8_t { kLockstep, kRealtime };
+
+struct ProcessFlags {
+  std::string iface = "vcan0";
+  std::string mode = "lockstep";
+  std::string log_path;  ///< candump-format log of the traffic the process sees; empty: none
+  bool json = false;
+  [[nodiscard]] ProcessMode process_mode() const noexcept {
+    return mode == "realtime" ? ProcessMode::kRealtime : ProcessMode::kLockstep;
+  }
+};
+
+/// --iface, --mode {lockstep,realtime}, --log FILE, --json.
+void add_process_flags(CLI::App& app, ProcessFlags& flags);
+
+/// Filters of the flight controller: sensor snapshot 0x100..0x107, truth 0x1F0..0x1F1, and,
+/// when it logs, its own RawCommand and NodeStatus (own frames pass the filters too).
+std::vector<hal::socketcan::Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames);
+/// Filters of the plant: RawCommand and NodeStatus from any node (an ESC obeys whoever
+/// commands it; the heartbeat tells whether the flight controller lives), a fault proxy's
+/// SIM_TICK_DONE (tools/lib/canproc/tick_done.hpp), and, when it logs,
+/// its own sensor and truth frames.
+std::vector<hal::socketcan::Filter> plant_filters(bool own_frames);
+
+nlohmann::json port_json(const hal::socketcan::PortStats& stats);
+
+}  // namespace windhover::tools

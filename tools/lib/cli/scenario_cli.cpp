@@ -1,0 +1,116 @@
+#include "tools/lib/cli/scenario_cli.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "tools/lib/scenario/names.hpp"
+#include "tools/lib/scenario/scenario_file.hpp"
+#include "tools/lib/cli/fault_cli.hpp"
+
+namespace windhover::tools {
+
+void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
+  app.add_option("--scenario", f.scenario_file,
+                 "scenario file (TOML, docs/scenario-format.md); the flags below override it")
+      ->check(file_name())
+      ->check([&f](const std::string& path) {
+        try {
+          f.from_file = load_scenario_file(path).scenario;
+          return std::string();
+        } catch (const ScenarioFileError& e) {
+          return std::string(e.what());
+        }
+      });
+  std::vector<std::string> trajectory_names;
+  for (trajectory::Kind k : trajectory::kAllKinds) trajectory_names.emplace_back(trajectory::name(k));
+  app.add_option("--trajectory", f.trajectory, "reference trajectory, eqs. (25)-(30)")
+      ->check(CLI::IsMember(trajectory_names))
+      ->capture_default_str();
+  app.add_option("--payload", f.payload, "payload profile: none, step (34), sine (35)")
+      ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)))
+      ->capture_default_str();
+  app.add_option("--wind", f.wind,
+                 "wind profile: none, step (4 s onset, 10 dB noise), sine (44); see docs/model.md")
+      ->check(CLI::IsMember(command_line_names(sitl::kWindProfiles)))
+      ->capture_default_str();
+  app.add_option("--estimator", f.estimator,
+                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators), "
+                 "dob (a disturbance observer per axis), rls (recursive least squares with "
+                 "forgetting) or oracle (true values from the plant); docs/estimators.md")
+      ->check(CLI::IsMember(names_of(estimation::kModeNames)))
+      ->capture_default_str();
+  app.add_option("--esc", f.esc,
+                 "ESC model: reversible (the paper's unconstrained u1..u4) or forward-only")
+      ->check(CLI::IsMember({"reversible", "forward-only"}))
+      ->capture_default_str();
+  app.add_option("--seed", f.seed, "seed of the stochastic models (the wind noise)")
+      ->transform(whole_number(0, UINT64_MAX))
+      ->capture_default_str();
+  app.add_option("--duration", f.duration_s, "flight time [s]")
+      ->check(finite_range(0.01, 3600.0))
+      ->capture_default_str();
+  app.add_option("--mass-handover", f.mass_handover,
+                 "on: the Z integrator is handed over bumplessly when the trained mass estimate "
+                 "takes over from the nominal mass (or gives back), for a vehicle whose mass is "
+                 "not known exactly; off: the paper's law as printed")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  add_fault_flag(app, f.faults, "replaces a scenario file's faults");
+  for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
+                           "--mass-handover", "--fault"}) {
+    f.options[flag] = app.get_option(flag);
+  }
+  add_plant_flags(app, f.plant_scale);
+  for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
+                           "--plant-drag-scale", "--plant-arm-scale"}) {
+    f.options[flag] = app.get_option(flag);
+  }
+}
+
+void add_plant_flags(CLI::App& app, sitl::AirframeScale& s) {
+  const auto factor = [&](const char* name, double& v, const char* what) {
+    app.add_option(name, v,
+                   std::string("true plant: ") + what +
+                       " times this factor; the firmware still believes its own value")
+        ->check(finite_range(0.05, 20.0))
+        ->capture_default_str();
+  };
+  factor("--plant-mass-scale", s.mass, "mass m (without payload)");
+  factor("--plant-inertia-scale", s.inertia, "moments of inertia Ix, Iy, Iz");
+  factor("--plant-thrust-scale", s.thrust, "rotor thrust coefficient b");
+  factor("--plant-drag-scale", s.drag, "rotor drag coefficient d");
+  factor("--plant-arm-scale", s.arm, "arm length l");
+}
+
+Scenario to_scenario(const ScenarioFlags& f) {
+  Scenario sc = f.from_file.value_or(Scenario{});
+  // Without a file every flag applies (its default included); with one, only the flags given.
+  auto given = [&f](const char* flag) {
+    if (!f.from_file) return true;
+    const auto it = f.options.find(flag);
+    return it != f.options.end() && it->second->count() > 0;
+  };
+  // add_scenario_flags admits only names these lookups know.
+  if (given("--trajectory")) sc.trajectory = trajectory::from_name(f.trajectory).value_or(sc.trajectory.kind);
+  if (given("--payload")) sc.payload = sitl::payload_from_name(f.payload).value_or(sc.payload.profile);
+  if (given("--wind")) sc.wind = sitl::wind_from_name(f.wind).value_or(sc.wind.profile);
+  if (given("--estimator")) sc.estimator = estimation::mode_from_name(f.estimator).value_or(sc.estimator);
+  if (given("--esc")) set_reversible_escs(sc, f.esc == "reversible");
+  if (given("--seed")) sc.seed = f.seed;
+  if (given("--duration")) sc.duration_s = f.duration_s;
+  if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
+  if (given("--fault")) {
+    sc.faults = to_fault_specs(f.faults);
+  }
+  // The scale flags act on the plant the file describes (the paper's by default).
+  const bool scaled = given("--plant-mass-scale") || given("--plant-inertia-scale") ||
+                      given("--plant-thrust-scale") || given("--plant-drag-scale") ||
+                      given("--plant-arm-scale");
+  if (scaled) sc.plant = sitl::scaled(sc.plant, f.plant_scale);
+  return sc;
+}
+
+}  // namespace windhover::tools

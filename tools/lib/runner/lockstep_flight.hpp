@@ -1,0 +1,121 @@
+// One SITL flight in lockstep: the firmware's flight task and the plant node on an in-memory
+// CAN bus with a simulated clock, in one process, deterministically.
+//
+// Per tick k (t_k = k Ts): the plant publishes the sensor frames of t_k; the metrics sample
+// the true state against the reference at t_k; the flight task runs and sends its rotor
+// command; the ESCs take it; the plant integrates [t_k, t_k+1]. Samples k = 0 .. duration/Ts.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "firmware/app/flight_task.hpp"
+#include "hal/mem/memory_bus.hpp"
+#include "hal/mem/sim_clock.hpp"
+#include "sitl/fault_injector.hpp"
+#include "sitl/plant.hpp"
+#include "sitl/plant_node.hpp"
+#include "tools/lib/runner/metrics.hpp"
+#include "tools/lib/runner/plant_rig.hpp"
+#include "tools/lib/scenario/scenario.hpp"
+
+namespace windhover::tools {
+
+/// Everything known about one tick, for logs.
+struct TickRecord {
+  std::uint64_t tick = 0;
+  double t_s = 0.0;
+  sitl::State state{};
+  std::array<double, 3> reference_m{};
+  sitl::PlantTruth truth{};
+  const app::FlightTelemetry* fc = nullptr;  ///< null on the last sample (no control step)
+};
+
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_tick(const TickRecord& record) = 0;
+};
+
+/// Every frame the flight task sent, checked: RawCommands must decode and stay within the
+/// ESC's range (|cmd| <= 8191, >= 0 for forward-only ESCs), status frames must decode.
+struct CommandAudit {
+  std::uint64_t commands = 0;
+  std::uint64_t out_of_range = 0;   ///< commands outside the range, or undecodable frames
+  std::uint64_t status_frames = 0;
+  std::uint64_t non_finite_outputs = 0;  ///< control outputs the firmware replaced (never sent)
+};
+
+struct RunResult {
+  Metrics metrics{};
+  app::FlightCounters fc{};
+  sitl::PlantNodeCounters plant{};
+  std::uint64_t esc_timeouts = 0;
+  std::uint64_t bus_frames = 0;
+  std::uint64_t rx_overflows = 0;
+  std::uint64_t ticks = 0;
+  estimation::BankCounters estimators{};  ///< the neural estimators (neuro mode)
+  estimation::BaselineCounters baseline{};  ///< the classic baselines (dob, rls mode)
+  std::uint64_t estimator_resets = 0;     ///< networks (or baseline states) reset by the protection layer
+  safety::Failsafe failsafe{};            ///< the flight task's failsafe at the end
+  safety::GuardCounters guard{};          ///< fresh / late / predicted ticks
+  sitl::FaultCounters faults{};
+  CommandAudit audit{};                   ///< what the flight task put on the bus
+};
+
+/// The flight task's port, audited: every frame it sends is checked before anything (faults,
+/// bus) can touch it.
+class CommandAuditor final : public hal::CanPort {
+ public:
+  CommandAuditor(hal::CanPort& inner, bool reversible) noexcept : inner_(inner), reversible_(reversible) {}
+  hal::SendStatus send(const hal::CanFrame& frame) noexcept override;
+  bool receive(hal::ReceivedFrame& out) noexcept override { return inner_.receive(out); }
+  [[nodiscard]] const CommandAudit& audit() const noexcept { return audit_; }
+
+ private:
+  void check(const hal::CanFrame& frame) noexcept;
+  hal::CanPort& inner_;
+  bool reversible_;
+  CommandAudit audit_{};
+};
+
+/// One lockstep flight whose flight task can be reached before the run (e.g. to load
+/// estimator weights: windhover-sim --weights) and after it (--save-weights). run_scenario is
+/// this class flown once.
+class LockstepFlight {
+ public:
+  explicit LockstepFlight(const Scenario& scenario);
+  LockstepFlight(const LockstepFlight&) = delete;
+  LockstepFlight& operator=(const LockstepFlight&) = delete;
+
+  /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
+  [[nodiscard]] app::FlightTask& task() noexcept { return fc_; }
+  [[nodiscard]] const app::FlightTask& task() const noexcept { return fc_; }
+
+  /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
+  /// and the result of the first run is returned): the plant and the task have moved on.
+  RunResult run(RunObserver* observer = nullptr, hal::BusObserver* bus_observer = nullptr);
+  [[nodiscard]] bool ran() const noexcept { return ran_; }
+
+ private:
+  Scenario sc_;
+  hal::SimClock clock_;
+  hal::MemoryBus bus_;
+  hal::MemoryBus::Port* plant_port_;
+  hal::MemoryBus::Port* fc_port_;
+  sitl::FaultInjector injector_;
+  sitl::FaultyPort fc_link_;  ///< the flight task's side of the bus, through the faults
+  CommandAuditor auditor_;
+  PlantRig rig_;
+  sitl::PlantNode node_;
+  app::FlightTask fc_;
+  bool ran_ = false;
+  RunResult result_{};
+};
+
+/// Runs the scenario. observer gets every tick; bus_observer every frame on the bus.
+RunResult run_scenario(const Scenario& scenario, RunObserver* observer = nullptr,
+                       hal::BusObserver* bus_observer = nullptr);
+
+}  // namespace windhover::tools

@@ -1,0 +1,65 @@
+// What a flight is: trajectory, disturbances, estimator, seed, duration, and two vehicles:
+// the one the firmware believes it flies (controller and estimators' nominal values) and the
+// one the plant really is. By default both are the paper's Table 1. Both sides of a flight are
+// built from it: the flight task (flight_config, here: firmware only) and the plant (PlantRig,
+// tools/lib/runner/plant_rig.hpp), so windhover-fc builds its half without linking the plant.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "firmware/app/flight_task.hpp"
+#include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/trajectory/trajectory.hpp"
+#include "sitl/airframe.hpp"
+#include "sitl/fault_spec.hpp"
+#include "sitl/payload.hpp"
+#include "sitl/plant.hpp"  // SensorNoise
+#include "sitl/wind_profile.hpp"
+
+namespace windhover::tools {
+
+/// Estimator settings a scenario may override; unset ones follow the believed vehicle (mass
+/// bounds 0.5 m .. 4 m, rate limit m per tick) or the bank's defaults.
+struct EstimatorSettings {
+  std::optional<double> mass_min_kg, mass_max_kg, mass_step_kg;
+  std::optional<double> dist_max_mps2, dist_step_mps2;
+  std::optional<int> collect_ticks, batch_units_per_tick;
+  /// The offline training's cut and packing, and the shared online trial bound
+  /// (nn::BatchSchedule, BankConfig::online_trials_per_tick; docs/timing.md). Unset: the paper's
+  /// coarse cut.
+  std::optional<int> batch_rows, batch_trial_rows, batch_factor_macs, online_trials_per_tick;
+  std::optional<long> batch_tick_budget;
+  bool mass_handover = false;  ///< app::FlightConfig::mass_handover
+};
+
+struct Scenario {
+  trajectory::Path trajectory = trajectory::Kind::kHelicalLemniscate;
+  sitl::PayloadParams payload = sitl::PayloadProfile::kStep;
+  sitl::WindParams wind = sitl::WindProfile::kNone;  ///< its seed is ignored: Scenario::seed
+  estimation::Mode estimator = estimation::Mode::kNominal;
+  std::uint64_t seed = 1;   ///< the wind noise and the neural networks' initial weights
+  double duration_s = 15.0;
+  control::VehicleParams vehicle{};  ///< what the firmware believes
+  sitl::Airframe plant{};            ///< what the plant is
+  control::CascadeGains gains{};     ///< Table 2
+  EstimatorSettings estimator_settings{};
+  sitl::SensorNoise sensor_noise{};  ///< its seed is ignored: derived from Scenario::seed
+  std::vector<sitl::FaultSpec> faults;  ///< injected on the flight task's link (seeded by seed)
+};
+
+/// The plant's airframe equal to a believed vehicle (the default true plant of a scenario).
+sitl::Airframe airframe_of(const control::VehicleParams& vehicle) noexcept;
+
+/// Sets both vehicles' ESC kind: reversible (3D) or forward-only.
+void set_reversible_escs(Scenario& scenario, bool reversible) noexcept;
+
+/// The flight task's configuration for a scenario (the firmware side; windhover-fc uses it too).
+app::FlightConfig flight_config(const Scenario& scenario);
+
+/// Number of the last sample: samples k = 0 .. last_tick(scenario), t_k = k Ts.
+std::uint64_t last_tick(const Scenario& scenario) noexcept;
+
+}  // namespace windhover::tools

@@ -1,0 +1,230 @@
+#include "tools/lib/timing/target.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/lib/pil/image_path.hpp"
+#include "tools/lib/timing/host_timing.hpp"
+#include "tools/lib/timing/replay.hpp"
+
+namespace windhover::tools::wcet {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::size_t kRecordBytes = 4 + 4 * hal::kStageCount + hal::kStageCount + 12 + 2 + 4;
+constexpr std::uint32_t kCalibrationInstructions = 1600;
+
+std::uint32_t word(const std::uint8_t* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+
+/// Counter ticks to instructions at -icount shift=7 (3.2 ticks per instruction).
+double instructions(std::uint32_t ticks) noexcept { return std::round(static_cast<double>(ticks) * 5.0 / 16.0); }
+
+int run_qemu(const TargetOptions& opt, const std::string& image, const fs::path& dir, std::string& log) {
+  const fs::path log_path = dir / "qemu.log";
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    std::FILE* lf = std::freopen(log_path.c_str(), "w", stderr);
+    if (lf == nullptr) _exit(126);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(126);
+    const std::string sh = "enable=on,target=native,arg=stream.bin records.bin";
+    execlp(opt.qemu.c_str(), opt.qemu.c_str(), "-M", "mps2-an500", "-nographic", "-monitor", "none",
+           "-serial", "none", "-icount", "shift=7,sleep=off", "-semihosting-config", sh.c_str(), "-kernel",
+           image.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  std::ifstream in(log_path);
+  log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOptions& opt, bool json) {
+  (void)cfg;
+  // Absolute: QEMU runs in the exchange directory.
+  const std::string image =
+      opt.image.empty() ? default_image_path("cortex-m7", ImageKind::kTiming) : fs::absolute(opt.image).string();
+  if (image.empty() || !fs::exists(image)) {
+    std::fprintf(stderr,
+                 "windhover-wcet: no Cortex-M7 image at '%s' (build it: cmake --preset cortex-m7 && "
+                 "cmake --build --preset cortex-m7 --target windhover-wcet-image, or pass --image)\n",
+                 image.c_str());
+    return 2;
+  }
+  fs::path dir;
+  std::error_code ec;
+  if (!opt.keep_dir.empty()) {
+    dir = opt.keep_dir;
+    fs::create_directories(dir, ec);
+  } else {
+    char tmpl[] = "/tmp/windhover-wcet-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) {
+      std::fprintf(stderr, "windhover-wcet: cannot make a temporary directory\n");
+      return 2;
+    }
+    dir = tmpl;
+  }
+  std::string error;
+  if (!write_stream_file(stream, (dir / "stream.bin").string(), error)) {
+    std::fprintf(stderr, "windhover-wcet: %s\n", error.c_str());
+    return 2;
+  }
+  std::string log;
+  const int rc = run_qemu(opt, image, dir, log);
+  std::vector<std::uint8_t> rec;
+  {
+    std::ifstream in(dir / "records.bin", std::ios::binary);
+    rec.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (opt.keep_dir.empty()) fs::remove_all(dir, ec);
+  if (rc != 0) {
+    std::fprintf(stderr, "windhover-wcet: the image in QEMU exited with %d:\n%s", rc, log.c_str());
+    return 1;
+  }
+  if (rec.size() < 20 || word(rec.data()) != 0x52435357u || word(rec.data() + 4) != 1u ||
+      word(rec.data() + 8) != stream.ticks.size() ||
+      rec.size() != 20 + kRecordBytes * stream.ticks.size()) {
+    std::fprintf(stderr, "windhover-wcet: the image's record file is malformed (%zu bytes)\n", rec.size());
+    return 1;
+  }
+  const std::uint32_t cal_ticks = word(rec.data() + 12);
+  if (instructions(cal_ticks) != kCalibrationInstructions) {
+    std::fprintf(stderr,
+                 "windhover-wcet: calibration failed: %u counter ticks for %u instructions (x 5/16 = %.0f): "
+                 "not -icount shift=7?\n",
+                 cal_ticks, kCalibrationInstructions, instructions(cal_ticks));
+    return 1;
+  }
+  const double probe_instr = instructions(word(rec.data() + 16));
+
+  CostTable table;
+  std::uint64_t digest_equal = 0;
+  for (std::size_t k = 0; k < stream.ticks.size(); ++k) {
+    const std::uint8_t* r = rec.data() + 20 + kRecordBytes * k;
+    std::array<double, hal::kStageCount> st{};
+    std::array<std::uint8_t, hal::kStageCount> entries{};
+    for (std::size_t i = 0; i < hal::kStageCount; ++i) {
+      st[i] = instructions(word(r + 4 + 4 * i));
+      entries[i] = r[4 + 4 * hal::kStageCount + i];
+    }
+    const std::uint8_t* q = r + 4 + 4 * hal::kStageCount + hal::kStageCount;
+    TickPhase ph;
+    for (std::size_t i = 0; i < 3; ++i) {
+      ph.before[i] = q[i];
+      ph.after[i] = q[3 + i];
+      ph.trials[i] = q[6 + i];
+      ph.reset[i] = q[9 + i] != 0;
+      constexpr auto kBatch = static_cast<std::uint8_t>(estimation::EstimatorPhase::kBatch);
+      if (ph.before[i] == kBatch || ph.after[i] == kBatch) ph.batch_owner = static_cast<int>(i);
+    }
+    ph.snapshot = q[12] != 0;
+    ph.neuro = q[13] != 0;
+    ph.estimator = stream.estimator;
+    ph.units = {entries[static_cast<std::size_t>(hal::Stage::kTrainAccumulate)],
+                entries[static_cast<std::size_t>(hal::Stage::kTrainSolve)],
+                entries[static_cast<std::size_t>(hal::Stage::kTrainTrial)]};
+    if (word(q + 14) == stream.command_digest[k]) ++digest_equal;
+    table.add(k, ph, instructions(word(r)), st, entries);
+  }
+
+  const Summary all = summarize(table.tick);
+  const double mhz = opt.cpu_mhz;
+  const double est1 = all.max / mhz;        // 1 cycle per instruction [us]
+  const double est2 = 2.0 * all.max / mhz;  // 2 cycles per instruction
+  int exit_code = 0;
+  if (opt.budget > 0) {
+    for (std::size_t c = 0; c < kPhaseCategoryCount; ++c) {
+      const double worst = table.worst_in_phase_cost[c];
+      if (worst > opt.budget) {
+        std::fprintf(stderr, "windhover-wcet: over budget: phase %s, tick %llu: %.0f instructions > %.0f\n",
+                     std::string(name(static_cast<PhaseCategory>(c))).c_str(),
+                     static_cast<unsigned long long>(table.worst_in_phase[c]), worst, opt.budget);
+        exit_code = 1;
+      }
+    }
+  }
+  const Summary lat = summarize(table.latency);
+  if (opt.latency_budget > 0 && lat.max > opt.latency_budget) {
+    std::fprintf(stderr, "windhover-wcet: over the latency budget: tick %llu: %.0f instructions to its command > %.0f\n",
+                 static_cast<unsigned long long>(table.worst_latency_tick), lat.max, opt.latency_budget);
+    exit_code = 1;
+  }
+  if (json) {
+    nlohmann::json j;
+    j["target"] = "cortex-m7";
+    j["ticks"] = all.n;
+    j["median_instructions"] = all.median;
+    j["max_instructions"] = all.max;
+    j["worst_tick"] = table.worst_tick;
+    j["worst_phase"] = table.worst_phase;
+    nlohmann::json stages = nlohmann::json::object();
+    for (std::size_t i = 0; i < hal::kStageCount; ++i) {
+      const Summary s = summarize(table.stage[i]);
+      stages[std::string(hal::kStageNames[i])] = {{"ticks", s.n},
+                                                  {"median_instructions", s.median},
+                                                  {"p99_instructions", s.p99},
+                                                  {"max_instructions", s.max},
+                                                  {"in_worst_tick_instructions", table.worst_stages[i]}};
+    }
+    j["stages"] = stages;
+    j["estimate_us_at_480mhz"] = {{"cpi_1", all.max / 480.0}, {"cpi_2", 2.0 * all.max / 480.0}};
+    j["command_latency"] = {{"median_instructions", lat.median},
+                            {"p99_instructions", lat.p99},
+                            {"max_instructions", lat.max},
+                            {"worst_tick", table.worst_latency_tick}};
+    std::printf("%s\n", j.dump().c_str());
+    return exit_code;
+  }
+  std::printf("windhover-wcet --target cortex-m7: %llu ticks of %zu episodes through %s in QEMU "
+              "(mps2-an500, -icount shift=7,sleep=off)\n",
+              static_cast<unsigned long long>(all.n), stream.episodes.size(), image.c_str());
+  std::printf("counter check: %u FPGAIO ticks for %u instructions (x 5/16 exact); the probe costs %.0f "
+              "instructions per tick with every stage entered\n",
+              cal_ticks, kCalibrationInstructions, probe_instr);
+  std::printf("rotor commands equal to the host recording's: %llu of %zu ticks\n",
+              static_cast<unsigned long long>(digest_equal), stream.ticks.size());
+  std::printf("instructions per tick: min %.0f  median %.0f  p99 %.0f  max %.0f\n", all.min, all.median, all.p99,
+              all.max);
+  std::printf("worst tick %llu: %s\n", static_cast<unsigned long long>(table.worst_tick), table.worst_phase.c_str());
+  std::printf("command latency (the tick up to the rotor command and NodeStatus; learning runs after it): "
+              "median %.0f  p99 %.0f  max %.0f instructions (tick %llu)\n",
+              lat.median, lat.p99, lat.max, static_cast<unsigned long long>(table.worst_latency_tick));
+  std::printf("ESTIMATE of the worst tick at %.0f MHz (QEMU counts instructions, not cycles): %.1f us at 1 "
+              "cycle per instruction, %.1f us at 2\n",
+              mhz, est1, est2);
+  std::printf("\n%-18s %8s %12s %12s %12s %12s\n", "stage [instr]", "ticks", "median", "p99", "max", "worst tick");
+  for (std::size_t i = 0; i < hal::kStageCount; ++i) {
+    const Summary s = summarize(table.stage[i]);
+    std::printf("%-18s %8llu %12.0f %12.0f %12.0f %12.0f\n", std::string(hal::kStageNames[i]).c_str(),
+                static_cast<unsigned long long>(s.n), s.median, s.p99, s.max, table.worst_stages[i]);
+  }
+  std::printf("\n%-28s %8s %12s %12s %10s\n", "phase [instr]", "ticks", "median", "max", "worst at");
+  for (std::size_t c = 0; c < kPhaseCategoryCount; ++c) {
+    const Summary s = summarize(table.by_phase[c]);
+    std::printf("%-28s %8llu %12.0f %12.0f %10llu\n", std::string(name(static_cast<PhaseCategory>(c))).c_str(),
+                static_cast<unsigned long long>(s.n), s.median, s.max,
+                static_cast<unsigned long long>(table.worst_in_phase[c]));
+  }
+  return exit_code;
+}
+
+}  // namespace windhover::tools::wcet
