@@ -66,12 +66,13 @@ if(WINDHOVER_FIRMWARE_ONLY)
   target_compile_options(windhover_firmware_flags INTERFACE -fstack-usage -fcallgraph-info=su)
 endif()
 
-add_subdirectory(hal)
-add_subdirectory(firmware)
 if(WINDHOVER_FIRMWARE_ONLY)
-  enable_testing()
-  add_subdirectory(hal/board)  # start-up, linker script, UART, the image and its link proof
-  add_subdirectory(tools/wcet/target)  # the timing image (windhover-wcet --target cortex-m7)
+  enable_testing()  # the images' link proof and boot test (firmware/image)
+endif()
+add_subdirectory(hal)
+add_subdirectory(firmware)  # with firmware/image: the images in firmware-only builds
+if(WINDHOVER_FIRMWARE_ONLY)
+  add_subdirectory(hal/board)  # board support: start-up, linker script, UART, semihosting
   return()
 endif()
 add_subdirectory(sitl)

@@ -8,3 +8,4 @@ add_subdirectory(nn)          # windhover_nn: fixed-size MLP, Levenberg-Marquard
 add_subdirectory(estimation)  # windhover_estimation: estimator slot, the three neural estimators
 add_subdirectory(safety)      # windhover_safety: failsafe state machine, tick guard (late/missing data)
 add_subdirectory(app)         # windhover_flight: the flight task wiring algorithms to ports
+add_subdirectory(image)       # the bare-metal images' composition roots (and windhover_image_config)

@@ -13,11 +13,6 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
   target_compile_options(windhover_hal_slcan INTERFACE -fno-sanitize=vptr)
 endif()
 
-# The flight image's start-up configuration (parsed by the image, written by windhover-pil).
-add_library(windhover_image_config STATIC board/mps2/image_config.cpp)
-target_link_libraries(windhover_image_config PUBLIC windhover_flight
-  PRIVATE windhover_firmware_flags windhover_warnings)
-
 if(WINDHOVER_FIRMWARE_ONLY)
   return()  # the host backends below need the OS
 endif()

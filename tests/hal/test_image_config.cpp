@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "hal/board/mps2/image_config.hpp"
+#include "firmware/image/image_config.hpp"
 
 namespace wb = windhover::board;
 using windhover::app::FlightConfig;

@@ -9,7 +9,7 @@
 
 
 #include "firmware/can/dronecan.hpp"
-#include "hal/board/mps2/image_config.hpp"
+#include "firmware/image/image_config.hpp"
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/plant_node.hpp"

@@ -1,4 +1,4 @@
-// The replay's target on a microcontroller: the flight image (hal/board/mps2, built by the
+// The replay's target on a microcontroller: the flight image (firmware/image, built by the
 // cortex-m7 preset) in QEMU, fed each tick's frames as SLCAN lines over its UART in lockstep
 // (tools/pil/image_link.hpp), its rotor commands read back from the same link.
 #pragma once

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the Cortex-M7 timing image that windhover-wcet --target cortex-m7 runs in QEMU
-# (tools/wcet/target: the flight library on the board runtime hal/board/mps2) in the cortex-m7
-# preset's tree, configuring it first if needed:
+# (firmware/image/wcet_image.cpp: the flight library on the board runtime hal/board/mps2) in
+# the cortex-m7 preset's tree, configuring it first if needed:
 #   tools/wcet/build-image.sh      -> build-cortex-m7/bin/windhover-wcet-image.elf
 # (`cmake --build --preset cortex-m7`, which tools/test.sh runs, builds it too.)
 set -euo pipefail

@@ -3,8 +3,8 @@
 // as a serial link, SysTick at 10 ms, semihosting for start-up and exit reports (and host
 // files for timing programs: windhover-wcet-image).
 //
-// A library (windhover_board_mps2): the flight image links it, and so can any other program
-// for these boards (timing probes). The program defines `extern "C" int app_main()`; start-up
+// A library (windhover_board_mps2): the images of firmware/image link it (flight, timing,
+// probes), and so can any other program for these boards. The program defines `extern "C" int app_main()`; start-up
 // calls it after
 // the runtime is set up and reports its return value as QEMU's exit code (semihosting).
 #pragma once

@@ -1,4 +1,4 @@
-#include "hal/board/mps2/image_config.hpp"
+#include "firmware/image/image_config.hpp"
 
 #include <cstring>
 

@@ -10,8 +10,8 @@
 #include <new>
 
 #include "firmware/app/flight_task.hpp"
+#include "firmware/image/image_config.hpp"
 #include "hal/board/mps2/board.hpp"
-#include "hal/board/mps2/image_config.hpp"
 #include "hal/slcan/slcan_port.hpp"
 
 namespace wb = windhover::board;
