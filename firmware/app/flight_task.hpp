@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/flight_config.hpp"
 #include "firmware/app/period_recorder.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
@@ -27,28 +28,6 @@
 #include "hal/stage_probe.hpp"
 
 namespace windhover::app {
-
-struct FlightConfig {
-  control::VehicleParams vehicle{};
-  control::CascadeGains gains{};
-  trajectory::Path trajectory = trajectory::Kind::kHelicalLemniscate;
-  estimation::Mode estimator = estimation::Mode::kNominal;
-  estimation::BankConfig estimators{};  ///< the neural estimators (neuro mode)
-  Real yaw_ref_rad = 0.0;          ///< the paper flies with yaw 0
-  std::uint8_t node_id = 10;         ///< DroneCAN node ID of the flight controller
-  std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
-  std::uint8_t status_priority = 24; ///< NodeStatus priority
-  std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
-  /// Bumpless hand-over of the Z integrator when the mass estimate's source changes (nominal
-  /// value <-> trained network); false (the default) flies the paper's law as printed
-  /// (docs/model.md, "Hand-over of the Z integrator").
-  bool mass_handover = false;
-  safety::FailsafeLimits failsafe{};
-  std::uint32_t failsafe_status_every_ticks = 10;  ///< 0x120 period while engaged: 100 ms
-  Real hold_descent_mps = 1.0;      ///< hold: controlled descent speed [m/s]
-  Real hold_velocity_gain_ps = 2.0; ///< hold: velocity loop gain [1/s]
-  Real hold_velocity_integral_ps2 = 1.0;  ///< hold: vertical speed integral gain [1/s^2]
-};
 
 /// What the task computed in its last control sample (for logs and tests).
 struct FlightTelemetry {

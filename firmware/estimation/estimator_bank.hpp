@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/bank_config.hpp"
 #include "firmware/estimation/neural_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "hal/stage_probe.hpp"
@@ -34,32 +35,6 @@ using MassEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kMassWindow, kOf
 using DistEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kDistWindow, kOfflineSamples>;
 using EstimatorNet = MassEstimator::Net;
 static_assert(EstimatorNet::kParams == 121, "P = Hidden (In + 2) + 1");
-
-struct BankConfig {
-  /// The vehicle the firmware believes it flies: the nominal mass, the thrust coefficient and
-  /// the mass bounds come from it (and g from control::kGravity_mps2), nowhere else.
-  control::VehicleParams vehicle{};
-  Real mass_min_factor = Real(0.5);   ///< estimate bounds: half the vehicle's mass ...
-  Real mass_max_factor = Real(4.0);   ///< ... to four times it (payload capacity)
-  Real mass_step_factor = Real(1.0);  ///< rate limit per tick, in vehicle masses
-  Real dist_max_mps2 = Real(40.0);    ///< |dist| bound
-  Real dist_step_mps2 = Real(10.0);   ///< rate limit per tick
-  int collect_ticks = 200;
-  int batch_units_per_tick = 4;
-  /// How the offline training's work is cut (nn::BatchSchedule; the default: 50-row units,
-  /// one unit for the whole solve) and how many online mu trials one tick may make in all
-  /// (mass, then X, then Y; each network at least one; 0: no shared bound, each network up to
-  /// lm.max_trials). docs/timing.md measures what they do to the worst tick.
-  nn::BatchSchedule batch_schedule{};
-  int online_trials_per_tick = 0;
-  nn::LmConfig lm{};
-  std::uint64_t seed = 1;
-
-  [[nodiscard]] Real nominal_mass_kg() const noexcept { return vehicle.mass_kg; }
-  [[nodiscard]] Real mass_min_kg() const noexcept { return mass_min_factor * vehicle.mass_kg; }
-  [[nodiscard]] Real mass_max_kg() const noexcept { return mass_max_factor * vehicle.mass_kg; }
-  [[nodiscard]] Real mass_step_kg() const noexcept { return mass_step_factor * vehicle.mass_kg; }
-};
 
 struct BankCounters {
   EstimatorCounters mass{};

@@ -14,19 +14,11 @@
 
 #include "firmware/estimation/disturbance_observer.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
-#include "firmware/estimation/rls_estimator.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "firmware/estimation/parameter_models.hpp"
+#include "firmware/estimation/rls_estimator.hpp"
 
 namespace windhover::estimation {
-
-enum class Mode : std::uint8_t { kNominal, kNeuro, kOracle, kDob, kRls };
-
-/// Every mode's name, in the order the tables list them (what --estimator accepts).
-inline constexpr std::array<std::string_view, 5> kModeNames = {"nominal", "neuro", "dob", "rls",
-                                                               "oracle"};
-
-std::string_view name(Mode mode) noexcept;
-std::optional<Mode> mode_from_name(std::string_view name) noexcept;
 
 struct Estimates {
   Real mass_kg = 0.0;

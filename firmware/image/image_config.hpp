@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "firmware/app/flight_task.hpp"
+#include "firmware/app/flight_config.hpp"
 
 namespace windhover::board {
 

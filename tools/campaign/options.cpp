@@ -4,7 +4,7 @@
 #include <exception>
 #include <thread>
 
-#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "tools/cli/scenario_cli.hpp"
 
 namespace windhover::tools {

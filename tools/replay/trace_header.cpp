@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/wind_profile.hpp"

@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "firmware/app/flight_task.hpp"
+#include "firmware/app/flight_config.hpp"
 #include "firmware/control/vehicle.hpp"
-#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/airframe.hpp"
 #include "sitl/fault_spec.hpp"

@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
 
 namespace windhover::tools::wcet {

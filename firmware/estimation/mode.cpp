@@ -1,4 +1,4 @@
-#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/estimation/mode.hpp"
 
 namespace windhover::estimation {
 
