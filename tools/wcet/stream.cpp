@@ -6,6 +6,7 @@
 #include <deque>
 #include <memory>
 
+#include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
 #include "firmware/trajectory/trajectory.hpp"
