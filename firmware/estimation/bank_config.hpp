@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/work_costs.hpp"
 #include "firmware/math/real.hpp"
 #include "firmware/nn/lm_config.hpp"
 
@@ -26,6 +27,7 @@ struct BankConfig {
   /// (mass, then X, then Y; each network at least one; 0: no shared bound, each network up to
   /// lm.max_trials). docs/timing.md measures what they do to the worst tick.
   nn::BatchSchedule batch_schedule{};
+  WorkCosts work_costs{};  ///< packing: what the scheduler weighs the units and trials in
   int online_trials_per_tick = 0;
   nn::LmConfig lm{};
   std::uint64_t seed = 1;

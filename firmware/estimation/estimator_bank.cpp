@@ -143,7 +143,7 @@ void EstimatorBank::learn() noexcept {
   const int t_y = dist_y_.learn(dist_y_target(p, limits_), dist_trainer_, budget());
 
   // Packing: what this tick's online learning cost, counted from its trials.
-  const nn::WorkCosts& wc = cfg_.batch_schedule.costs;
+  const WorkCosts& wc = cfg_.work_costs;
   long online_cost = 0;
   if (t_mass > 0) online_cost += wc.mass_online + t_mass * wc.mass_trial;
   if (t_x > 0) online_cost += wc.dist_online + t_x * wc.dist_trial;
@@ -170,13 +170,14 @@ void EstimatorBank::schedule_batch(long online_cost) noexcept {
   const nn::BatchSchedule& bs = cfg_.batch_schedule;
   if (bs.tick_budget > 0) {
     // Packing: units while their counted cost fits what the tick has left (none if nothing fits).
-    long left = bs.tick_budget - bs.costs.tick_rest - online_cost - (idle ? bs.costs.batch_start : 0);
+    const WorkCosts& wc = cfg_.work_costs;
+    long left = bs.tick_budget - wc.tick_rest - online_cost - (idle ? wc.batch_start : 0);
     bool ran = false;
     while (!batch_.done()) {
-      const long cost = batch_.next_unit_cost(bs.costs);
+      const long cost = batch_.next_unit_cost(wc.batch);
       // A unit larger than a whole tick's budget (a schedule cut too coarse for it) still runs
       // alone in a tick without online work, so that training ends; windhover-wcet shows its cost.
-      if (cost > left && (ran || online_cost > 0 || cost <= bs.tick_budget - bs.costs.tick_rest)) break;
+      if (cost > left && (ran || online_cost > 0 || cost <= bs.tick_budget - wc.tick_rest)) break;
       ran = true;
       left -= cost;
       if (probe_ != nullptr) probe_->enter(train_stage(batch_.phase()));

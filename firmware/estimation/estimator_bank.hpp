@@ -20,6 +20,8 @@
 #include "firmware/estimation/bank_config.hpp"
 #include "firmware/estimation/neural_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
+#include "firmware/nn/batch_trainer.hpp"
+#include "firmware/nn/window_trainer.hpp"
 #include "hal/stage_probe.hpp"
 
 namespace windhover::estimation {
@@ -117,7 +119,7 @@ class EstimatorBank {
   }
 
  private:
-  void schedule_batch(long online_cost) noexcept;  ///< online_cost: packing (nn::WorkCosts)
+  void schedule_batch(long online_cost) noexcept;  ///< online_cost: packing (WorkCosts)
 
   BankConfig cfg_;
   ModelLimits limits_{};

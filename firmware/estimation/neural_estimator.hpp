@@ -20,7 +20,7 @@
 
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/math/guarded.hpp"
-#include "firmware/nn/lm.hpp"
+#include "firmware/nn/lm_config.hpp"
 #include "firmware/nn/mlp.hpp"
 #include "firmware/nn/sample.hpp"
 

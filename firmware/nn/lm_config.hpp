@@ -1,5 +1,6 @@
-// The Levenberg-Marquardt trainers' settings, outcomes and work schedule (firmware/nn/lm.hpp
-// has the trainers). Light: no Eigen, so that configurations can hold them.
+// What the Levenberg-Marquardt trainers share: settings, outcomes, the batch trainer's work
+// schedule and unit weights (the trainers: window_trainer.hpp, batch_trainer.hpp). Light: no
+// Eigen, so that configurations can hold them.
 #pragma once
 
 #include <cstdint>
@@ -33,35 +34,31 @@ enum class LmOutcome : std::uint8_t {
 /// gives the same weights (they differ from the coarse cut's in the last digits: another
 /// summation order and factorisation). docs/timing.md measures both.
 ///
-/// Packing (tick_budget > 0, fine cut): instead of a fixed number of units per tick, the bank
-/// runs units while their counted cost fits what the tick has left of tick_budget after its
-/// online learning. Costs are counted from the work itself (rows, multiply-adds of the
-/// factorisation, online mu trials), never from a clock, so a tick's schedule is the same on
-/// every machine. WorkCosts weighs them in Cortex-M7 instructions, measured on the timing image
-/// and rounded up (docs/timing.md, "Packing the units"); a new target would measure its own.
-struct WorkCosts {
-  long accumulate_row = 31'000;  ///< one row of J'J, J'e (forward pass with gradient, P(P+1)/2 MACs)
-  long accumulate_end = 190'000; ///< end of the pass: finiteness of J'J, gradient norm
-  long trial_row = 2'800;        ///< one row of the trial error (a forward pass)
-  long trial_end = 55'000;       ///< end of the trial: accept (clear J'J) or restore
-  long factor_mac = 7;           ///< per counted multiply-add of the LDL' and its substitutions
-  long mass_online = 28'500;     ///< the mass network's online iteration, before its trials
-  long mass_trial = 16'600;      ///< per mu trial of the mass network (window 4)
-  long dist_online = 63'500;     ///< a wind network's online iteration, before its trials
-  long dist_trial = 43'500;      ///< per mu trial of a wind network (window 8)
-  long tick_rest = 25'000;       ///< the rest of a tick: decode, forward passes, control, encode
-  long batch_start = 55'000;     ///< a training's start in this tick (J'J cleared, the first epoch set up)
-};
-
+/// Packing (tick_budget > 0, fine cut): instead of a fixed number of units per tick, the
+/// scheduler (estimation::EstimatorBank) runs units while their counted cost fits what the tick
+/// has left of tick_budget after its online learning. Costs are counted from the work itself
+/// (rows, multiply-adds of the factorisation, online mu trials), never from a clock, so a
+/// tick's schedule is the same on every machine; the trainer counts its units' work
+/// (BatchTrainer::next_unit_cost with the weights of UnitCosts), the scheduler weighs it
+/// (estimation::WorkCosts: Cortex-M7 instructions).
 struct BatchSchedule {
   int accumulate_rows = 0;  ///< rows per accumulate unit (1..R); 0: R, blocked
   int trial_rows = 0;       ///< rows per trial unit (1..R); 0: R
   int factor_macs = 0;      ///< multiply-adds per factorisation unit; 0: one unit (Eigen LDLT)
-  long tick_budget = 0;     ///< packing: the tick's cost budget (WorkCosts units); 0: off
-  WorkCosts costs{};
+  long tick_budget = 0;     ///< packing: the tick's cost budget (the scheduler's units); 0: off
   [[nodiscard]] bool fine() const noexcept {
     return accumulate_rows > 0 || trial_rows > 0 || factor_macs > 0 || tick_budget > 0;
   }
+};
+
+/// What the batch trainer's units weigh, in the scheduler's cost units (the scheduler gives
+/// the numbers: estimation::WorkCosts).
+struct UnitCosts {
+  long accumulate_row = 0;  ///< one row of J'J, J'e (forward pass with gradient, P(P+1)/2 MACs)
+  long accumulate_end = 0;  ///< end of the pass: finiteness of J'J, gradient norm
+  long trial_row = 0;       ///< one row of the trial error (a forward pass)
+  long trial_end = 0;       ///< end of the trial: accept (clear J'J) or restore
+  long factor_mac = 0;      ///< per counted multiply-add of the LDL' and its substitutions
 };
 
 }  // namespace windhover::nn

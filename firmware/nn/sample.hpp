@@ -14,6 +14,18 @@ struct Sample {
   Scalar target;
 };
 
+/// The sum of squared errors of net over the samples [0, n): the error both LM trainers lower.
+template <typename Net>
+typename Net::S sum_squared_error(const Net& net, const Sample<typename Net::S, Net::kInputs>* s,
+                                  int n) noexcept {
+  typename Net::S sse = 0;
+  for (int i = 0; i < n; ++i) {
+    const typename Net::S e = net.forward(s[i].x) - s[i].target;
+    sse += e * e;
+  }
+  return sse;
+}
+
 /// Linear map of [lo, hi] onto [-1, 1] (MATLAB's mapminmax), with the range fixed from the
 /// physical limits of the signal rather than from the data, because the offline window
 /// (the first 2 s) never spans the payload or the wind that come later: a range taken from

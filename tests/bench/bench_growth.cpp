@@ -14,8 +14,9 @@
 #include <memory>
 #include <vector>
 
-#include "firmware/nn/lm.hpp"
+#include "firmware/nn/batch_trainer.hpp"
 #include "firmware/nn/mlp.hpp"
+#include "firmware/nn/window_trainer.hpp"
 
 namespace {
 

@@ -25,7 +25,8 @@
 #include <nlohmann/json.hpp>
 
 #include "firmware/estimation/estimator_bank.hpp"
-#include "firmware/nn/lm.hpp"
+#include "firmware/nn/batch_trainer.hpp"
+#include "firmware/nn/window_trainer.hpp"
 #include "tests/bench/peer_problem.hpp"
 
 namespace {

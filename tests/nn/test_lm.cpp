@@ -5,8 +5,9 @@
 #include <cmath>
 #include <vector>
 
-#include "firmware/nn/lm.hpp"
+#include "firmware/nn/batch_trainer.hpp"
 #include "firmware/nn/mlp.hpp"
+#include "firmware/nn/window_trainer.hpp"
 
 namespace {
 
@@ -193,7 +194,7 @@ TEST(BatchTrainer, NextUnitCostCountsRowsAndTheEndOfAPass) {
   Trainer batch;
   windhover::nn::BatchSchedule sch{5, 7, 100};
   sch.tick_budget = 1;
-  const windhover::nn::WorkCosts c{};
+  const windhover::nn::UnitCosts c{31'000, 190'000, 2'800, 55'000, 7};  // estimation::WorkCosts::batch
   batch.start(net, samples.data(), 12, cfg, sch);
   EXPECT_EQ(batch.next_unit_cost(c), 5 * c.accumulate_row);
   batch.work(2);  // rows 0..9

@@ -18,7 +18,7 @@
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
 #include "firmware/estimation/parameter_models.hpp"
-#include "firmware/nn/lm.hpp"
+#include "firmware/nn/batch_trainer.hpp"
 #include "tools/train/recorded_flight.hpp"
 
 namespace windhover::tools {
