@@ -4,6 +4,7 @@
 
 #include "firmware/can/esc_scaling.hpp"
 #include "firmware/can/status_frame.hpp"
+#include "firmware/control/bumpless.hpp"
 
 namespace windhover::app {
 
@@ -66,6 +67,9 @@ FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
       pid_z_(config.gains.z, control::kTs_s),
       position_law_(config.vehicle),
       attitude_(config.vehicle, config.gains, control::kTs_s),
+      hold_({config.hold_descent_mps, config.hold_velocity_gain_ps,
+             config.hold_velocity_integral_ps2},
+            control::kTs_s),
       periods_(config.vehicle.omega_max_radps) {}
 
 void FlightTask::drain_port() noexcept {
@@ -157,58 +161,22 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
   control::AttitudeState att;
   att.att_rad = s.att_rad;
   att.rate_radps = s.rate_radps;
-  if (plan.rebase && primed_) {
-    // The derivative memory of the PIDs would hold an error of a tick this task did not
-    // observe (or predicted): rebuild it from this sample's own rates, so a prediction error
-    // or a gap does not enter the D terms as a kick (docs/failsafe.md).
-    const Real ts = control::kTs_s;
-    const std::array<Real, 3> ref_prev =
-        to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s - ts)));
-    control::Pid* pids[3] = {&pid_x_, &pid_y_, &pid_z_};
-    for (std::size_t i = 0; i < 3; ++i) {
-      const Real pos_prev = s.pos_m[i] - s.vel_mps[i] * ts + Real(0.5) * s.acc_mps2[i] * ts * ts;
-      pids[i]->set_previous_error(ref_prev[i] - pos_prev);
-    }
-    attitude_.rebase(att);
-  }
+  if (plan.rebase && primed_) rebase_derivatives(s.pos_m, s.vel_mps, s.acc_mps2, att);
 
   hal::enter_stage(probe_, hal::Stage::kPositionLaw);
   control::PositionLawInput in;
   const bool hold = plan.level == safety::Level::kHold || plan.level == safety::Level::kMotorStop;
   if (hold) {
-    // Controlled descent: level attitude, horizontal velocity damped, vertical speed held.
-    // The vertical loop is a PI on the speed error on top of the z PID's integral, so a mass
-    // the estimates do not know (the payload) is still carried down at the set speed.
-    const Real k = cfg_.hold_velocity_gain_ps;
-    const Real vz_err = -cfg_.hold_descent_mps - s.vel_mps[2];
-    if (plan.integrate) {
-      hold_integral_mps2_ += cfg_.hold_velocity_integral_ps2 * control::kTs_s * vz_err;
-      const Real lim = control::kGravity_mps2;
-      hold_integral_mps2_ = hold_integral_mps2_ > lim ? lim : (hold_integral_mps2_ < -lim ? -lim : hold_integral_mps2_);
-    }
-    in.rx_mps2 = -k * s.vel_mps[0];
-    in.ry_mps2 = -k * s.vel_mps[1];
-    in.rz_mps2 = k * vz_err + hold_integral_mps2_ + pid_z_.integral();
+    const control::HoldCommand h = hold_.update(s.vel_mps, pid_z_.integral(), plan.integrate);
+    in.rx_mps2 = h.rx_mps2;
+    in.ry_mps2 = h.ry_mps2;
+    in.rz_mps2 = h.rz_mps2;
   } else {
     in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0], plan.integrate);
     in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1], plan.integrate);
     in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2], plan.integrate);
   }
-  // Hand-over: while the estimate was the nominal mass, the Z integrator has learnt the weight
-  // the controller did not know; when the trained network's estimate takes over (or a reset
-  // hands back to the nominal value), the integrator is shifted so that (18) gives the same
-  // collective as the previous source would, and from then on it carries only what the new
-  // estimate misses: m_old (rZ + g) = m_new (rZ' + g).
-  if (cfg_.mass_handover && !hold && primed_ && est.mass_learned != mass_learned_ &&
-      est.mass_kg > Real(0.0)) {
-    const Real rz_new =
-        (in.rz_mps2 + control::kGravity_mps2) * (last_mass_kg_ / est.mass_kg) - control::kGravity_mps2;
-    pid_z_.shift_integral(rz_new - in.rz_mps2);
-    in.rz_mps2 = rz_new;
-    ++cnt_.mass_handovers;
-  }
-  mass_learned_ = est.mass_learned;
-  last_mass_kg_ = est.mass_kg;
+  in.rz_mps2 = hand_over_mass(in.rz_mps2, est, cfg_.mass_handover && !hold && primed_);
   in.mass_est_kg = est.mass_kg;
   in.dist_x_est_mps2 = hold ? Real(0.0) : est.dist_x_mps2;
   in.dist_y_est_mps2 = hold ? Real(0.0) : est.dist_y_mps2;
@@ -254,6 +222,43 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
   }
   guard_.commanded(to_double(tel_.accel_cmd_mps2), to_double(attitude_.last_acc_cmd_radps2()),
                    tel_.commanded, ok);
+}
+
+void FlightTask::rebase_derivatives(const std::array<Real, 3>& pos_m,
+                                    const std::array<Real, 3>& vel_mps,
+                                    const std::array<Real, 3>& acc_mps2,
+                                    const control::AttitudeState& att) noexcept {
+  // The derivative memory of the PIDs would hold an error of a tick this task did not observe
+  // (or predicted): rebuild it from this sample's own rates, so a prediction error or a gap
+  // does not enter the D terms as a kick (docs/failsafe.md).
+  const Real ts = control::kTs_s;
+  const std::array<Real, 3> ref_prev =
+      to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s - ts)));
+  control::Pid* pids[3] = {&pid_x_, &pid_y_, &pid_z_};
+  for (std::size_t i = 0; i < 3; ++i) {
+    pids[i]->set_previous_error(ref_prev[i] - control::previous_position_m(pos_m[i], vel_mps[i],
+                                                                          acc_mps2[i], ts));
+  }
+  attitude_.rebase(att);
+}
+
+Real FlightTask::hand_over_mass(Real rz_mps2, const estimation::Estimates& est, bool enabled) noexcept {
+  // When the mass estimate's source changes (the trained network takes over, or a reset hands
+  // back to the nominal value), the Z integrator is shifted so that (18) gives the collective
+  // the previous estimate would have given; from then on it carries only what the new estimate
+  // misses (control/bumpless.hpp).
+  Real rz = rz_mps2;
+  if (enabled && est.mass_learned != mass_learned_) {
+    const math::Guarded<Real> h = control::handed_over_rz_mps2(rz_mps2, last_mass_kg_, est.mass_kg);
+    if (!h.intervened) {
+      pid_z_.shift_integral(h.value - rz_mps2);
+      rz = h.value;
+      ++cnt_.mass_handovers;
+    }
+  }
+  mass_learned_ = est.mass_learned;
+  last_mass_kg_ = est.mass_kg;
+  return rz;
 }
 
 bool FlightTask::send_rotor_command(const control::RotorSpeeds& omega) noexcept {

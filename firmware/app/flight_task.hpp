@@ -17,6 +17,7 @@
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
 #include "firmware/control/attitude_controller.hpp"
+#include "firmware/control/hold_descent.hpp"
 #include "firmware/control/mixer.hpp"
 #include "firmware/control/pid.hpp"
 #include "firmware/control/position_law.hpp"
@@ -89,6 +90,14 @@ class FlightTask {
  private:
   void drain_port() noexcept;
   void control(const safety::TickPlan& plan) noexcept;
+  /// After a tick without (or with predicted) data: the PIDs' and the attitude loop's
+  /// derivative memory rebuilt from this sample (control/bumpless.hpp).
+  void rebase_derivatives(const std::array<Real, 3>& pos_m, const std::array<Real, 3>& vel_mps,
+                          const std::array<Real, 3>& acc_mps2,
+                          const control::AttitudeState& att) noexcept;
+  /// The Z command after the mass hand-over (enabled: FlightConfig::mass_handover, flying the
+  /// cascade, primed); tracks the mass estimate's source either way.
+  Real hand_over_mass(Real rz_mps2, const estimation::Estimates& est, bool enabled) noexcept;
   /// true when the command went out.
   bool send_rotor_command(const control::RotorSpeeds& omega) noexcept;
   void send_node_status() noexcept;
@@ -103,6 +112,7 @@ class FlightTask {
   control::Pid pid_x_, pid_y_, pid_z_;
   control::PositionLaw position_law_;
   control::AttitudeController attitude_;
+  control::HoldDescent hold_;  ///< the failsafe's controlled descent (hold, motor stop)
   can::dronecan::TransferId esc_tid_{};
   can::dronecan::TransferId status_tid_{};
   can::AliveCounter failsafe_counter_{};
@@ -113,7 +123,6 @@ class FlightTask {
   Real last_mass_kg_ = 0.0;     ///< the mass estimate the last sample used
   /// What the estimators learn from: the period that started at the last command.
   PeriodRecorder periods_;
-  Real hold_integral_mps2_ = 0.0;  ///< hold: vertical speed integral [m/s^2]
   std::uint64_t tick_ = 0;
   FlightTelemetry tel_{};
   FlightCounters cnt_{};
