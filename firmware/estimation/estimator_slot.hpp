@@ -25,7 +25,8 @@ struct Estimates {
   Real dist_x_mps2 = 0.0;  ///< dist_w X of (37): the controller adds it to rX in (20)
   Real dist_y_mps2 = 0.0;  ///< dist_w Y of (38)
   /// mass_kg comes from the trained mass network (neuro), not the nominal value: the flight
-  /// task hands the Z integrator over when this changes (docs/control.md, "Hand-over").
+  /// task hands the Z integrator over when this changes (docs/model.md, "Hand-over of the Z
+  /// integrator"; control/bumpless.hpp).
   bool mass_learned = false;
 };
 

@@ -1,7 +1,8 @@
 // The flight image's configuration, passed by the host on QEMU's semihosting command line
 // (start-up only): space-separated key=value tokens after the program name.
 //
-//   trajectory=<name>   estimator=<nominal|neuro|oracle>   seed=<decimal>   reversible=<0|1>
+//   trajectory=<name>   estimator=<nominal|neuro|dob|rls|oracle>   seed=<decimal>
+//   reversible=<0|1>
 //   mass= arm= drag= thrust= ixx= iyy= izz= omega_max=   16 hex digits: the IEEE-754 bits of
 //                                                        the double (exact, no float parsing)
 //
