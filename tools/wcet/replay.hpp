@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "hal/stage_probe.hpp"
 #include "tools/wcet/stream.hpp"
 

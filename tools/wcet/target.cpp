@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/estimation/estimator_slot.hpp"
 #include "tools/wcet/host_timing.hpp"
 #include "tools/wcet/replay.hpp"
 
