@@ -12,10 +12,12 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/app/flight_config.hpp"
 #include "firmware/app/period_recorder.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
 #include "firmware/control/attitude_controller.hpp"
+#include "firmware/control/hold_descent.hpp"
 #include "firmware/control/mixer.hpp"
 #include "firmware/control/pid.hpp"
 #include "firmware/control/position_law.hpp"
@@ -27,28 +29,6 @@
 #include "hal/stage_probe.hpp"
 
 namespace windhover::app {
-
-struct FlightConfig {
-  control::VehicleParams vehicle{};
-  control::CascadeGains gains{};
-  trajectory::Path trajectory = trajectory::Kind::kHelicalLemniscate;
-  estimation::Mode estimator = estimation::Mode::kNominal;
-  estimation::BankConfig estimators{};  ///< the neural estimators (neuro mode)
-  Real yaw_ref_rad = 0.0;          ///< the paper flies with yaw 0
-  std::uint8_t node_id = 10;         ///< DroneCAN node ID of the flight controller
-  std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
-  std::uint8_t status_priority = 24; ///< NodeStatus priority
-  std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
-  /// Bumpless hand-over of the Z integrator when the mass estimate's source changes (nominal
-  /// value <-> trained network); false (the default) flies the paper's law as printed
-  /// (docs/model.md, "Hand-over of the Z integrator").
-  bool mass_handover = false;
-  safety::FailsafeLimits failsafe{};
-  std::uint32_t failsafe_status_every_ticks = 10;  ///< 0x120 period while engaged: 100 ms
-  Real hold_descent_mps = 1.0;      ///< hold: controlled descent speed [m/s]
-  Real hold_velocity_gain_ps = 2.0; ///< hold: velocity loop gain [1/s]
-  Real hold_velocity_integral_ps2 = 1.0;  ///< hold: vertical speed integral gain [1/s^2]
-};
 
 /// What the task computed in its last control sample (for logs and tests).
 struct FlightTelemetry {
@@ -110,6 +90,14 @@ class FlightTask {
  private:
   void drain_port() noexcept;
   void control(const safety::TickPlan& plan) noexcept;
+  /// After a tick without (or with predicted) data: the PIDs' and the attitude loop's
+  /// derivative memory rebuilt from this sample (control/bumpless.hpp).
+  void rebase_derivatives(const std::array<Real, 3>& pos_m, const std::array<Real, 3>& vel_mps,
+                          const std::array<Real, 3>& acc_mps2,
+                          const control::AttitudeState& att) noexcept;
+  /// The Z command after the mass hand-over (enabled: FlightConfig::mass_handover, flying the
+  /// cascade, primed); tracks the mass estimate's source either way.
+  Real hand_over_mass(Real rz_mps2, const estimation::Estimates& est, bool enabled) noexcept;
   /// true when the command went out.
   bool send_rotor_command(const control::RotorSpeeds& omega) noexcept;
   void send_node_status() noexcept;
@@ -124,6 +112,7 @@ class FlightTask {
   control::Pid pid_x_, pid_y_, pid_z_;
   control::PositionLaw position_law_;
   control::AttitudeController attitude_;
+  control::HoldDescent hold_;  ///< the failsafe's controlled descent (hold, motor stop)
   can::dronecan::TransferId esc_tid_{};
   can::dronecan::TransferId status_tid_{};
   can::AliveCounter failsafe_counter_{};
@@ -134,7 +123,6 @@ class FlightTask {
   Real last_mass_kg_ = 0.0;     ///< the mass estimate the last sample used
   /// What the estimators learn from: the period that started at the last command.
   PeriodRecorder periods_;
-  Real hold_integral_mps2_ = 0.0;  ///< hold: vertical speed integral [m/s^2]
   std::uint64_t tick_ = 0;
   FlightTelemetry tel_{};
   FlightCounters cnt_{};

@@ -14,26 +14,19 @@
 
 #include "firmware/estimation/disturbance_observer.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
-#include "firmware/estimation/rls_estimator.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "firmware/estimation/parameter_models.hpp"
+#include "firmware/estimation/rls_estimator.hpp"
 
 namespace windhover::estimation {
-
-enum class Mode : std::uint8_t { kNominal, kNeuro, kOracle, kDob, kRls };
-
-/// Every mode's name, in the order the tables list them (what --estimator accepts).
-inline constexpr std::array<std::string_view, 5> kModeNames = {"nominal", "neuro", "dob", "rls",
-                                                               "oracle"};
-
-std::string_view name(Mode mode) noexcept;
-std::optional<Mode> mode_from_name(std::string_view name) noexcept;
 
 struct Estimates {
   Real mass_kg = 0.0;
   Real dist_x_mps2 = 0.0;  ///< dist_w X of (37): the controller adds it to rX in (20)
   Real dist_y_mps2 = 0.0;  ///< dist_w Y of (38)
   /// mass_kg comes from the trained mass network (neuro), not the nominal value: the flight
-  /// task hands the Z integrator over when this changes (docs/control.md, "Hand-over").
+  /// task hands the Z integrator over when this changes (docs/model.md, "Hand-over of the Z
+  /// integrator"; control/bumpless.hpp).
   bool mass_learned = false;
 };
 

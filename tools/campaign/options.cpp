@@ -8,9 +8,9 @@
 #include <exception>
 #include <thread>
 
-#include "firmware/estimation/estimator_slot.hpp"
-#include "tools/lib/scenario/names.hpp"
+#include "firmware/estimation/mode.hpp"
 #include "tools/lib/cli/scenario_cli.hpp"
+#include "tools/lib/scenario/names.hpp"
 
 namespace windhover::tools {
 

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/estimation/estimator_slot.hpp"
 #include "tools/lib/pil/image_path.hpp"
 #include "tools/lib/timing/host_timing.hpp"
 #include "tools/lib/timing/replay.hpp"

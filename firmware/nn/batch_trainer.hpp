@@ -1,18 +1,15 @@
-// Levenberg-Marquardt training for the fixed-size MLP, in place, in a workspace sized at
-// compile time (no allocation, no exceptions).
+// Batch Levenberg-Marquardt for the fixed-size MLP over a stored data set (the offline
+// training over the first 2 s, N = 200 > P), in place, in a workspace sized at compile time (no
+// allocation, no exceptions).
 //
-// A step for N samples and P parameters is dw = -(J'J + mu I)^-1 J'e (P x P normal
-// equations) or, the same step, dw = -J'(JJ' + mu I)^-1 e (N x N). The window trainer picks
-// the form by the sizes at compile time: an online window of a few samples is far cheaper
-// in the N x N form (an 8 x 8 solve instead of 121 x 121). The batch trainer (the offline
-// training over the first 2 s, N = 200 > P) uses the P x P form, accumulates J'J in chunks
-// of rows and so never holds J; its work is cut into units so a control tick does a bounded
-// amount of it (docs/estimators.md).
+// The P x P form dw = -(J'J + mu I)^-1 J'e: J'J is accumulated in chunks of rows, so J is never
+// held; the work is cut into units (nn::BatchSchedule) so that a control tick does a bounded
+// amount of it (docs/estimators.md, docs/timing.md).
 //
 // mu adaptation follows MATLAB's trainlm: start at mu = 0.001, divide by 10 after a step that
-// lowers the error, multiply by 10 and retry after one that does not, give up above 1e10.
-// Both solves use Eigen's LDLT: on a fixed-size matrix it allocates nothing (Eigen's LLT
-// takes blocked paths that reference malloc).
+// lowers the error, multiply by 10 and retry after one that does not, give up above 1e10. The
+// coarse cut solves with Eigen's LDLT: on a fixed-size matrix it allocates nothing (Eigen's LLT
+// takes blocked paths that reference malloc); the fine cut with its own resumable LDL'.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -22,168 +19,10 @@
 #include <cstdint>
 #include <limits>
 
+#include "firmware/nn/lm_config.hpp"
 #include "firmware/nn/sample.hpp"
 
 namespace windhover::nn {
-
-struct LmConfig {
-  Real mu_init = Real(1e-3);
-  Real mu_dec = Real(0.1);
-  Real mu_inc = Real(10.0);
-  Real mu_max = Real(1e10);
-  int max_trials = 4;         ///< window trainer: mu increases tried per iteration (work bound)
-  int max_epochs = 15;        ///< batch trainer
-  Real min_gradient = Real(1e-7); ///< batch trainer: stop when |J'e| falls below (trainlm default)
-};
-
-enum class LmOutcome : std::uint8_t {
-  kImproved,       ///< a step lowered the error and was taken
-  kNoImprovement,  ///< no trial within the work bound lowered it; weights unchanged
-  kMuLimit,        ///< mu exceeded mu_max: the error surface gives no descent (diverged)
-  kNonFinite,      ///< a non-finite error or step: weights unchanged
-};
-
-/// How the batch trainer cuts its work into units (each unit bounded; work(1) does one).
-/// The default (all 0) is the coarse cut: R rows per accumulate or trial unit (a blocked
-/// rank-R update of J'J) and the whole factorisation and solve (Eigen's LDLT) as one unit.
-/// The fine cut (any field > 0) goes row by row and factors with a resumable LDL' in column
-/// blocks; its sums run in a fixed order that does not depend on the cut, so every fine cut
-/// gives the same weights (they differ from the coarse cut's in the last digits: another
-/// summation order and factorisation). docs/timing.md measures both.
-///
-/// Packing (tick_budget > 0, fine cut): instead of a fixed number of units per tick, the bank
-/// runs units while their counted cost fits what the tick has left of tick_budget after its
-/// online learning. Costs are counted from the work itself (rows, multiply-adds of the
-/// factorisation, online mu trials), never from a clock, so a tick's schedule is the same on
-/// every machine. WorkCosts weighs them in Cortex-M7 instructions, measured on the timing image
-/// and rounded up (docs/timing.md, "Packing the units"); a new target would measure its own.
-struct WorkCosts {
-  long accumulate_row = 31'000;  ///< one row of J'J, J'e (forward pass with gradient, P(P+1)/2 MACs)
-  long accumulate_end = 190'000; ///< end of the pass: finiteness of J'J, gradient norm
-  long trial_row = 2'800;        ///< one row of the trial error (a forward pass)
-  long trial_end = 55'000;       ///< end of the trial: accept (clear J'J) or restore
-  long factor_mac = 7;           ///< per counted multiply-add of the LDL' and its substitutions
-  long mass_online = 28'500;     ///< the mass network's online iteration, before its trials
-  long mass_trial = 16'600;      ///< per mu trial of the mass network (window 4)
-  long dist_online = 63'500;     ///< a wind network's online iteration, before its trials
-  long dist_trial = 43'500;      ///< per mu trial of a wind network (window 8)
-  long tick_rest = 25'000;       ///< the rest of a tick: decode, forward passes, control, encode
-  long batch_start = 55'000;     ///< a training's start in this tick (J'J cleared, the first epoch set up)
-};
-
-struct BatchSchedule {
-  int accumulate_rows = 0;  ///< rows per accumulate unit (1..R); 0: R, blocked
-  int trial_rows = 0;       ///< rows per trial unit (1..R); 0: R
-  int factor_macs = 0;      ///< multiply-adds per factorisation unit; 0: one unit (Eigen LDLT)
-  long tick_budget = 0;     ///< packing: the tick's cost budget (WorkCosts units); 0: off
-  WorkCosts costs{};
-  [[nodiscard]] bool fine() const noexcept {
-    return accumulate_rows > 0 || trial_rows > 0 || factor_macs > 0 || tick_budget > 0;
-  }
-};
-
-template <typename Net>
-typename Net::S sum_squared_error(const Net& net, const Sample<typename Net::S, Net::kInputs>* s,
-                                  int n) noexcept {
-  typename Net::S sse = 0;
-  for (int i = 0; i < n; ++i) {
-    const typename Net::S e = net.forward(s[i].x) - s[i].target;
-    sse += e * e;
-  }
-  return sse;
-}
-
-/// One LM iteration at a time on a window of up to N samples.
-template <typename Net, int N>
-class WindowTrainer {
- public:
-  using S = typename Net::S;
-  static constexpr int P = Net::kParams;
-  static constexpr bool kSampleForm = N < P;  ///< N x N form when the window is short
-  using SampleT = Sample<S, Net::kInputs>;
-
-  struct Result {
-    LmOutcome outcome = LmOutcome::kNoImprovement;
-    S sse_before = 0;
-    S sse_after = 0;
-    int trials = 0;
-  };
-
-  /// One iteration on samples [0, n), n <= N; mu starts at cfg.mu_init, as each call of
-  /// MATLAB's train() does.
-  Result iterate(Net& net, const SampleT* samples, int n, const LmConfig& cfg) noexcept {
-    Result r;
-    if (n <= 0) return r;
-    if (n > N) n = N;
-    // Rows past n stay zero: they add nothing to J'J or J'e, and in the N x N form their
-    // block of (JJ' + mu I) is mu I, which the solve leaves at zero.
-    J_.setZero();
-    e_.setZero();
-    for (int i = 0; i < n; ++i) {
-      e_(i) = net.forward_with_gradient(samples[i].x, J_.row(i).transpose()) - samples[i].target;
-    }
-    r.sse_before = e_.squaredNorm();
-    if (!(r.sse_before == r.sse_before) || !J_.allFinite()) {
-      r.outcome = LmOutcome::kNonFinite;
-      return r;
-    }
-    if constexpr (kSampleForm) {
-      JJt_.noalias() = J_ * J_.transpose();
-    } else {
-      JJt_.noalias() = J_.transpose() * J_;
-      g_.noalias() = J_.transpose() * e_;
-    }
-    w0_ = net.params();
-    S mu = static_cast<S>(cfg.mu_init);
-    for (int t = 0; t < cfg.max_trials; ++t) {
-      ++r.trials;
-      A_ = JJt_;
-      A_.diagonal().array() += mu;
-      ldlt_.compute(A_);
-      if constexpr (kSampleForm) {
-        z_ = ldlt_.solve(e_);
-        dw_.noalias() = -(J_.transpose() * z_);
-      } else {
-        dw_ = -ldlt_.solve(g_);
-      }
-      if (!dw_.allFinite()) {
-        net.params() = w0_;
-        r.outcome = LmOutcome::kNonFinite;
-        return r;
-      }
-      net.params() = w0_ + dw_;
-      const S sse = sum_squared_error(net, samples, n);
-      if (sse < r.sse_before) {
-        r.sse_after = sse;
-        r.outcome = LmOutcome::kImproved;
-        return r;
-      }
-      mu *= static_cast<S>(cfg.mu_inc);
-      if (mu > static_cast<S>(cfg.mu_max)) {
-        net.params() = w0_;
-        r.sse_after = r.sse_before;
-        r.outcome = LmOutcome::kMuLimit;
-        return r;
-      }
-    }
-    net.params() = w0_;
-    r.sse_after = r.sse_before;
-    r.outcome = LmOutcome::kNoImprovement;
-    return r;
-  }
-
- private:
-  static constexpr int K = kSampleForm ? N : P;
-  Eigen::Matrix<S, N, P> J_;
-  Eigen::Matrix<S, N, 1> e_;
-  Eigen::Matrix<S, K, K> JJt_;
-  Eigen::Matrix<S, K, K> A_;
-  Eigen::LDLT<Eigen::Matrix<S, K, K>> ldlt_;
-  Eigen::Matrix<S, K, 1> z_;
-  Eigen::Matrix<S, P, 1> g_;
-  typename Net::Params dw_;
-  typename Net::Params w0_;
-};
 
 /// Batch LM over a stored data set (P x P form), cut into bounded work units:
 ///   accumulate R rows of J'J, J'e and the error  (one unit per chunk),
@@ -236,9 +75,9 @@ class BatchTrainer {
   [[nodiscard]] bool done() const noexcept { return phase_ == Phase::kDone; }
   [[nodiscard]] Phase phase() const noexcept { return phase_; }
 
-  /// An upper bound on the next unit's cost (fine cut; WorkCosts units), from the rows and
+  /// An upper bound on the next unit's cost (fine cut; the weights of c), from the rows and
   /// multiply-adds it will do. 0 when there is nothing to do.
-  [[nodiscard]] long next_unit_cost(const WorkCosts& c) const noexcept {
+  [[nodiscard]] long next_unit_cost(const UnitCosts& c) const noexcept {
     switch (phase_) {
       case Phase::kAccumulate: {
         if (row_ >= n_) return c.accumulate_end;  // the end of the pass as a unit of its own
