@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "hal/hex.hpp"
+
 namespace windhover::board {
 
 namespace {
@@ -18,16 +20,8 @@ bool parse_decimal(std::string_view s, std::uint64_t& out) noexcept {
 }
 
 bool parse_double_bits(std::string_view s, double& out) noexcept {
-  if (s.size() != 16) return false;
   std::uint64_t bits = 0;
-  for (char c : s) {
-    int d = -1;
-    if (c >= '0' && c <= '9') d = c - '0';
-    if (c >= 'a' && c <= 'f') d = c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') d = c - 'A' + 10;
-    if (d < 0) return false;
-    bits = (bits << 4) | static_cast<std::uint64_t>(d);
-  }
+  if (s.size() != 16 || !hal::parse_hex(s, bits)) return false;
   double v = 0.0;
   std::memcpy(&v, &bits, sizeof v);
   out = v;

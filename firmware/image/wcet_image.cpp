@@ -15,6 +15,7 @@
 
 #include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
+#include "firmware/image/wcet_exchange.hpp"
 #include "hal/stage_probe.hpp"
 #include "hal/board/mps2/board.hpp"
 
@@ -59,13 +60,13 @@ class StreamPort final : public wh::CanPort {
     if (left_ == 0) return false;
     const std::uint32_t id = word(next_);
     out.frame.id = id & 0x1FFFFFFFu;
-    out.frame.extended = (id & 0x80000000u) != 0;
+    out.frame.extended = (id & windhover::image::wcet::kExtendedBit) != 0;
     out.frame.remote = false;
     out.frame.error = false;
     out.frame.len = static_cast<std::uint8_t>(word(next_ + 4));
     std::memcpy(out.frame.data.data(), next_ + 8, 8);
     out.timestamp_us = 0;
-    next_ += 16;
+    next_ += windhover::image::wcet::kStreamFrameBytes;
     --left_;
     return true;
   }
@@ -109,21 +110,8 @@ class CounterProbe final : public wh::StageProbe {
   int current_ = -1;
 };
 
-/// One record per tick (little-endian, as the host reads it).
-struct TickRecord {
-  std::uint32_t total;
-  std::uint32_t stage[wh::kStageCount];
-  std::uint8_t entries[wh::kStageCount];
-  std::uint8_t before[3];
-  std::uint8_t after[3];
-  std::uint8_t trials[3];
-  std::uint8_t reset[3];
-  std::uint8_t snapshot;
-  std::uint8_t neuro;
-  std::uint32_t digest;
-};
-static_assert(sizeof(TickRecord) == 4 + 4 * wh::kStageCount + wh::kStageCount + 12 + 2 + 4,
-              "packed as the host expects");
+using windhover::image::wcet::TickRecord;
+namespace wx = windhover::image::wcet;
 
 // Static storage, objects built in place and never destroyed (a global with a destructor would
 // register it with newlib's atexit, which reaches the heap).
@@ -189,23 +177,25 @@ extern "C" int app_main() {
   const std::int32_t in = sh::open(stream_path, sh::kOpenReadBinary);
   if (in < 0) return fail("cannot open the stream file");
   const std::int32_t len = sh::length(in);
-  if (len < 52 || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
+  if (len < static_cast<std::int32_t>(wx::kStreamHeaderBytes) || static_cast<std::size_t>(len) > kStreamCapacity) return fail("stream file too large or short");
   if (!sh::read_all(in, g_stream, static_cast<std::uint32_t>(len))) return fail("cannot read the stream file");
   sh::close(in);
-  if (std::memcmp(g_stream, "WHST", 4) != 0 || word(g_stream + 4) != 3) return fail("not a stream file (version 3)");
-  const auto traj = static_cast<windhover::trajectory::Kind>(word(g_stream + 8));
-  const auto mode = static_cast<we::Mode>(word(g_stream + 12));
-  const std::uint32_t ticks = word(g_stream + 16);
-  const std::uint32_t episodes = word(g_stream + 24);
+  if (std::memcmp(g_stream, wx::kStreamMagic, 4) != 0 || word(g_stream + 4) != wx::kStreamVersion) {
+    return fail("not a stream file (or not its version)");
+  }
+  const auto traj = static_cast<windhover::trajectory::Kind>(word(g_stream + wx::kStreamTrajectory));
+  const auto mode = static_cast<we::Mode>(word(g_stream + wx::kStreamEstimator));
+  const std::uint32_t ticks = word(g_stream + wx::kStreamTicks);
+  const std::uint32_t episodes = word(g_stream + wx::kStreamEpisodes);
   const auto sched = [](std::uint32_t v) noexcept { return static_cast<int>(v); };
-  const int units_per_tick = sched(word(g_stream + 28));
+  const int units_per_tick = sched(word(g_stream + wx::kStreamBatchUnitsPerTick));
   windhover::nn::BatchSchedule batch;
-  batch.accumulate_rows = sched(word(g_stream + 32));
-  batch.trial_rows = sched(word(g_stream + 36));
-  batch.factor_macs = sched(word(g_stream + 40));
-  const int online_trials = sched(word(g_stream + 44));
-  batch.tick_budget = static_cast<long>(word(g_stream + 48));
-  const std::uint8_t* p = g_stream + 52;
+  batch.accumulate_rows = sched(word(g_stream + wx::kStreamAccumulateRows));
+  batch.trial_rows = sched(word(g_stream + wx::kStreamTrialRows));
+  batch.factor_macs = sched(word(g_stream + wx::kStreamFactorMacs));
+  const int online_trials = sched(word(g_stream + wx::kStreamOnlineTrials));
+  batch.tick_budget = static_cast<long>(word(g_stream + wx::kStreamTickBudget));
+  const std::uint8_t* p = g_stream + wx::kStreamHeaderBytes;
   const std::uint8_t* seeds = p;
   p += 4u * episodes;
 
@@ -216,7 +206,8 @@ extern "C" int app_main() {
   probe_cal.begin_tick();
   for (std::size_t i = 0; i < wh::kStageCount; ++i) probe_cal.enter(static_cast<wh::Stage>(i));
   probe_cal.end_tick();
-  const std::uint32_t header[5] = {0x52435357u /* "WSCR" */, 1u, ticks, calibrate(), probe_cal.total};
+  const std::uint32_t header[wx::kRecordHeaderWords] = {wx::kRecordMagic, wx::kRecordVersion, ticks, calibrate(),
+                                                     probe_cal.total};
   if (!sh::write(out, header, sizeof header)) return fail("cannot write the record file");
 
   StreamPort& g_port = *new (g_port_storage) StreamPort();
@@ -227,11 +218,11 @@ extern "C" int app_main() {
   for (std::uint32_t k = 0; k < ticks; ++k) {
     if (p + 8 > g_stream + len) return fail("stream file truncated");
     const std::uint32_t head = word(p);
-    const std::uint32_t count = head & 0xFFFFu;
+    const std::uint32_t count = head & wx::kFrameCountMask;
     const std::uint32_t recorded_digest = word(p + 4);
     (void)recorded_digest;
     p += 8;
-    if ((head & 0x10000u) != 0) {
+    if ((head & wx::kEpisodeStart) != 0) {
       if (fc != nullptr) fc->~FlightTask();
       wa::FlightConfig cfg;
       cfg.trajectory = traj;
@@ -244,9 +235,9 @@ extern "C" int app_main() {
       fc = new (g_task_storage) wa::FlightTask(cfg, g_port);
       fc->set_stage_probe(&g_probe);
     }
-    if (fc == nullptr || p + 16u * count > g_stream + len) return fail("stream file malformed");
+    if (fc == nullptr || p + wx::kStreamFrameBytes * count > g_stream + len) return fail("stream file malformed");
     g_port.load(p, count);
-    p += 16u * count;
+    p += wx::kStreamFrameBytes * count;
     const Snap before = snap(*fc);
     fc->step();
     const Snap after = snap(*fc);

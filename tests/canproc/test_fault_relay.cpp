@@ -1,4 +1,4 @@
-// windhover-faultproxy's relay (tools/faultproxy/relay.*) between two in-memory buses: the
+// windhover-faultproxy's relay (tools/lib/faults/relay.*) between two in-memory buses: the
 // flight controller's and the plant's, with scripted peers, a simulated clock and no process.
 #include <gtest/gtest.h>
 

@@ -218,6 +218,19 @@ TEST(EstimatorSlot, EveryModeNameRoundTripsAndUnknownNamesAreRefused) {
   EXPECT_FALSE(mode_from_name("").has_value());
 }
 
+TEST(EstimatorSlot, TheRegistryHoldsEveryModeOnceWithItsOwnNameAndSummary) {
+  for (Mode mode : {Mode::kNominal, Mode::kNeuro, Mode::kOracle, Mode::kDob, Mode::kRls}) {
+    int entries = 0;
+    for (const ModeInfo& m : kModes) entries += m.mode == mode ? 1 : 0;
+    EXPECT_EQ(entries, 1) << name(mode);
+  }
+  for (std::size_t i = 0; i < kModes.size(); ++i) {
+    EXPECT_FALSE(kModes[i].summary.empty()) << kModes[i].name;
+    EXPECT_EQ(kModeNames[i], kModes[i].name);
+    for (std::size_t j = i + 1; j < kModes.size(); ++j) EXPECT_NE(kModes[i].name, kModes[j].name);
+  }
+}
+
 TEST(EstimatorSlot, BaselineModesFeedTheirEstimatesAndHoldWithoutAPeriod) {
   const BankConfig b = bank();
   for (Mode mode : {Mode::kDob, Mode::kRls}) {

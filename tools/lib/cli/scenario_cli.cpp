@@ -36,10 +36,11 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                  "wind profile: none, step (4 s onset, 10 dB noise), sine (44); see docs/model.md")
       ->check(CLI::IsMember(command_line_names(sitl::kWindProfiles)))
       ->capture_default_str();
-  app.add_option("--estimator", f.estimator,
-                 "nominal (model mass, no disturbance), neuro (the adaptive neural estimators), "
-                 "dob (a disturbance observer per axis), rls (recursive least squares with "
-                 "forgetting) or oracle (true values from the plant); docs/estimators.md")
+  std::string estimators;
+  for (const estimation::ModeInfo& m : estimation::kModes) {
+    estimators += (estimators.empty() ? "" : ", ") + std::string(m.name) + " (" + std::string(m.summary) + ")";
+  }
+  app.add_option("--estimator", f.estimator, estimators + "; docs/estimators.md")
       ->check(CLI::IsMember(names_of(estimation::kModeNames)))
       ->capture_default_str();
   app.add_option("--esc", f.esc,

@@ -1,5 +1,7 @@
 #include "tools/lib/timing/stream.hpp"
 
+#include "firmware/image/wcet_exchange.hpp"
+
 #include "tools/lib/runner/plant_rig.hpp"
 
 #include <cstdio>
@@ -159,6 +161,7 @@ Stream record_stream(const StreamConfig& cfg) {
 }
 
 bool write_stream_file(const Stream& s, const std::string& path, std::string& error) {
+  namespace wx = windhover::image::wcet;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (f == nullptr) {
     error = "cannot write " + path;
@@ -169,8 +172,8 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
                                static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 24)};
     std::fwrite(b, 1, 4, f);
   };
-  std::fwrite("WHST", 1, 4, f);
-  u32(3);
+  std::fwrite(wx::kStreamMagic, 1, 4, f);
+  u32(wx::kStreamVersion);
   u32(static_cast<std::uint32_t>(s.trajectory));
   u32(static_cast<std::uint32_t>(s.estimator));
   u32(static_cast<std::uint32_t>(s.ticks.size()));
@@ -184,11 +187,11 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
   for (std::uint64_t seed : s.episode_seeds) u32(static_cast<std::uint32_t>(seed));
   for (std::size_t k = 0; k < s.ticks.size(); ++k) {
     const StreamTick& t = s.ticks[k];
-    u32((t.episode_start ? 0x10000u : 0u) | t.count);
+    u32((t.episode_start ? wx::kEpisodeStart : 0u) | t.count);
     u32(s.command_digest[k]);
     for (std::uint32_t i = t.first; i < t.first + t.count; ++i) {
       const hal::CanFrame& fr = s.frames[i];
-      u32(fr.id | (fr.extended ? 0x80000000u : 0u));
+      u32(fr.id | (fr.extended ? wx::kExtendedBit : 0u));
       u32(fr.len);
       std::fwrite(fr.data.data(), 1, 8, f);
     }

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,17 +15,19 @@
 #include <nlohmann/json.hpp>
 
 #include "firmware/estimation/estimator_slot.hpp"
+#include "firmware/image/wcet_exchange.hpp"
 #include "tools/lib/pil/image_path.hpp"
 #include "tools/lib/timing/host_timing.hpp"
 #include "tools/lib/timing/replay.hpp"
 
 namespace windhover::tools::wcet {
 
+namespace wx = windhover::image::wcet;
+
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr std::size_t kRecordBytes = 4 + 4 * hal::kStageCount + hal::kStageCount + 12 + 2 + 4;
 constexpr std::uint32_t kCalibrationInstructions = 1600;
 
 std::uint32_t word(const std::uint8_t* p) noexcept {
@@ -101,9 +104,9 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
     std::fprintf(stderr, "windhover-wcet: the image in QEMU exited with %d:\n%s", rc, log.c_str());
     return 1;
   }
-  if (rec.size() < 20 || word(rec.data()) != 0x52435357u || word(rec.data() + 4) != 1u ||
-      word(rec.data() + 8) != stream.ticks.size() ||
-      rec.size() != 20 + kRecordBytes * stream.ticks.size()) {
+  if (rec.size() < wx::kRecordHeaderBytes || word(rec.data()) != wx::kRecordMagic ||
+      word(rec.data() + 4) != wx::kRecordVersion || word(rec.data() + 8) != stream.ticks.size() ||
+      rec.size() != wx::kRecordHeaderBytes + wx::kRecordBytes * stream.ticks.size()) {
     std::fprintf(stderr, "windhover-wcet: the image's record file is malformed (%zu bytes)\n", rec.size());
     return 1;
   }
@@ -120,31 +123,30 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
   CostTable table;
   std::uint64_t digest_equal = 0;
   for (std::size_t k = 0; k < stream.ticks.size(); ++k) {
-    const std::uint8_t* r = rec.data() + 20 + kRecordBytes * k;
+    const std::uint8_t* r = rec.data() + wx::kRecordHeaderBytes + wx::kRecordBytes * k;
     std::array<double, hal::kStageCount> st{};
     std::array<std::uint8_t, hal::kStageCount> entries{};
     for (std::size_t i = 0; i < hal::kStageCount; ++i) {
-      st[i] = instructions(word(r + 4 + 4 * i));
-      entries[i] = r[4 + 4 * hal::kStageCount + i];
+      st[i] = instructions(word(r + offsetof(wx::TickRecord, stage) + 4 * i));
+      entries[i] = r[offsetof(wx::TickRecord, entries) + i];
     }
-    const std::uint8_t* q = r + 4 + 4 * hal::kStageCount + hal::kStageCount;
     TickPhase ph;
     for (std::size_t i = 0; i < 3; ++i) {
-      ph.before[i] = q[i];
-      ph.after[i] = q[3 + i];
-      ph.trials[i] = q[6 + i];
-      ph.reset[i] = q[9 + i] != 0;
+      ph.before[i] = r[offsetof(wx::TickRecord, before) + i];
+      ph.after[i] = r[offsetof(wx::TickRecord, after) + i];
+      ph.trials[i] = r[offsetof(wx::TickRecord, trials) + i];
+      ph.reset[i] = r[offsetof(wx::TickRecord, reset) + i] != 0;
       constexpr auto kBatch = static_cast<std::uint8_t>(estimation::EstimatorPhase::kBatch);
       if (ph.before[i] == kBatch || ph.after[i] == kBatch) ph.batch_owner = static_cast<int>(i);
     }
-    ph.snapshot = q[12] != 0;
-    ph.neuro = q[13] != 0;
+    ph.snapshot = r[offsetof(wx::TickRecord, snapshot)] != 0;
+    ph.neuro = r[offsetof(wx::TickRecord, neuro)] != 0;
     ph.estimator = stream.estimator;
     ph.units = {entries[static_cast<std::size_t>(hal::Stage::kTrainAccumulate)],
                 entries[static_cast<std::size_t>(hal::Stage::kTrainSolve)],
                 entries[static_cast<std::size_t>(hal::Stage::kTrainTrial)]};
-    if (word(q + 14) == stream.command_digest[k]) ++digest_equal;
-    table.add(k, ph, instructions(word(r)), st, entries);
+    if (word(r + offsetof(wx::TickRecord, digest)) == stream.command_digest[k]) ++digest_equal;
+    table.add(k, ph, instructions(word(r + offsetof(wx::TickRecord, total))), st, entries);
   }
 
   const Summary all = summarize(table.tick);
