@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # windhover_test(NAME SOURCES a.cpp ... LIBS lib ... LABELS unit|functional|math ...)
+# An executable whose labels hold unit, math or alloc joins windhover_unit_suites, the target
+# tools/test.sh builds for its sanitizer stage at the contributor's depth.
 function(windhover_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -16,7 +18,20 @@ function(windhover_test name)
     "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
+  if(T_LABELS MATCHES "(^|;)(unit|math|alloc)(;|$)")
+    set_property(GLOBAL APPEND PROPERTY WINDHOVER_UNIT_SUITES ${name})
+  endif()
 endfunction()
+
+# A sanitizer build (the asan preset) defines only the tests its test preset runs: not the
+# user-mode Linux suite, the Cortex-M7 image's tests, windhover-wcet's or the Slurm array's
+# (labels vcan, e2e, pil, image, wcet, slurm; docs/sanitizers.md says why), so it does not build
+# windhover_vcan_tests either.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(WINDHOVER_SANITIZED ON)
+else()
+  set(WINDHOVER_SANITIZED OFF)
+endif()
 
 add_subdirectory(math)
 add_subdirectory(can)
@@ -31,10 +46,21 @@ if(WINDHOVER_BENCHMARKS)
 endif()
 add_subdirectory(functional)
 add_subdirectory(tools)
-add_subdirectory(pil)  # the Cortex-M7 image in QEMU against the host plant (label pil)
-add_subdirectory(slurm)  # the campaign as a Slurm job array on a one-node cluster
+if(NOT WINDHOVER_SANITIZED)
+  add_subdirectory(pil)  # the Cortex-M7 image in QEMU against the host plant (label pil)
+  add_subdirectory(slurm)  # the campaign as a Slurm job array on a one-node cluster
+  add_subdirectory(wcet)   # windhover-wcet on the host and on the Cortex-M7 image (label wcet)
+endif()
 add_subdirectory(canproc)  # the two-process drivers, simulated
-add_subdirectory(wcet)   # windhover-wcet on the host and on the Cortex-M7 image (label wcet)
 if(TARGET windhover_hal_socketcan)
   add_subdirectory(vcan)  # end-to-end over vcan0 (label vcan), program command lines (functional)
 endif()
+
+# Every executable the labels unit, math and alloc run (windhover_test above, and
+# windhover-qformat for the docs check of tests/math).
+get_property(unit_suites GLOBAL PROPERTY WINDHOVER_UNIT_SUITES)
+if(TARGET windhover-qformat)
+  list(APPEND unit_suites windhover-qformat)
+endif()
+add_custom_target(windhover_unit_suites)
+add_dependencies(windhover_unit_suites ${unit_suites})
