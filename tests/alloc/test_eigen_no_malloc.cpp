@@ -1,6 +1,8 @@
-// Eigen's own runtime guard: this executable compiles the estimators with
-// EIGEN_RUNTIME_NO_MALLOC and assertions on, so any heap allocation inside Eigen while the
-// guard is down aborts. 10 000 ticks through offline and online training with the guard down.
+// Eigen's own runtime guard: in the asan tree every object, the estimators' library among them
+// (firmware/nn is headers, compiled into it), is built with EIGEN_RUNTIME_NO_MALLOC and
+// assertions on (tests/alloc/CMakeLists.txt; check_guard_flags.py checks the library's compile
+// commands), so any heap allocation inside Eigen while the guard is down aborts. 10 000 ticks
+// through offline and online training with the guard down.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
