@@ -2,15 +2,20 @@
 # which configures nothing else under tests/. Every object of the build carries
 # -fsanitize=fuzzer-no-link,address,undefined (CMakePresets.json); the targets link libFuzzer.
 #
-# CTest runs each target for a bounded, deterministic number of inputs (label fuzz, about a
-# minute in all): a fixed seed, the seed corpus in corpus/<target>/ read-only, the inputs it
-# finds in the build tree. tests/fuzz/run_fuzzer.sh prints executions and coverage and appends
-# them to fuzz-report.txt, which tools/test.sh shows.
+# CTest runs each target for a bounded, deterministic number of inputs (label fuzz, CI's run,
+# `tools/test.sh --full`): a fixed seed, the seed corpus in corpus/<target>/ read-only, the
+# inputs it finds in the build tree. tests/fuzz/run_fuzzer.sh prints executions and coverage and
+# appends them to fuzz-report.txt, which tools/test.sh shows. A smoke run of each (label
+# fuzz_smoke, test preset fuzz-smoke, the contributor's `tools/test.sh`): the same start, a
+# twentieth of the inputs (at least the seed corpus once over), its own work directory and
+# fuzz-smoke-report.txt.
 
 # windhover_fuzzer(NAME RUNS N MAX_LEN L SOURCES a.cpp LIBS lib ...); NAME.dict beside, if any, is
 # its libFuzzer dictionary.
 add_custom_target(windhover_fuzzers)
 set(WINDHOVER_FUZZ_REPORT ${CMAKE_CURRENT_BINARY_DIR}/fuzz-report.txt)
+set(WINDHOVER_FUZZ_SMOKE_REPORT ${CMAKE_CURRENT_BINARY_DIR}/fuzz-smoke-report.txt)
+set(WINDHOVER_FUZZ_SMOKE_DIVISOR 20)
 function(windhover_fuzzer name)
   cmake_parse_arguments(F "" "RUNS;MAX_LEN" "SOURCES;LIBS" ${ARGN})
   set(dict)
@@ -26,6 +31,12 @@ function(windhover_fuzzer name)
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/work/${name}
             ${WINDHOVER_FUZZ_REPORT} -runs=${F_RUNS} -max_len=${F_MAX_LEN} ${dict})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+  math(EXPR smoke_runs "${F_RUNS} / ${WINDHOVER_FUZZ_SMOKE_DIVISOR}")
+  add_test(NAME fuzz_smoke.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${name}>
+            ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_BINARY_DIR}/work-smoke/${name}
+            ${WINDHOVER_FUZZ_SMOKE_REPORT} -runs=${smoke_runs} -max_len=${F_MAX_LEN} ${dict})
+  set_tests_properties(fuzz_smoke.${name} PROPERTIES LABELS fuzz_smoke TIMEOUT 120)
 endfunction()
 
 windhover_fuzzer(raw_command RUNS 1000000 MAX_LEN 16
