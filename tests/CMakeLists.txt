@@ -1,11 +1,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The contributor's sanitizer stage (tools/test.sh without --full): the firmware's math, network,
+# estimator and CAN suites and the Eigen no-malloc guard. Their tests get the label asan_quick
+# and the target windhover_asan_quick builds exactly those executables (and windhover-qformat for
+# the math docs check), so the stage never runs a stale binary of an earlier full build. Not every
+# unit-labelled executable: the tools layer's pull in most of the asan tree (docs/sanitizers.md).
+set(WINDHOVER_ASAN_QUICK windhover_math_tests windhover_nn_tests windhover_estimation_tests
+  windhover_can_tests windhover_eigen_guard_tests)
+
 # windhover_test(NAME SOURCES a.cpp ... LIBS lib ... LABELS unit|functional|math ...)
-# An executable whose labels hold unit, math or alloc joins windhover_unit_suites, the target
-# tools/test.sh builds for its sanitizer stage at the contributor's depth.
 function(windhover_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(name IN_LIST WINDHOVER_ASAN_QUICK)
+    list(APPEND T_LABELS asan_quick)
+    set_property(GLOBAL APPEND PROPERTY WINDHOVER_ASAN_QUICK_TARGETS ${name})
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main windhover_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
@@ -18,9 +28,6 @@ function(windhover_test name)
     "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
-  if(T_LABELS MATCHES "(^|;)(unit|math|alloc)(;|$)")
-    set_property(GLOBAL APPEND PROPERTY WINDHOVER_UNIT_SUITES ${name})
-  endif()
 endfunction()
 
 # A sanitizer build (the asan preset) defines only the tests its test preset runs: not the
@@ -56,11 +63,10 @@ if(TARGET windhover_hal_socketcan)
   add_subdirectory(vcan)  # end-to-end over vcan0 (label vcan), program command lines (functional)
 endif()
 
-# Every executable the labels unit, math and alloc run (windhover_test above, and
-# windhover-qformat for the docs check of tests/math).
-get_property(unit_suites GLOBAL PROPERTY WINDHOVER_UNIT_SUITES)
+# The executables of the contributor's sanitizer stage (WINDHOVER_ASAN_QUICK, above).
+get_property(asan_quick GLOBAL PROPERTY WINDHOVER_ASAN_QUICK_TARGETS)
 if(TARGET windhover-qformat)
-  list(APPEND unit_suites windhover-qformat)
+  list(APPEND asan_quick windhover-qformat)
 endif()
-add_custom_target(windhover_unit_suites)
-add_dependencies(windhover_unit_suites ${unit_suites})
+add_custom_target(windhover_asan_quick)
+add_dependencies(windhover_asan_quick ${asan_quick})

@@ -4,12 +4,13 @@
 #   tools/test.sh          the contributor's depth: install what is missing; build the Cortex-M7
 #                          image and run its tests (link proof, boot); build the host tree and
 #                          run the whole CTest suite (the vcan tests boot user-mode Linux once
-#                          when the kernel has no CAN: tools/uml/run-in-uml.sh); the unit, math
-#                          and alloc suites under AddressSanitizer + UndefinedBehaviorSanitizer
-#                          (target windhover_unit_suites, labels unit|math|alloc); a smoke run of
-#                          every libFuzzer target (label fuzz_smoke: a twentieth of CI's inputs).
+#                          when the kernel has no CAN: tools/uml/run-in-uml.sh); the firmware's
+#                          math, network, estimator and CAN unit suites and the Eigen no-malloc
+#                          guard under AddressSanitizer + UndefinedBehaviorSanitizer (target and
+#                          label asan_quick, tests/CMakeLists.txt); a smoke run of every
+#                          libFuzzer target (label fuzz_smoke: a twentieth of CI's inputs).
 #   tools/test.sh --full   CI's depth (.ci/run): the same, but the whole project under the
-#                          sanitizers (every test of the asan test preset, which holds the unit
+#                          sanitizers (every test of the asan test preset, which holds those
 #                          suites) and the full bounded fuzz runs (label fuzz) instead.
 #
 # The asan test preset (CMakePresets.json) leaves out, by label, what a sanitizer build does not
@@ -96,16 +97,17 @@ host() {
   if [ -f build/tests/vcan/vcan-report.txt ]; then cat build/tests/vcan/vcan-report.txt; fi
 }
 
-# The unit, math and alloc suites under the sanitizers: windhover_unit_suites builds exactly the
-# executables those labels run (tests/CMakeLists.txt), so no stale binary of an earlier --full
-# run is tested.
+# The firmware's unit suites under the sanitizers: windhover_asan_quick builds exactly the
+# executables whose tests carry the label asan_quick (tests/CMakeLists.txt), so no stale binary of
+# an earlier --full run is tested; and the math docs check of windhover-qformat.
 asan_unit() {
   cmake --preset asan >/dev/null
   local start=$SECONDS built
-  cmake --build --preset asan -j "$jobs" --target windhover_unit_suites
+  cmake --build --preset asan -j "$jobs" --target windhover_asan_quick
   built=$SECONDS
-  ctest --preset asan -L 'unit|math|alloc' -j "$jobs"
-  echo "asan stage (unit, math, alloc): build $((built - start)) s, tests $((SECONDS - built)) s"
+  ctest --preset asan -L asan_quick -j "$jobs"
+  ctest --preset asan -R '^windhover_qformat_docs$'
+  echo "asan stage (asan_quick): build $((built - start)) s, tests $((SECONDS - built)) s"
 }
 
 asan_full() {

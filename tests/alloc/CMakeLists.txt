@@ -29,5 +29,5 @@ if(CMAKE_CXX_FLAGS MATCHES "-DEIGEN_RUNTIME_NO_MALLOC"
   add_test(NAME eigen_guard_flags
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_guard_flags.py
             ${PROJECT_BINARY_DIR}/compile_commands.json firmware/estimation/)
-  set_tests_properties(eigen_guard_flags PROPERTIES LABELS alloc)
+  set_tests_properties(eigen_guard_flags PROPERTIES LABELS "alloc;asan_quick")
 endif()
