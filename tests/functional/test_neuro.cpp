@@ -1,9 +1,12 @@
 // The paper's claims for the adaptive neural estimators, flown in closed loop (Tables 3-6),
-// and the stability matrix: every trajectory under every disturbance over ten seeds.
+// and the stability matrix: every trajectory under every disturbance over ten seeds. The four
+// disturbed cells of the matrix ride on the paper's flights (NeuroTables checks both on one
+// campaign); the undisturbed cell flies on its own (NeuroStability).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "tests/functional/campaign_checks.hpp"
 #include "tools/campaign/campaign.hpp"
@@ -22,9 +25,20 @@ using test::seeds;
 
 class NeuroTables : public ::testing::TestWithParam<const char*> {};
 
+// The neuro rows of a campaign, one per trajectory.
+std::vector<CampaignRow> neuro_rows(const std::vector<CampaignRow>& rows) {
+  std::vector<CampaignRow> out;
+  for (const CampaignRow& r : rows) {
+    if (r.estimator == estimation::Mode::kNeuro) out.push_back(r);
+  }
+  return out;
+}
+
 // Neuro <= nominal in every MSE_T and MAX_T cell (means over the seeds), as the paper claims
 // for Tables 3-6. Equality is allowed: before the estimators are trained both fly the same
 // flight, and the MAX_T of a trajectory starting 5 m off is its t = 0 error.
+// The same neuro flights are the stability matrix's row for this disturbance: no run of the ten
+// seeds diverges or emits a non-finite command (test::expect_bounded_and_finite, below).
 TEST_P(NeuroTables, NeuroNoWorseThanNominalInEveryTotalCell) {
   const Experiment e = *tools::experiment_from_name(GetParam());
   CampaignConfig cfg;
@@ -39,6 +53,7 @@ TEST_P(NeuroTables, NeuroNoWorseThanNominalInEveryTotalCell) {
     EXPECT_LE(neu.stats.mean[kMaxT], nom.stats.mean[kMaxT] + 1e-9) << where;
     EXPECT_EQ(neu.stats.non_finite_commands, 0u) << where;
   }
+  test::expect_bounded_and_finite(neuro_rows(rows), 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperExperiments, NeuroTables,
@@ -64,36 +79,14 @@ void expect_payload_step_bounds(const std::vector<CampaignRow>& rows) {
   }
 }
 
-// Payload step under the paper's (coarse) schedule, the SITL default: the bounds above.
-TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
-  const Experiment e = *tools::experiment_from_name("payload-step");
-  CampaignConfig cfg;
-  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
-  cfg.seeds = seeds(3);
-  expect_payload_step_bounds(tools::run_campaign(e, cfg));
-}
-
-// The same bounds under the schedule that fits the Cortex-M7's period (docs/timing.md, "Learning
-// after the command"): the offline training in fine units packed into 2 300 000 counted
-// instructions per period, at most 9 online mu trials per tick. Its mass network is ready at
-// 2.8 s, before the step at 4 s; the coarse default's at 2.5 s.
-TEST(NeuroPayloadStep, PeriodScheduleStaysCloseToTheOracleAndToThePaper) {
-  const Experiment e =
-      tools::load_experiment(std::string(WINDHOVER_SOURCE_DIR) + "/tools/scenarios/timing/payload-step-period.toml");
-  ASSERT_EQ(e.base.estimator_settings.batch_tick_budget.value_or(0), 2300000L);
-  CampaignConfig cfg;
-  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
-  cfg.seeds = seeds(3);
-  cfg.override_grid = true;
-  expect_payload_step_bounds(tools::run_campaign(e, cfg));
-}
-
 // Tables 3 and 4, neuro columns, every cell, two-sided: within the paper's tolerance (10 %, or
 // 0.002 absolute for cells below 0.02) above and below, except the cells that knowingly
 // deviate, listed here with the value they have now (mean over seeds 1..3), so drift in them is
 // caught too. Why they deviate: docs/results.md (the paper's lemniscate MSE_y 0.003 is above
 // its own PID cell; the Z errors of the two lemniscates are smaller than the paper's).
-TEST(NeuroPayloadStep, EveryCellOfTheNeuroColumnsTwoSidedWithTheKnownDeviationsPinned) {
+// Checked on the flights of NeuroPayloadStep.CloseToTheOracleAndToThePaper (the same neuro
+// flights, seeds 1..3).
+void expect_neuro_columns_two_sided(const std::vector<CampaignRow>& rows) {
   struct Known {
     trajectory::Kind kind;
     std::size_t cell;  // mse_x, mse_y, mse_z, mse_t, max_x, max_y, max_z, max_t
@@ -106,11 +99,6 @@ TEST(NeuroPayloadStep, EveryCellOfTheNeuroColumnsTwoSidedWithTheKnownDeviationsP
       {trajectory::Kind::kHelicalLemniscate, 2, 0.0009318542668828537},  // paper 0.0034
       {trajectory::Kind::kHelicalLemniscate, 6, 0.06718214715615407},    // paper 0.1322
   };
-  const Experiment e = *tools::experiment_from_name("payload-step");
-  CampaignConfig cfg;
-  cfg.estimators = {estimation::Mode::kNeuro};
-  cfg.seeds = seeds(3);
-  const auto rows = tools::run_campaign(e, cfg);
   for (trajectory::Kind k : trajectory::kAllKinds) {
     const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
     ASSERT_TRUE(neu.paper.has_value());
@@ -132,36 +120,47 @@ TEST(NeuroPayloadStep, EveryCellOfTheNeuroColumnsTwoSidedWithTheKnownDeviationsP
   }
 }
 
+// Payload step under the paper's (coarse) schedule, the SITL default: the bounds above, and
+// every cell of the neuro columns two-sided (above), on one set of flights.
+TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
+  const Experiment e = *tools::experiment_from_name("payload-step");
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
+  cfg.seeds = seeds(3);
+  const auto rows = tools::run_campaign(e, cfg);
+  expect_payload_step_bounds(rows);
+  expect_neuro_columns_two_sided(rows);
+}
+
+// The same bounds under the schedule that fits the Cortex-M7's period (docs/timing.md, "Learning
+// after the command"): the offline training in fine units packed into 2 300 000 counted
+// instructions per period, at most 9 online mu trials per tick. Its mass network is ready at
+// 2.8 s, before the step at 4 s; the coarse default's at 2.5 s.
+TEST(NeuroPayloadStep, PeriodScheduleStaysCloseToTheOracleAndToThePaper) {
+  const Experiment e =
+      tools::load_experiment(std::string(WINDHOVER_SOURCE_DIR) + "/tools/scenarios/timing/payload-step-period.toml");
+  ASSERT_EQ(e.base.estimator_settings.batch_tick_budget.value_or(0), 2300000L);
+  CampaignConfig cfg;
+  cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
+  cfg.seeds = seeds(3);
+  cfg.override_grid = true;
+  expect_payload_step_bounds(tools::run_campaign(e, cfg));
+}
+
 // No run diverges or emits a non-finite command: all trajectories x {none, payload step,
 // payload sine, wind step, wind sine} x 10 seeds, neuro estimator. "Diverges" = the tracking
 // error ever exceeds 6 m (the largest start error is 5.48 m) or a network had to be reset.
-struct Disturbance {
-  const char* name;
-  sitl::PayloadProfile payload;
-  sitl::WindProfile wind;
-};
-
-class NeuroStability : public ::testing::TestWithParam<Disturbance> {};
-
-TEST_P(NeuroStability, EveryTrajectoryEverySeedStaysBoundedAndFinite) {
-  const Disturbance d = GetParam();
+// The four disturbed rows are checked on NeuroTables' flights of the paper's experiments (the
+// same disturbances, grid and seeds); the undisturbed row here.
+TEST(NeuroStability, UndisturbedEveryTrajectoryEverySeedStaysBoundedAndFinite) {
   Experiment e;
-  e.name = d.name;
-  e.payload = d.payload;
-  e.wind = d.wind;
+  e.name = "none";
+  e.payload = sitl::PayloadProfile::kNone;
+  e.wind = sitl::WindProfile::kNone;
   CampaignConfig cfg;
   cfg.estimators = {estimation::Mode::kNeuro};
   cfg.seeds = seeds(10);
   test::expect_bounded_and_finite(tools::run_campaign(e, cfg), 10);
 }
-
-INSTANTIATE_TEST_SUITE_P(
-    AllDisturbances, NeuroStability,
-    ::testing::Values(Disturbance{"none", sitl::PayloadProfile::kNone, sitl::WindProfile::kNone},
-                      Disturbance{"payload_step", sitl::PayloadProfile::kStep, sitl::WindProfile::kNone},
-                      Disturbance{"payload_sine", sitl::PayloadProfile::kSine, sitl::WindProfile::kNone},
-                      Disturbance{"wind_step", sitl::PayloadProfile::kNone, sitl::WindProfile::kStep},
-                      Disturbance{"wind_sine", sitl::PayloadProfile::kNone, sitl::WindProfile::kSine}),
-    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
