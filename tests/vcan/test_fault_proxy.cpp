@@ -195,6 +195,12 @@ TEST(FaultProxy, ABurstOnTheProxyInLockstepIsTheInProcessFlight) {
                     << r.proxy["to_plant"]["fault_counters"].dump() << "\n";
   ASSERT_TRUE(fs["engaged"].get<bool>()) << fs.dump();
   EXPECT_EQ(fs["reason"], "sensor_missing");
+  // The expected tick: the burst's first lost tick (5.00 s) plus the failsafe's sensor timeout of
+  // 25 ticks (firmware/safety/failsafe.hpp): tick 525, 5.25 s (docs/faults.md); the in-process
+  // flight with the same fault engages on that tick too.
+  EXPECT_NEAR(fs["engaged_at_s"].get<double>(), 5.25, 1e-9);
+  EXPECT_EQ(r.sim["failsafe"]["reason"], "sensor_missing");
+  EXPECT_NEAR(r.sim["failsafe"]["engaged_at_s"].get<double>(), 5.25, 1e-9);
   EXPECT_EQ(fs["engaged_at_s"], r.sim["failsafe"]["engaged_at_s"]);
   EXPECT_EQ(r.plant["mse_t"], r.sim["mse_t"]);
   EXPECT_EQ(r.plant["max_t"], r.sim["max_t"]);
