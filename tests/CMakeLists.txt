@@ -9,6 +9,18 @@ include(GoogleTest)
 set(WINDHOVER_ASAN_QUICK windhover_math_tests windhover_nn_tests windhover_estimation_tests
   windhover_can_tests windhover_eigen_guard_tests)
 
+# The longest gtest tests, as a regex on the test name and their measured wall time [s]
+# (`ctest --preset default -L functional -LE slurm -j2`, RelWithDebInfo, two shared cores), given
+# to CTest as COST: CTest starts the costliest first, so a parallel run does not end on one long
+# flight alone. A tree that has run its tests has its own Testing/Temporary/CTestCostData.txt;
+# a fresh clone has none, and without COST CTest starts the tests in their order, the neural
+# flights last but one folder.
+set(WINDHOVER_TEST_COSTS
+  "^PaperExperiments/NeuroTables[.]" 10
+  "^NeuroStability[.]" 8
+  "WarmStart[.]" 5
+  "^NeuroPayloadStep[.]" 4)
+
 # windhover_test(NAME SOURCES a.cpp ... LIBS lib ... LABELS unit|functional|math ...)
 function(windhover_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -21,11 +33,23 @@ function(windhover_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   # gtest_discover_tests (CMake 3.25) flattens list-valued PROPERTIES, so a second label would
   # be lost. Label the discovered tests from a script CTest includes after the discovery one,
-  # which defines ${name}_TESTS.
+  # which defines ${name}_TESTS; the same script gives the long ones their COST.
   set(labels_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  set(cost_lines "")
+  set(costs ${WINDHOVER_TEST_COSTS})
+  while(costs)
+    list(POP_FRONT costs regex cost)
+    string(APPEND cost_lines
+      "  foreach(t IN LISTS ${name}_TESTS)\n"
+      "    if(t MATCHES \"${regex}\")\n"
+      "      set_tests_properties(\"\${t}\" PROPERTIES COST ${cost})\n"
+      "    endif()\n"
+      "  endforeach()\n")
+  endwhile()
   file(WRITE "${labels_script}"
     "if(${name}_TESTS)\n"
     "  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\n"
+    "${cost_lines}"
     "endif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_script}")
 endfunction()
