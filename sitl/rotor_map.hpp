@@ -1,7 +1,7 @@
 // The rotors' effect on the airframe, eq. (9) of the paper: from the four rotor speeds to the
 // inputs u1..u4 of the dynamics (10)-(15), with the plant's own rotor numbering and signs.
 // The firmware's mixer inverts its own copy of (9); a per-axis test pins the two together
-// (tests/unit/test_rotor_map.cpp), so a wrong sign or rotor order in either fails it
+// (tests/sitl/test_rotor_map.cpp), so a wrong sign or rotor order in either fails it
 // instead of changing the physics the same way.
 //
 //   u1 = W1 + W2 + W3 + W4   collective: thrust b u1 [N]

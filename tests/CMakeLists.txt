@@ -7,7 +7,7 @@ include(GoogleTest)
 # the math docs check), so the stage never runs a stale binary of an earlier full build. Not every
 # unit-labelled executable: the tools layer's pull in most of the asan tree (docs/sanitizers.md).
 set(WINDHOVER_ASAN_QUICK windhover_math_tests windhover_nn_tests windhover_estimation_tests
-  windhover_can_tests windhover_eigen_guard_tests)
+  windhover_can_tests windhover_candump_tests windhover_eigen_guard_tests)
 
 # The longest gtest tests, as a regex on the test name and their measured wall time [s]
 # (`ctest --preset default -L functional -LE slurm -j2`, RelWithDebInfo, two shared cores), given
@@ -64,13 +64,13 @@ else()
   set(WINDHOVER_SANITIZED OFF)
 endif()
 
-add_subdirectory(math)
-add_subdirectory(can)
+# Laid out like the code: tests/firmware/<folder> for firmware/<folder>, tests/hal, tests/sitl,
+# tests/tools (with tools/lib's folders below it). The suites that exercise the whole system keep
+# folders of their own: alloc, functional, pil, wcet, slurm, vcan, fuzz, bench; the tiers are
+# CTest labels (unit, functional, e2e/vcan, ...).
+add_subdirectory(firmware)
 add_subdirectory(hal)
-add_subdirectory(unit)
-add_subdirectory(nn)
-add_subdirectory(estimation)
-add_subdirectory(safety)
+add_subdirectory(sitl)
 add_subdirectory(alloc)
 add_subdirectory(house)  # what each layer may include (label house)
 if(WINDHOVER_BENCHMARKS)
@@ -83,7 +83,6 @@ if(NOT WINDHOVER_SANITIZED)
   add_subdirectory(slurm)  # the campaign as a Slurm job array on a one-node cluster
   add_subdirectory(wcet)   # windhover-wcet on the host and on the Cortex-M7 image (label wcet)
 endif()
-add_subdirectory(canproc)  # the two-process drivers, simulated
 if(TARGET windhover_hal_socketcan)
   add_subdirectory(vcan)  # end-to-end over vcan0 (label vcan), program command lines (functional)
 endif()

@@ -17,7 +17,7 @@
 # define either (tests/CMakeLists.txt):
 #   vcan, e2e    the user-mode Linux suite: its real-time flight measures lateness, which the
 #                sanitizers' slowdown would swamp, and the same programs' code runs under the
-#                sanitizers in the functional two-process tests (tests/canproc, tests/vcan's
+#                sanitizers in the functional two-process tests (tests/tools/canproc, tests/vcan's
 #                command-line tests);
 #   pil, image, wcet  the Cortex-M7 image in QEMU: the image is built by arm-none-eabi-g++
 #                without sanitizers, and wcet measures time;

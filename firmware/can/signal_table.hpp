@@ -1,6 +1,6 @@
 // The one description of the project's sensor and truth frames (plant -> firmware): frame IDs,
 // names and every signal's position, length, signedness, scale and unit. The encoders and
-// receivers in sensor_frames.cpp use it, and tests/can/test_dbc.cpp checks docs/windhover.dbc
+// receivers in sensor_frames.cpp use it, and tests/firmware/can/test_dbc.cpp checks docs/windhover.dbc
 // against it so the two cannot drift.
 //
 // Every frame: classic CAN, 11-bit ID, DLC 8, Intel (little-endian) byte order.

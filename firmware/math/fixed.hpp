@@ -33,7 +33,7 @@ namespace windhover::math {
 
 namespace fixed_policy {
 // Human-readable statements of the behaviour implemented below. The qformat tool prints them;
-// tests/math/test_fixed.cpp checks each one against the code.
+// tests/firmware/math/test_fixed.cpp checks each one against the code.
 inline constexpr std::string_view kRounding = "to nearest, ties away from zero";
 inline constexpr std::string_view kSaturation =
     "exact result clamped to [min, max]; flagged";

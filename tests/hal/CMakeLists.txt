@@ -1,5 +1,6 @@
-# tests for hal: the SLCAN codec and port (pure code, on the host), the image's configuration.
+# hal/: the in-memory bus and its simulated clock, the SLCAN codec and port (pure code, on the
+# host), the hex digits of the text protocols.
 windhover_test(windhover_hal_tests
-  SOURCES test_slcan_codec.cpp test_slcan_port.cpp test_image_config.cpp test_hex.cpp
-  LIBS windhover_hal_slcan windhover_image_config
+  SOURCES test_memory_bus.cpp test_slcan_codec.cpp test_slcan_port.cpp test_hex.cpp
+  LIBS windhover_hal_mem windhover_hal_slcan
   LABELS unit)

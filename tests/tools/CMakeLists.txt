@@ -87,3 +87,6 @@ add_test(NAME tools_killed_logs
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/killed_logs_test.py $<TARGET_FILE:windhover-sim>
           $<TARGET_FILE:windhover-replay> $<TARGET_FILE:windhover-train>)
 set_tests_properties(tools_killed_logs PROPERTIES LABELS "tools" TIMEOUT 900)
+
+add_subdirectory(io)       # tools/lib/io: the candump log
+add_subdirectory(canproc)  # tools/lib/canproc: the two-process drivers, simulated

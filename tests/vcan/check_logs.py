@@ -5,13 +5,13 @@ error dlc data. Exits 1 when the logs do not hold the same frames, frame for fra
 
 usage: check_logs.py OUT LOG [LOG...]   (OUT gets the canonical form of the first log)
 
-Missing python-can is a failure, not a skip (tests/can/python_can.py).
+Missing python-can is a failure, not a skip (tests/tools/io/python_can.py).
 """
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "can"))
-import python_can  # noqa: E402  (tests/can/python_can.py)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "tools", "io"))
+import python_can  # noqa: E402  (tests/tools/io/python_can.py)
 
 can = python_can.require()
 

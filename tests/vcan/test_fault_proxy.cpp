@@ -231,7 +231,7 @@ TEST(FaultProxy, SigtermEndsAProxyThatWouldWaitForeverWithItsSummary) {
 // No real-time flight through the proxy here: three processes in real time under user-mode
 // Linux did not fly reliably on the development machine (docs/faults.md, "Real time through the
 // proxy"), so such a test could only pass by luck. The proxy's real-time clock, windows and
-// delays are tested on simulated clocks (tests/canproc/test_fault_relay.cpp).
+// delays are tested on simulated clocks (tests/tools/canproc/test_fault_relay.cpp).
 
 }  // namespace
 }  // namespace windhover

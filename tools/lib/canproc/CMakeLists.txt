@@ -2,7 +2,7 @@
 
 # Their drivers: when to step, publish, apply and integrate, in lockstep or in real time, on any
 # hal::CanPort with an injected clock and sleep (DriverEnv): unit-tested on the in-memory bus
-# with a simulated clock (tests/canproc). The fc's driver does not link the plant.
+# with a simulated clock (tests/tools/canproc). The fc's driver does not link the plant.
 add_library(windhover_canproc_core STATIC queued_port.cpp bus_errors.cpp rt_timing.cpp)
 target_include_directories(windhover_canproc_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_canproc_core PUBLIC windhover_hal_api nlohmann_json::nlohmann_json

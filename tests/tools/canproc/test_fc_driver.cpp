@@ -12,7 +12,7 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "firmware/control/period.hpp"
-#include "tests/canproc/sim_env.hpp"
+#include "tests/tools/canproc/sim_env.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
 

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "tests/nn/lm_test_samples.hpp"
+#include "tests/firmware/nn/lm_test_samples.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "tests/nn/lm_test_samples.hpp"
+#include "tests/firmware/nn/lm_test_samples.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "tests/nn/lm_test_samples.hpp"
+#include "tests/firmware/nn/lm_test_samples.hpp"
 
 namespace {
 

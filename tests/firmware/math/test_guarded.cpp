@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "tests/math/seed.hpp"
+#include "tests/firmware/math/seed.hpp"
 
 namespace windhover::math {
 namespace {

@@ -1,4 +1,4 @@
-"""python-can for the interoperability checks (tests/can/check_python_can.py,
+"""python-can for the interoperability checks (tests/tools/io/check_python_can.py,
 tests/vcan/check_logs.py): python-can is an implementation of the candump format independent of
 the project's, and these checks are about agreeing with it, so a missing python-can is a failure,
 never a skip.

@@ -12,7 +12,7 @@
 #include <limits>
 #include <random>
 
-#include "tests/math/seed.hpp"
+#include "tests/firmware/math/seed.hpp"
 
 namespace windhover::math {
 namespace {
