@@ -5,11 +5,21 @@
 #include <cstdint>
 
 #include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/parameter_models.hpp"
 #include "firmware/estimation/work_costs.hpp"
 #include "firmware/math/real.hpp"
 #include "firmware/nn/lm_config.hpp"
 
 namespace windhover::estimation {
+
+/// The bank's sizes (the networks, their windows, the offline data set): compile-time, so that
+/// every workspace is a fixed-size member.
+inline constexpr int kHiddenUnits = 20;   ///< the paper's hidden layer
+inline constexpr int kNetInputs = 4;
+inline constexpr int kMassWindow = 4;     ///< online window of the mass estimator [samples]
+inline constexpr int kDistWindow = 8;     ///< online window of the wind estimators [samples]
+inline constexpr int kOfflineSamples = 200;  ///< 2 s at Ts = 10 ms
+inline constexpr int kBatchRowsPerUnit = 50;
 
 struct BankConfig {
   /// The vehicle the firmware believes it flies: the nominal mass, the thrust coefficient and
@@ -37,5 +47,9 @@ struct BankConfig {
   [[nodiscard]] Real mass_max_kg() const noexcept { return mass_max_factor * vehicle.mass_kg; }
   [[nodiscard]] Real mass_step_kg() const noexcept { return mass_step_factor * vehicle.mass_kg; }
 };
+
+/// The parameter models' limits for a bank configuration (the bank and the baselines use them;
+/// defined with the bank, estimator_bank.cpp).
+ModelLimits model_limits(const BankConfig& cfg) noexcept;
 
 }  // namespace windhover::estimation

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "firmware/estimation/estimator_bank.hpp"
+#include "firmware/estimation/bank_config.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/math/guarded.hpp"
 #include "firmware/math/real.hpp"

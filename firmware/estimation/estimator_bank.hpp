@@ -26,13 +26,6 @@
 
 namespace windhover::estimation {
 
-inline constexpr int kHiddenUnits = 20;   ///< the paper's hidden layer
-inline constexpr int kNetInputs = 4;
-inline constexpr int kMassWindow = 4;     ///< online window of the mass estimator [samples]
-inline constexpr int kDistWindow = 8;     ///< online window of the wind estimators [samples]
-inline constexpr int kOfflineSamples = 200;  ///< 2 s at Ts = 10 ms
-inline constexpr int kBatchRowsPerUnit = 50;
-
 using MassEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kMassWindow, kOfflineSamples>;
 using DistEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kDistWindow, kOfflineSamples>;
 using EstimatorNet = MassEstimator::Net;
@@ -65,12 +58,11 @@ class InputTaps {
   bool have_history_ = false;
 };
 
-/// The estimators' configurations (input and target ranges, bounds, schedule) and the parameter
-/// models' limits for a bank configuration: what the bank uses, for host tools too.
+/// The estimators' configurations (input and target ranges, bounds, schedule) for a bank
+/// configuration: what the bank uses, for host tools too (model_limits: bank_config.hpp).
 NeuralEstimatorConfig<kNetInputs> mass_estimator_config(const BankConfig& cfg) noexcept;
 NeuralEstimatorConfig<kNetInputs> dist_estimator_config(const BankConfig& cfg,
                                                         std::uint64_t seed) noexcept;
-ModelLimits model_limits(const BankConfig& cfg) noexcept;
 
 /// What the estimators give the controller for one tick.
 struct BankEstimates {
