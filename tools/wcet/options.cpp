@@ -70,7 +70,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   app.add_option("--batch-tick-budget", sched.batch.tick_budget,
                  "packing: as many offline-training units per tick as fit this cost budget after the tick's "
                  "online learning (counted rows, multiply-adds and trials weighed in Cortex-M7 instructions, "
-                 "nn::WorkCosts; needs --batch-factor-macs > 0); 0: --batch-units units per tick")
+                 "estimation::WorkCosts; needs --batch-factor-macs > 0); 0: --batch-units units per tick")
       ->check(CLI::Range(0L, 100'000'000L));
   app.add_option("--online-trials", sched.online_trials_per_tick,
                  "online mu trials per tick for the three networks together, each at least one (0: no shared bound)")
