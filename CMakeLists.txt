@@ -55,9 +55,13 @@ target_compile_options(windhover_warnings INTERFACE
   -Wdouble-promotion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   $<$<BOOL:${WINDHOVER_WERROR}>:-Werror>)
 
-# Firmware code: no exceptions, no RTTI, as on the target.
+# Firmware code: no exceptions, no RTTI, as on the target. One floating-point contract on every
+# target (docs/floating-point.md): no contraction of a*b+c into a fused multiply-add (the
+# Cortex-M7's FPU has one, x86-64 without -mfma not, so contraction made the image's results
+# differ from the host's), and no errno from math functions (sqrt stays the FPU's instruction).
 add_library(windhover_firmware_flags INTERFACE)
-target_compile_options(windhover_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+target_compile_options(windhover_firmware_flags INTERFACE -fno-exceptions -fno-rtti
+  -ffp-contract=off -fno-math-errno)
 target_compile_definitions(windhover_firmware_flags INTERFACE EIGEN_NO_IO EIGEN_MPL2_ONLY)
 if(WINDHOVER_FIRMWARE_ONLY)
   # The image: no Eigen asserts (they reach stdio), per-function stack use and call graphs for
