@@ -19,6 +19,7 @@ function(windhover_test name)
 endfunction()
 
 add_subdirectory(math)
+add_subdirectory(firmware/math)  # the firmware's elementary functions
 add_subdirectory(can)
 add_subdirectory(hal)
 add_subdirectory(unit)

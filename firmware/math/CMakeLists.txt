@@ -3,9 +3,17 @@
 #   saturate.hpp - saturating float -> integer conversions (every codec width)
 #   real.hpp     - Real, the flight code's scalar type (WINDHOVER_REAL: double or float)
 #   fixed.hpp    - Q-format fixed point (q15, q31, q16_16, ...) with saturating arithmetic
+#   elementary.hpp - the firmware's own exp, tanh, sin, cos, asin, acos: the same bits on every
+#                  target (docs/floating-point.md); compiled once, in windhover_elementary
+add_library(windhover_elementary STATIC elementary.cpp)
+target_include_directories(windhover_elementary PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(windhover_elementary PUBLIC cxx_std_20)
+target_link_libraries(windhover_elementary PRIVATE windhover_firmware_flags windhover_warnings)
+
 add_library(windhover_math INTERFACE)
 target_include_directories(windhover_math INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_features(windhover_math INTERFACE cxx_std_20)
+target_link_libraries(windhover_math INTERFACE windhover_elementary)
 
 set(WINDHOVER_REAL double CACHE STRING "Scalar type of the flight code: double or float")
 set_property(CACHE WINDHOVER_REAL PROPERTY STRINGS double float)
