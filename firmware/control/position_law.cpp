@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::control {
 
 math::Guarded<Real> collective_command(Real rz_mps2, Real mass_est_kg,
@@ -38,8 +40,8 @@ math::Guarded<Real> pitch_reference(Real rx_mps2, Real dist_x_est_mps2, Real mas
 
 PositionLawOutput PositionLaw::update(const PositionLawInput& in) noexcept {
   PositionLawOutput out;
-  const Real cos_roll = std::cos(in.roll_prev_rad);
-  const Real tilt_cosine = std::cos(in.pitch_prev_rad) * cos_roll;
+  const Real cos_roll = math::cos(in.roll_prev_rad);
+  const Real tilt_cosine = math::cos(in.pitch_prev_rad) * cos_roll;
   const math::Guarded<Real> u1 = collective_command(in.rz_mps2, in.mass_est_kg, b_, tilt_cosine);
   out.u1_rad2ps2 = u1.value;
   out.tilt_singular = u1.intervened;

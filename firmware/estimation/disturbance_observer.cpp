@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::estimation {
 
 namespace {
@@ -36,7 +38,7 @@ Real dob_bandwidth_rule_radps(Real kp, Real kd, Real ts_s) noexcept {
 void DisturbanceObserver::configure(const BankConfig& bank, const DobConfig& cfg) noexcept {
   output_.configure(bank);
   for (std::size_t i = 0; i < 3; ++i) {
-    const Real a = Real(1.0) - std::exp(-cfg.bandwidth_radps[i] * cfg.ts_s);
+    const Real a = Real(1.0) - math::exp(-cfg.bandwidth_radps[i] * cfg.ts_s);
     // A bandwidth or period that is not a positive number leaves the axis at its prior.
     gain_[i] = finite(a) && a > Real(0.0) ? (a < Real(1.0) ? a : Real(1.0)) : Real(0.0);
   }

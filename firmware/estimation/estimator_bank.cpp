@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::estimation {
 
 namespace {
@@ -59,7 +61,7 @@ NeuralEstimatorConfig<kNetInputs> dist_estimator_config(const BankConfig& cfg,
 }
 
 InputTaps::Inputs InputTaps::push(const PeriodData& p) noexcept {
-  const Real cc = std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad);
+  const Real cc = math::cos(p.pitch_start_rad) * math::cos(p.roll_start_rad);
   if (!have_history_) {
     acc_z_ = {p.acc_mps2[2], p.acc_mps2[2]};
     cc_ = {cc, cc};

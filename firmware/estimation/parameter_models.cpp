@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "firmware/math/elementary.hpp"
+
 #include "firmware/math/guarded.hpp"
 
 namespace windhover::estimation {
@@ -9,15 +11,15 @@ namespace windhover::estimation {
 namespace {
 
 Real mean_cc(const PeriodData& d) noexcept {
-  return Real(0.5) * (std::cos(d.pitch_start_rad) * std::cos(d.roll_start_rad) +
-                std::cos(d.pitch_end_rad) * std::cos(d.roll_end_rad));
+  return Real(0.5) * (math::cos(d.pitch_start_rad) * math::cos(d.roll_start_rad) +
+                math::cos(d.pitch_end_rad) * math::cos(d.roll_end_rad));
 }
 Real mean_sc(const PeriodData& d) noexcept {
-  return Real(0.5) * (std::sin(d.pitch_start_rad) * std::cos(d.roll_start_rad) +
-                std::sin(d.pitch_end_rad) * std::cos(d.roll_end_rad));
+  return Real(0.5) * (math::sin(d.pitch_start_rad) * math::cos(d.roll_start_rad) +
+                math::sin(d.pitch_end_rad) * math::cos(d.roll_end_rad));
 }
 Real mean_s_roll(const PeriodData& d) noexcept {
-  return Real(0.5) * (std::sin(d.roll_start_rad) + std::sin(d.roll_end_rad));
+  return Real(0.5) * (math::sin(d.roll_start_rad) + math::sin(d.roll_end_rad));
 }
 
 Target classify(Real v, Real limit_lo, Real limit_hi) noexcept {

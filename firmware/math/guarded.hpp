@@ -17,6 +17,8 @@
 #include <limits>
 #include <type_traits>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::math {
 
 template <class T>
@@ -79,15 +81,15 @@ template <class T>
 Guarded<T> safe_asin(T x) noexcept {
   if (detail::is_nan(x)) return {T(0), true};
   const Guarded<T> c = clamp(x, T(-1), T(1));
-  return {std::asin(c.value), c.intervened};
+  return {math::asin(c.value), c.intervened};
 }
 
 /// acos with its argument clamped to [-1, 1] [rad]; NaN gives pi/2, flagged.
 template <class T>
 Guarded<T> safe_acos(T x) noexcept {
-  if (detail::is_nan(x)) return {std::acos(T(0)), true};
+  if (detail::is_nan(x)) return {math::acos(T(0)), true};
   const Guarded<T> c = clamp(x, T(-1), T(1));
-  return {std::acos(c.value), c.intervened};
+  return {math::acos(c.value), c.intervened};
 }
 
 /// sqrt of max(x, 0); a negative or NaN argument gives 0, flagged. -0.0 gives -0.0 and +Inf

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::nn {
 
 template <typename Scalar, int In, int Hidden>
@@ -33,7 +35,7 @@ class Mlp {
     Eigen::Matrix<S, Hidden, 1> a;
     a.noalias() = w1() * x;
     a += b1();
-    return w2().dot(a.array().tanh().matrix()) + b2();
+    return w2().dot(a.unaryExpr([](S v) { return math::tanh(v); })) + b2();
   }
 
   /// y and dy/dw (the row of the Jacobian for this sample), written into grad.
@@ -44,7 +46,7 @@ class Mlp {
     Eigen::Matrix<S, Hidden, 1> h;
     h.noalias() = w1() * x;
     h += b1();
-    h = h.array().tanh().matrix();
+    h = h.unaryExpr([](S v) { return math::tanh(v); });
     // dy/dW1(j,i) = w2_j (1 - h_j^2) x_i ; dy/db1_j = w2_j (1 - h_j^2); dy/dw2 = h; dy/db2 = 1.
     const Eigen::Matrix<S, Hidden, 1> delta =
         (w2().array() * (S(1) - h.array().square())).matrix();
@@ -63,7 +65,7 @@ class Mlp {
   /// 0.7 Hidden^(1/In), biases spread over [-beta, beta], a small random output layer.
   void initialize(std::uint64_t seed) noexcept {
     std::uint64_t s = seed;
-    const S beta = S(0.7) * static_cast<S>(std::pow(static_cast<double>(Hidden), 1.0 / In));
+    const S beta = S(0.7) * static_cast<S>(math::root(static_cast<double>(Hidden), In));
     for (int j = 0; j < Hidden; ++j) {
       S norm2 = 0;
       for (int i = 0; i < In; ++i) {

@@ -2,13 +2,15 @@
 
 #include <cmath>
 
+#include "firmware/math/elementary.hpp"
+
 namespace windhover::trajectory {
 
 namespace {
 
 std::array<double, 3> lemniscate(double w_radps, double t_s, double z_m) noexcept {
-  const double s = std::sin(w_radps * t_s);
-  const double c = std::cos(w_radps * t_s);
+  const double s = math::sin(w_radps * t_s);
+  const double c = math::cos(w_radps * t_s);
   const double den = 1.0 + s * s;
   return {c / den, c * s / den, z_m};
 }
@@ -87,11 +89,11 @@ std::array<double, 3> reference_m(Kind kind, double t) noexcept {
     case Kind::kLinear:  // (25)
       return {0.2 * t + 1.0, 0.2 * t + 1.0, 5.0 + kZ0_m};
     case Kind::kCircular:  // (26)
-      return {std::cos(0.4 * t) + 1.0, std::sin(0.4 * t) + 1.0, 5.0 + kZ0_m};
+      return {math::cos(0.4 * t) + 1.0, math::sin(0.4 * t) + 1.0, 5.0 + kZ0_m};
     case Kind::kHelical:  // (27)
-      return {std::cos(0.8 * t), std::sin(0.8 * t), 0.4 * t + kZ0_m};
+      return {math::cos(0.8 * t), math::sin(0.8 * t), 0.4 * t + kZ0_m};
     case Kind::kCyclicHelical:  // (28)
-      return {std::cos(1.6 * t), std::sin(1.6 * t), std::sin(0.4 * t) + kZ0_m};
+      return {math::cos(1.6 * t), math::sin(1.6 * t), math::sin(0.4 * t) + kZ0_m};
     case Kind::kLemniscate:  // (29)
       return lemniscate(0.4, t, kZ0_m);
     case Kind::kHelicalLemniscate:  // (30)
