@@ -76,6 +76,7 @@ if(WINDHOVER_FIRMWARE_ONLY)
   enable_testing()
   add_subdirectory(hal/board)  # start-up, linker script, UART, the image and its link proof
   add_subdirectory(tools/wcet/target)  # the timing image (windhover-wcet --target cortex-m7)
+  add_subdirectory(tests/firmware/math/image)  # the elementary functions on the image
   return()
 endif()
 add_subdirectory(sitl)

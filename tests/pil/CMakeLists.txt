@@ -24,3 +24,18 @@ add_test(NAME pil.replay_image_crowded_tick
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replay_image.py $<TARGET_FILE:windhover-replay>
           ${PROJECT_SOURCE_DIR}/tests/data/golden/nominal.log --crowded-tick)
 set_tests_properties(pil.replay_image_crowded_tick PROPERTIES LABELS "pil;replay" TIMEOUT 60)
+
+# The floating-point contract (docs/floating-point.md): a 60 s flight recorded now (neuro; the
+# sine payload and sine wind, and the payload and wind steps), replayed through the Cortex-M7
+# image: all 6000 RawCommands equal to the recording and to the host replay, bit for bit. About
+# 6 minutes of QEMU each on a loaded machine.
+foreach(case IN ITEMS "sine;sine" "step;step")
+  list(GET case 0 payload)
+  list(GET case 1 wind)
+  add_test(NAME pil.replay_image_60s_${payload}_payload_${wind}_wind
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_long_replay.py $<TARGET_FILE:windhover-sim>
+            $<TARGET_FILE:windhover-replay> 6000
+            --estimator neuro --payload ${payload} --wind ${wind} --duration 60)
+  set_tests_properties(pil.replay_image_60s_${payload}_payload_${wind}_wind PROPERTIES
+    LABELS "pil;replay;slow" TIMEOUT 1800)
+endforeach()

@@ -67,3 +67,9 @@ add_test(NAME wcet.budget_neuro_period
           --online-trials 9 --duration 30 --ticks 6000 --episodes plain,stuck)
 set_tests_properties(wcet.budget_neuro_period PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
+# The floating-point contract (docs/floating-point.md): every rotor command of the image's 4 500
+# ticks equal to the host recording's, bit for bit.
+add_test(NAME wcet.cortex_m7_commands_equal_host
+  COMMAND ${WCET_CHECK} commands $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
+set_tests_properties(wcet.cortex_m7_commands_equal_host PROPERTIES LABELS "wcet;image" TIMEOUT 900
+  FIXTURES_REQUIRED wcet_image)

@@ -6,6 +6,8 @@
 #                                                 instructions (FLAGS: more windhover-wcet flags)
 #   check_wcet.sh latency WCET IMAGE ESTIMATOR N [FLAGS...]  every tick's rotor command within N
 #                                                 instructions of the tick's start
+#   check_wcet.sh commands WCET IMAGE             every rotor command of the image's stream equal
+#                                                 to the host's, bit for bit (docs/floating-point.md)
 set -euo pipefail
 mode="$1"; wcet="$2"
 case "$mode" in
@@ -49,5 +51,18 @@ PY
   latency)
     image="$3"; estimator="$4"; budget="$5"; shift 5
     "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --latency-budget "$budget" "$@" ;;
+  commands)
+    image="$3"
+    out="$("$wcet" --target cortex-m7 --image "$image")"
+    line="$(grep '^rotor commands equal to the host recording' <<<"$out")"
+    echo "$line"
+    python3 - "$line" <<'PY'
+import re, sys
+m = re.search(r': (\d+) of (\d+) ticks', sys.argv[1])
+assert m, sys.argv[1]
+equal, ticks = int(m.group(1)), int(m.group(2))
+assert ticks >= 4500 and equal == ticks, f"{equal} of {ticks} rotor commands equal to the host's"
+PY
+    ;;
   *) echo "unknown mode $mode" >&2; exit 2 ;;
 esac
