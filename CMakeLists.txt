@@ -47,6 +47,12 @@ option(WINDHOVER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WINDHOVER_BENCHMARKS "Build the benchmarks of tests/bench" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# One evaluation order of Eigen's kernels on every target (docs/floating-point.md): the Cortex-M
+# parts have no SIMD that Eigen uses, so the host does without its SSE2 packets too (a packet
+# reduction sums in another order than the scalar loop). Defined for every target of the build,
+# not only the firmware's: the macro changes Eigen's alignment, and every translation unit must
+# see the same types and the same template instances.
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
 
 # Warnings for project code only (third-party headers come in as SYSTEM).
 add_library(windhover_warnings INTERFACE)
