@@ -19,7 +19,7 @@ if(WINDHOVER_QEMU_SYSTEM_ARM)
   set_tests_properties(math.elementary_probe_build PROPERTIES LABELS "math;image" TIMEOUT 1200
     FIXTURES_SETUP elementary_probe_m7)
   add_test(NAME math.elementary_image_equals_host COMMAND windhover_elementary_image_tests)
-  set_tests_properties(math.elementary_image_equals_host PROPERTIES LABELS "unit;math;image" TIMEOUT 300
+  set_tests_properties(math.elementary_image_equals_host PROPERTIES LABELS "math;image;pil" TIMEOUT 300
     FIXTURES_REQUIRED elementary_probe_m7
     ENVIRONMENT "WINDHOVER_ELEMENTARY_PROBE=${PROJECT_SOURCE_DIR}/build-cortex-m7/bin/windhover-elementary-probe.elf;WINDHOVER_QEMU=${WINDHOVER_QEMU_SYSTEM_ARM};WINDHOVER_BOARD=mps2-an500")
 endif()
