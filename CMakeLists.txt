@@ -47,6 +47,12 @@ option(WINDHOVER_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WINDHOVER_BENCHMARKS "Build the benchmarks of tests/bench" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# One evaluation order of Eigen's kernels on every target (docs/floating-point.md): the Cortex-M
+# parts have no SIMD that Eigen uses, so the host does without its SSE2 packets too (a packet
+# reduction sums in another order than the scalar loop). Defined for every target of the build,
+# not only the firmware's: the macro changes Eigen's alignment, and every translation unit must
+# see the same types and the same template instances.
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
 
 # Warnings for project code only (third-party headers come in as SYSTEM).
 add_library(windhover_warnings INTERFACE)
@@ -55,9 +61,13 @@ target_compile_options(windhover_warnings INTERFACE
   -Wdouble-promotion -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   $<$<BOOL:${WINDHOVER_WERROR}>:-Werror>)
 
-# Firmware code: no exceptions, no RTTI, as on the target.
+# Firmware code: no exceptions, no RTTI, as on the target. One floating-point contract on every
+# target (docs/floating-point.md): no contraction of a*b+c into a fused multiply-add (the
+# Cortex-M7's FPU has one, x86-64 without -mfma not, so contraction made the image's results
+# differ from the host's), and no errno from math functions (sqrt stays the FPU's instruction).
 add_library(windhover_firmware_flags INTERFACE)
-target_compile_options(windhover_firmware_flags INTERFACE -fno-exceptions -fno-rtti)
+target_compile_options(windhover_firmware_flags INTERFACE -fno-exceptions -fno-rtti
+  -ffp-contract=off -fno-math-errno)
 target_compile_definitions(windhover_firmware_flags INTERFACE EIGEN_NO_IO EIGEN_MPL2_ONLY)
 if(WINDHOVER_FIRMWARE_ONLY)
   # The image: no Eigen asserts (they reach stdio), per-function stack use and call graphs for
@@ -73,6 +83,7 @@ add_subdirectory(hal)
 add_subdirectory(firmware)  # with firmware/image: the images in firmware-only builds
 if(WINDHOVER_FIRMWARE_ONLY)
   add_subdirectory(hal/board)  # board support: start-up, linker script, UART, semihosting
+  add_subdirectory(tests/firmware/math/image)  # the elementary functions on the image
   return()
 endif()
 add_subdirectory(sitl)

@@ -7,7 +7,7 @@ include(GoogleTest)
 # the math docs check), so the stage never runs a stale binary of an earlier full build. Not every
 # unit-labelled executable: the tools layer's pull in most of the asan tree (docs/sanitizers.md).
 set(WINDHOVER_ASAN_QUICK windhover_math_tests windhover_nn_tests windhover_estimation_tests
-  windhover_can_tests windhover_candump_tests windhover_eigen_guard_tests)
+  windhover_can_tests windhover_candump_tests windhover_eigen_guard_tests windhover_elementary_tests)
 
 # The longest gtest tests, as a regex on the test name and their measured wall time [s]
 # (`ctest --preset default -L functional -LE slurm -j2`, RelWithDebInfo, two shared cores), given
