@@ -79,8 +79,8 @@ grep -q ' 0804060A#\| 1801550A#' "$work/side.log" && bad "--plant-side: fc frame
 [ "$(($(wc -l < "$golden") - $(wc -l < "$work/side.log")))" -eq 303 ] || bad "--plant-side: not 303 lines removed"
 "$replay" "$work/side.log" > /dev/null 2>&1; [ $? -eq 2 ] || bad "plant side alone: not exit 2"
 
-# 6. Arguments and bad input: each exits 2 with one clear line on stderr naming what was wrong
-# (never a crash, never CLI11's own exit codes), and prints nothing but the JSON with --json.
+# 6. Arguments and bad input: a refused command line exits with CLI11's code, bad input 2, each
+# with one clear line on stderr naming what was wrong (never a crash), and prints nothing but the JSON with --json.
 "$replay" --help > /dev/null || bad "--help"
 : > "$work/empty.log"
 printf '# windhover-trace v1 estimator=nominal\n# nothing else\n' > "$work/comments.log"
@@ -92,16 +92,23 @@ expect2() {  # expect2 PATTERN ARGS...: exit 2, PATTERN on stderr
   grep -q -- "$pattern" "$work/a.err" || bad "$*: stderr lacks '$pattern': $(head -c 300 "$work/a.err")"
   grep -q "terminate called\|Aborted" "$work/a.err" && bad "$*: crashed"
 }
-expect2 "TRACE is required"
-expect2 "not expected: --bogus" --bogus "$golden"
-expect2 "estimator" --estimator magic "$golden"
-expect2 "ticks" --ticks sometimes "$golden"
-expect2 "tolerance" --tolerance -1 "$golden"
-expect2 "cannot open $work/missing.log: No such file" "$work/missing.log"
-expect2 "cannot open $work/missing.log" --parse-only "$work/missing.log"
-expect2 "$work is a directory" "$work"
-expect2 "$work is a directory" --parse-only "$work"
-expect2 "$work is a directory" --json "$work"
+expect_cli() {  # expect_cli CODE PATTERN ARGS...: the command line refused with CLI11's CODE (docs/cli.md)
+  local code="$1" pattern="$2"; shift 2
+  "$replay" "$@" > "$work/a.out" 2> "$work/a.err"
+  local rc=$?
+  [ "$rc" -eq "$code" ] || bad "$*: exit $rc, expected $code"
+  grep -q -- "$pattern" "$work/a.err" || bad "$*: stderr lacks '$pattern': $(head -c 300 "$work/a.err")"
+}
+expect_cli 106 "TRACE is required"
+expect_cli 109 "not expected: --bogus" --bogus "$golden"
+expect_cli 105 "estimator" --estimator magic "$golden"
+expect_cli 105 "ticks" --ticks sometimes "$golden"
+expect_cli 105 "tolerance" --tolerance -1 "$golden"
+expect2 "$work/missing.log: No such file" "$work/missing.log"
+expect2 "$work/missing.log" --parse-only "$work/missing.log"
+expect2 "$work: is a directory" "$work"
+expect2 "$work: is a directory" --parse-only "$work"
+expect2 "$work: is a directory" --json "$work"
 py "import json; j=json.load(open('$work/a.out')); assert j['match'] is False and 'directory' in j['error'], j" ||
   bad "directory --json: no JSON error object"
 expect2 "$work/empty.log: empty file" "$work/empty.log"

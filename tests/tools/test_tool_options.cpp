@@ -87,7 +87,7 @@ TEST(ToolOptions, EmptyInputNamesAreRefused) {
     wt::ReplayToolOptions o;
     const wt::CliParse p = wt::parse_replay_options(a.argc(), a.ptrs.data(), o);
     EXPECT_FALSE(p.run);
-    EXPECT_EQ(p.exit_code, 2);  // bad arguments exit like a bad trace
+    EXPECT_EQ(p.exit_code, 105);  // a refused value, as in every program (docs/cli.md)
     EXPECT_NE(p.err.find("TRACE: empty file name"), std::string::npos) << p.err;
   }
 }

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/lib/io/weights_file.hpp"
 #include "tools/lib/pil/image_path.hpp"
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
 
   wt::TraceFile trace;
   std::string error;
+  if (!wt::check_output_paths({{"TRACE", path}, {"--weights", o.weights_path}}, {{"--plant-side", o.plant_side_path}}, error)) {
+    return fail(kExitBadTrace, "cannot write ", error);
+  }
   if (!wt::read_trace_file(path, trace, error)) return bad_trace(error, nullptr);
   if (trace.error_count > 0) {
     for (const wt::CandumpError& e : trace.errors) std::fprintf(stderr, "%s\n", trace.locate(e).c_str());

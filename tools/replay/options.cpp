@@ -74,9 +74,9 @@ CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptio
       ->capture_default_str();
   add_scenario_flags(app, o.flags);
   for (const char* flag : {"--weights", "--plant-side", "--image"}) app.get_option(flag)->check(file_name());
-  // Bad arguments exit 2 like a bad trace (CLI11's own codes are 100 and up); --help exits 0.
+  // A refused command line exits with CLI11's code like every program's (docs/cli.md); a bad
+  // file or contradicting flags exit 2, like a bad trace.
   CliParse p = parse_cli(app, argc, argv);
-  if (!p.run && p.exit_code != 0) p.exit_code = kExitBadTrace;
   if (!p.run) return p;
   for (const auto& [flag, option] : o.flags.options) {
     if (option->count() > 0) o.given.push_back(flag);

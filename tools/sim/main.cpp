@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tools/lib/io/csv_log.hpp"
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
 #include "tools/lib/cli/scenario_cli.hpp"
@@ -47,12 +48,11 @@ int main(int argc, char** argv) {
   }
 
   // Every output path is checked before the flight: a bad one means no flight and no files.
-  if (!save_weights_path.empty()) {
-    std::string error;
-    if (!wt::can_create_file(save_weights_path, error)) {
-      std::fprintf(stderr, "windhover-sim: cannot write --save-weights %s\n", error.c_str());
-      return 2;
-    }
+  if (std::string error; !wt::check_output_paths(
+          {{"--scenario", o.scenario_path}, {"--weights", weights_path}},
+          {{"--csv", csv_path}, {"--trace", trace_path}, {"--save-weights", save_weights_path}}, error)) {
+    std::fprintf(stderr, "windhover-sim: cannot write %s\n", error.c_str());
+    return 2;
   }
   std::unique_ptr<wt::CsvLog> csv;
   if (!csv_path.empty()) {
@@ -103,6 +103,20 @@ int main(int argc, char** argv) {
                                 {"started_from", weights_path}};
     }
   }
+  // The report first: a failing standard output leaves no file (the partials are discarded).
+  if (json) {
+    std::printf("%s\n", wt::run_json(sc, r).dump().c_str());
+  } else {
+    wt::print_metrics_table(stdout, "windhover-sim", sc, r.metrics);
+    std::printf("  guards: tilt %llu, roll %llu, pitch %llu; saturated rotor-samples %llu; "
+                "ESC timeouts %llu\n",
+                static_cast<unsigned long long>(r.fc.tilt_singular),
+                static_cast<unsigned long long>(r.fc.roll_guarded),
+                static_cast<unsigned long long>(r.fc.pitch_guarded),
+                static_cast<unsigned long long>(r.fc.saturated_rotors),
+                static_cast<unsigned long long>(r.esc_timeouts));
+  }
+  if (!wt::stdout_ok("windhover-sim")) return 2;
   // The files appear under their names only now, each complete (output_file.hpp); if one of
   // them cannot be written, those of this run already in place are removed again.
   std::vector<std::string> published;
@@ -126,17 +140,5 @@ int main(int argc, char** argv) {
     std::string error;
     if (!wt::write_weights_file(save_weights_path, end_weights, error)) return refuse("--save-weights", error);
   }
-  if (json) {
-    std::printf("%s\n", wt::run_json(sc, r).dump().c_str());
-  } else {
-    wt::print_metrics_table(stdout, "windhover-sim", sc, r.metrics);
-    std::printf("  guards: tilt %llu, roll %llu, pitch %llu; saturated rotor-samples %llu; "
-                "ESC timeouts %llu\n",
-                static_cast<unsigned long long>(r.fc.tilt_singular),
-                static_cast<unsigned long long>(r.fc.roll_guarded),
-                static_cast<unsigned long long>(r.fc.pitch_guarded),
-                static_cast<unsigned long long>(r.fc.saturated_rotors),
-                static_cast<unsigned long long>(r.esc_timeouts));
-  }
-  return wt::stdout_ok("windhover-sim") ? 0 : 2;
+  return 0;
 }

@@ -24,6 +24,7 @@ CliParse parse_sim_options(int argc, const char* const* argv, SimOptions& o) {
   for (const char* flag : {"--csv", "--trace", "--weights", "--save-weights"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) o.scenario = to_scenario(flags);
+  o.scenario_path = flags.scenario_file;
   return p;
 }
 

@@ -11,6 +11,7 @@ namespace windhover::tools {
 
 struct SimOptions {
   Scenario scenario;  ///< the scenario flags (tools/lib/cli/scenario_cli.hpp) as a flight
+  std::string scenario_path;  ///< --scenario FILE (an input no output may overwrite)
   std::string csv_path;
   std::string trace_path;
   bool json = false;

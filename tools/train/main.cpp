@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/lib/io/weights_file.hpp"
 #include "tools/train/options.hpp"
@@ -36,9 +37,11 @@ int main(int argc, char** argv) {
   const double to_s = o.to_s;
   // The output path is checked before the training (minutes on long flights).
   {
+    std::vector<wt::NamedPath> flights;
+    for (const std::string& path : csv_paths) flights.push_back({"flight", path});
     std::string error;
-    if (!wt::can_create_file(out_path, error)) {
-      std::fprintf(stderr, "windhover-train: cannot write --out %s\n", error.c_str());
+    if (!wt::check_output_paths(flights, {{"--out", out_path}}, error)) {
+      std::fprintf(stderr, "windhover-train: cannot write %s\n", error.c_str());
       return 2;
     }
   }

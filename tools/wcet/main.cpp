@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "tools/lib/io/input_file.hpp"
+#include "tools/lib/io/output_file.hpp"
 #include "tools/lib/timing/callgrind_tick.hpp"
 #include "tools/lib/timing/host_report.hpp"
 #include "tools/lib/timing/host_timing.hpp"
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
   scfg.min_ticks = o.ticks != 0 ? o.ticks : (target == "cortex-m7" ? 4500 : 100'000);
   scfg.cycle = o.cycle;
 
+  if (std::string error; !wt::check_output_paths({{"--image", topt.image}},
+                                                  {{"--histogram", histogram_path}, {"--stream-out", stream_out}}, error)) {
+    std::fprintf(stderr, "windhover-wcet: cannot write %s\n", error.c_str());
+    return 2;
+  }
   const ww::Stream stream = ww::record_stream(scfg);
   if (!stream_out.empty()) {
     std::string error;
@@ -55,7 +62,7 @@ int main(int argc, char** argv) {
     }
     const std::string phase = ww::callgrind_tick(scfg, stream, k);
     std::printf("tick %llu: %s\n", static_cast<unsigned long long>(k), phase.c_str());
-    return 0;
+    return wt::stdout_ok("windhover-wcet") ? 0 : 2;
   }
 
   if (target == "cortex-m7") return ww::run_target(scfg, stream, topt, json);
@@ -99,5 +106,5 @@ int main(int argc, char** argv) {
   } else {
     ww::print_host_timing(stdout, table, stream, cold, rt, pacer.describe());
   }
-  return 0;
+  return wt::stdout_ok("windhover-wcet") ? 0 : 2;
 }

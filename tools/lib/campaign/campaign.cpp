@@ -1,4 +1,5 @@
 #include "tools/lib/campaign/campaign.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -19,11 +20,10 @@ namespace windhover::tools {
 namespace {
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioFileError(path + ": cannot open the scenario file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  std::string error;
+  if (!read_input_file(path, InputKind::kScenario, text, error)) throw ScenarioFileError(error);
+  return text;
 }
 
 /// FNV-1a, 64 bit, as 16 hex digits: identifies a file's content in case results.

@@ -1,7 +1,7 @@
 # The number and file-name checks and the parse helper every program's command line uses.
 add_library(windhover_cli_core STATIC checks.cpp cli_parse.cpp)
 target_include_directories(windhover_cli_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_cli_core PUBLIC CLI11::CLI11 PRIVATE windhover_warnings)
+target_link_libraries(windhover_cli_core PUBLIC CLI11::CLI11 windhover_input_file PRIVATE windhover_warnings)
 
 # --fault SPEC (windhover-faultproxy and the flying programs).
 add_library(windhover_cli_faults STATIC fault_cli.cpp)

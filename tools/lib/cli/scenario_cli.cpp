@@ -9,6 +9,7 @@
 #include "tools/lib/scenario/names.hpp"
 #include "tools/lib/scenario/scenario_file.hpp"
 #include "tools/lib/cli/fault_cli.hpp"
+#include "tools/lib/cli/input_file_error.hpp"
 
 namespace windhover::tools {
 
@@ -21,7 +22,8 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
           f.from_file = load_scenario_file(path).scenario;
           return std::string();
         } catch (const ScenarioFileError& e) {
-          return std::string(e.what());
+          // A bad file is bad input (exit 2, docs/cli.md), not a refused command line.
+          throw InputFileError("--scenario " + std::string(e.what()));
         }
       });
   std::vector<std::string> trajectory_names;

@@ -1,4 +1,5 @@
 #include "tools/lib/io/weights_file.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -151,18 +152,9 @@ bool weights_from_json(const json& doc, EstimatorWeights& out, std::string& erro
 }
 
 bool read_weights_file(const std::string& path, EstimatorWeights& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    error = path + ": read error";
-    return false;
-  }
-  return parse_weights_text(text.str(), path, out, error);
+  std::string text;
+  if (!read_input_file(path, InputKind::kWeights, text, error)) return false;
+  return parse_weights_text(text, path, out, error);
 }
 
 bool parse_weights_text(std::string_view text, const std::string& source, EstimatorWeights& out,

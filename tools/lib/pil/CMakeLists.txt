@@ -8,4 +8,4 @@ target_link_libraries(windhover_pil PUBLIC windhover_runner windhover_hal_slcan 
 # Where an image is found by default, and the check that a path is one (pil, replay, wcet).
 add_library(windhover_image_path STATIC image_path.cpp)
 target_include_directories(windhover_image_path PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_image_path PRIVATE windhover_warnings)
+target_link_libraries(windhover_image_path PRIVATE windhover_input_file windhover_warnings)

@@ -1,4 +1,5 @@
 #include "tools/lib/pil/image_path.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -20,8 +21,11 @@ std::string default_image_path(std::string_view target, ImageKind kind) {
 
 std::string image_problem(const std::string& path, std::string_view target) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
+  if (!fs::exists(path, ec)) {
     return "no such image (build it: cmake --build --preset " + std::string(target) + ")";
+  }
+  if (std::string error; !check_input_file(path, InputKind::kImage, error)) {
+    return error.rfind(path + ": ", 0) == 0 ? error.substr(path.size() + 2) : error;
   }
   std::ifstream in(path, std::ios::binary);
   char magic[4] = {};

@@ -3,7 +3,7 @@ add_library(windhover_replay STATIC replay.cpp)
 target_include_directories(windhover_replay PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_replay PUBLIC windhover_runner windhover_cli windhover_candump windhover_trace_header
   nlohmann_json::nlohmann_json
-  PRIVATE windhover_warnings)
+  PRIVATE windhover_input_file windhover_warnings)
 
 # The replay's target on the flight image in QEMU (--target cortex-m7).
 add_library(windhover_replay_image STATIC image_target.cpp)

@@ -1,4 +1,5 @@
 #include "tools/lib/replay/replay.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -54,11 +55,7 @@ TraceFile read_trace(std::istream& is, std::string name) {
 }
 
 bool read_trace_file(const std::string& path, TraceFile& out, std::string& error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    error = path + " is a directory, not a trace file";
-    return false;
-  }
+  if (!check_input_file(path, InputKind::kTrace, error)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = "cannot open " + path + ": " + std::strerror(errno);

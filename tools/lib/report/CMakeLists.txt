@@ -2,4 +2,4 @@
 # inside hand-written documents.
 add_library(windhover_report STATIC qformat_table.cpp marked_block.cpp)
 target_include_directories(windhover_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_report PRIVATE windhover_math windhover_warnings)
+target_link_libraries(windhover_report PRIVATE windhover_input_file windhover_math windhover_warnings)

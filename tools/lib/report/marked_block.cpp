@@ -1,4 +1,5 @@
 #include "tools/lib/report/marked_block.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <cerrno>
 #include <cstring>
@@ -10,25 +11,11 @@
 namespace windhover::tools {
 
 bool read_text_file(const std::string& path, std::string& text, std::string& why) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    why = "is a directory";
-    return false;
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    why = errno != 0 ? std::strerror(errno) : "cannot open";
-    return false;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    why = "read error";
-    return false;
-  }
-  text = ss.str();
-  return true;
+  std::string error;
+  if (read_input_file(path, InputKind::kDocument, text, error)) return true;
+  // error is "PATH: reason"; the caller names the file itself.
+  why = error.rfind(path + ": ", 0) == 0 ? error.substr(path.size() + 2) : error;
+  return false;
 }
 
 bool find_marked_block(const std::string& text, const char* begin, const char* end, std::size_t& body_begin,

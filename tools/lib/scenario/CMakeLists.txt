@@ -8,4 +8,4 @@ target_link_libraries(windhover_scenario PUBLIC windhover_flight windhover_fault
 find_package(tomlplusplus REQUIRED)
 add_library(windhover_scenario_file STATIC scenario_file.cpp)
 target_include_directories(windhover_scenario_file PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(windhover_scenario_file PUBLIC windhover_scenario PRIVATE tomlplusplus::tomlplusplus windhover_warnings)
+target_link_libraries(windhover_scenario_file PUBLIC windhover_scenario PRIVATE tomlplusplus::tomlplusplus windhover_input_file windhover_warnings)

@@ -1,4 +1,5 @@
 #include "tools/lib/scenario/scenario_file.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include "sitl/fault_spec.hpp"
 #include "tools/lib/scenario/names.hpp"
@@ -510,6 +511,11 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
 }  // namespace
 
 ScenarioFile parse_scenario_text(std::string_view text, const std::string& source) {
+  // toml++ parses nested arrays, inline tables and dotted keys recursively: tens of thousands
+  // of levels would overflow the stack before it could say the file is wrong.
+  if (std::string nesting; !check_toml_nesting(text, kMaxTomlDepth, kMaxTomlDottedKeys, nesting)) {
+    throw ScenarioFileError(source + ":" + nesting);
+  }
   toml::table root;
   try {
     root = toml::parse(text, source);
@@ -523,11 +529,10 @@ ScenarioFile parse_scenario_text(std::string_view text, const std::string& sourc
 }
 
 ScenarioFile load_scenario_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioFileError(path + ": cannot open the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario_text(text.str(), path);
+  std::string text;
+  std::string error;
+  if (!read_input_file(path, InputKind::kScenario, text, error)) throw ScenarioFileError(error);
+  return parse_scenario_text(text, path);
 }
 
 }  // namespace windhover::tools

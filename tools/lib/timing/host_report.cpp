@@ -1,4 +1,5 @@
 #include "tools/lib/timing/host_report.hpp"
+#include "tools/lib/io/output_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -83,7 +84,9 @@ void print_host_timing(std::FILE* out, const CostTable& table, const Stream& str
 }
 
 bool write_histogram_csv(const std::string& path, const CostTable& table, const std::vector<std::string>& phases) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
+  // Under a partial name, renamed when complete (output_file.hpp).
+  const std::string partial = partial_name(path);
+  std::FILE* f = std::fopen(partial.c_str(), "w");
   if (f == nullptr) {
     return false;
   }
@@ -92,8 +95,13 @@ bool write_histogram_csv(const std::string& path, const CostTable& table, const 
     std::fprintf(f, "%llu,%.3f,\"%s\"\n", static_cast<unsigned long long>(table.tick_index[i]), table.tick[i],
                  phases[i].c_str());
   }
-  std::fclose(f);
-  return true;
+  const bool written = std::ferror(f) == 0;
+  if (std::fclose(f) != 0 || !written) {
+    discard_file(partial, path);
+    return false;
+  }
+  std::string error;
+  return publish_file(partial, path, error);
 }
 
 }  // namespace windhover::tools::wcet

@@ -3,4 +3,4 @@
 add_library(windhover_train STATIC recorded_flight.cpp training_set.cpp)
 target_include_directories(windhover_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_train PUBLIC windhover_runner windhover_weights
-  PRIVATE windhover_warnings)
+  PRIVATE windhover_input_file windhover_warnings)

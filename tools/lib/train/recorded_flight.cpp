@@ -1,4 +1,5 @@
 #include "tools/lib/train/recorded_flight.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -156,6 +157,7 @@ bool parse_flight_csv(std::istream& in, const std::string& source, RecordedFligh
 }
 
 bool read_flight_csv(const std::string& path, RecordedFlight& out, std::string& error) {
+  if (!check_input_file(path, InputKind::kFlightCsv, error)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = path + ": cannot open";
