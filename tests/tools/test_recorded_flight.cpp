@@ -151,7 +151,7 @@ TEST(RecordedFlight, MissingFileIsRefused) {
   RecordedFlight f;
   std::string error;
   EXPECT_FALSE(read_flight_csv("/nonexistent/flight.csv", f, error));
-  EXPECT_EQ(error, "/nonexistent/flight.csv: cannot open");
+  EXPECT_EQ(error, "/nonexistent/flight.csv: cannot open: No such file or directory");
 }
 
 }  // namespace

@@ -164,7 +164,7 @@ TEST(WeightsFile, MissingFileIsRefused) {
   EstimatorWeights out;
   std::string error;
   EXPECT_FALSE(read_weights_file("/nonexistent/dir/w.json", out, error));
-  EXPECT_EQ(error, "/nonexistent/dir/w.json: cannot open");
+  EXPECT_EQ(error, "/nonexistent/dir/w.json: cannot open: No such file or directory");
 }
 
 // A positive integer written without a decimal point is still a weight.

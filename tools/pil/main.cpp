@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/pil/options.hpp"
 #include "tools/lib/io/trace_writer.hpp"
@@ -77,6 +78,16 @@ int main(int argc, char** argv) {
   const bool json = o.json;
   const bool compare = o.compare;
   const double tick_timeout_s = o.tick_timeout_s;
+  // Every output and the image are checked before QEMU starts: one line, exit 2.
+  if (std::string error; !wt::check_output_paths({{"--scenario", o.scenario_path}, {"--image", qemu.image}},
+                                                  {{"--trace", trace_path}}, error)) {
+    std::fprintf(stderr, "windhover-pil: cannot write %s\n", error.c_str());
+    return 2;
+  }
+  if (const std::string why = wt::image_problem(qemu.image, "cortex-m7"); !why.empty()) {
+    std::fprintf(stderr, "windhover-pil: --image %s: %s\n", qemu.image.c_str(), why.c_str());
+    return 2;
+  }
   std::unique_ptr<wt::TraceWriter> trace;
   if (!trace_path.empty()) {
     trace = std::make_unique<wt::TraceWriter>(trace_path, "vcan0");
@@ -88,12 +99,8 @@ int main(int argc, char** argv) {
   const wt::PilResult pil = wt::run_pil(sc, qemu, tick_timeout_s, trace.get());
   if (!pil.ok) {
     std::fprintf(stderr, "windhover-pil: %s\n", pil.error.c_str());
-    if (!pil.image_output.empty()) std::fprintf(stderr, "image output:\n%s", pil.image_output.c_str());
+    if (!pil.image_output.empty() && o.verbose) std::fprintf(stderr, "image output:\n%s", pil.image_output.c_str());
     return 1;
-  }
-  if (trace && !trace->close()) {
-    std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace->error().c_str());
-    return 2;
   }
   std::fprintf(stderr, "windhover-pil: %.2f s flight in %.2f s wall time (%s, %s)\n", sc.duration_s,
                pil.wall_time_s, qemu.board.c_str(), qemu.image.c_str());
@@ -124,5 +131,11 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(pil.run.fc.missed_snapshots));
     if (compare) std::printf("  versus windhover-sim: %s\n", pil_json["compare_sitl"].dump().c_str());
   }
-  return wt::stdout_ok("windhover-pil") ? 0 : 2;
+  // The trace is published only after the report reached standard output.
+  if (!wt::stdout_ok("windhover-pil")) return 2;
+  if (trace && !trace->close()) {
+    std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace->error().c_str());
+    return 2;
+  }
+  return 0;
 }

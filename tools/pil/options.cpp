@@ -31,9 +31,11 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                "also fly windhover-sim's flight of the same flags and report the first tick where "
                "a rotor command differs");
   app.add_flag("--json", o.json, "print one JSON summary object on stdout");
+  app.add_flag("--verbose", o.verbose, "when the image fails, print QEMU's output too (otherwise one line)");
   for (const char* flag : {"--trace", "--image"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) o.scenario = to_scenario(flags);
+  o.scenario_path = flags.scenario_file;
   return p;
 }
 

@@ -16,6 +16,8 @@ struct PilOptions {
   std::string trace_path;
   bool json = false;
   bool compare = false;
+  bool verbose = false;       ///< QEMU's own output on stderr when the image fails
+  std::string scenario_path;  ///< --scenario FILE (an input no output may overwrite)
   double tick_timeout_s = 10.0;
 };
 

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
 #include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools::wcet {
@@ -11,12 +12,20 @@ void add_target_flags(CLI::App& app, TargetOptions& opt) {
                  "cortex-m7: the windhover-wcet-image ELF (default: build-cortex-m7/bin/ beside this build)");
   app.add_option("--qemu", opt.qemu, "cortex-m7: the QEMU system emulator")->capture_default_str();
   app.add_option("--keep", opt.keep_dir, "cortex-m7: keep the stream, record and QEMU log files in DIR");
-  app.add_option("--cpu-mhz", opt.cpu_mhz, "cortex-m7: clock of the time estimate [MHz]")->capture_default_str();
+  app.add_option("--cpu-mhz", opt.cpu_mhz, "cortex-m7: clock of the time estimate [MHz]")
+      ->check(finite_range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--qemu-timeout", opt.qemu_timeout_s, "cortex-m7: kill QEMU after S seconds (an image that spins) [s]")
+      ->check(finite_range(1.0, 86400.0))
+      ->capture_default_str();
   app.add_option("--budget", opt.budget,
-                 "cortex-m7: maximum instructions per tick; exit 1 naming every phase that exceeds it");
+                 "cortex-m7: maximum instructions per tick; exit 1 naming every phase that exceeds it")
+      ->check(finite_range(0.0, 1e12));
   app.add_option("--latency-budget", opt.latency_budget,
                  "cortex-m7: maximum instructions from a tick's start to its rotor command (the tick "
-                 "without the learning after the command); exit 1 when a tick exceeds it");
+                 "without the learning after the command); exit 1 when a tick exceeds it")
+      ->check(finite_range(0.0, 1e12));
+  for (const char* flag : {"--image", "--qemu", "--keep"}) app.get_option(flag)->check(file_name());
 }
 
 CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
@@ -36,7 +45,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
       ->capture_default_str();
   app.add_option("--ticks", o.ticks, "stream length: episodes of --duration are added until it has this many ticks "
                  "(default: 100000 on the host, 4500 = one plain, one stuck, one reset episode on cortex-m7)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{10'000'000}))
+      ->transform(whole_number(1, 10'000'000))
       ->capture_default_str();
   app.add_option("--episodes", episodes,
                  "the cycle of episode kinds: plain, stuck (from 5 s all mu trials rejected), "
@@ -45,17 +54,21 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   app.add_flag("--json", o.json, "print one JSON object on stdout");
   app.add_flag("--cold-cache", o.cold, "host: evict the caches before every tick (slow: a pass over --evict-mib)");
   app.add_option("--evict-mib", o.evict_mib, "host: size of the eviction buffer [MiB], above the last-level cache")
+      ->transform(whole_number(1, 4096))
       ->capture_default_str();
   app.add_option("--rt-priority", o.rt_priority, "host: SCHED_FIFO priority (0: do not ask)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
-  app.add_option("--cpu", o.cpu, "host: pin to this CPU (-1: do not pin; default: the last CPU)");
+  app.add_option("--cpu", o.cpu, "host: pin to this CPU (-1: do not pin; default: the last CPU)")
+      ->check(CLI::Range(-1, 4095));
   app.add_option("--histogram", o.histogram_path, "write the per-tick costs as CSV (tick,cost,phase) to FILE");
   app.add_option("--stream-out", o.stream_out, "write the recorded stream (binary, for the Cortex-M7 image) to FILE");
   app.add_option("--callgrind-tick", o.callgrind_tick,
                  "host: run tick K alone under callgrind's collection, one dump per stage "
                  "(run inside valgrind --tool=callgrind --collect-atstart=no --instr-atstart=no; "
-                 "tools/scripts/wcet/callgrind-tick.sh does it)");
+                 "tools/scripts/wcet/callgrind-tick.sh does it)")
+      ->transform(whole_number(0, 10'000'000));
+  for (const char* flag : {"--histogram", "--stream-out"}) app.get_option(flag)->check(file_name());
   app.add_option("--batch-units", sched.batch_units_per_tick,
                  "offline training units per tick (0: the bank's default, 4)")
       ->check(CLI::Range(0, 1000));

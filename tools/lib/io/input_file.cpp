@@ -63,7 +63,7 @@ bool check_input_file(const std::string& path, InputKind kind, std::string& erro
   }
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
-    error = path + ": " + std::strerror(errno);
+    error = path + ": cannot open: " + std::strerror(errno);
     return false;
   }
   if (const char* why = not_regular(st.st_mode)) {
@@ -88,7 +88,7 @@ bool read_input_file(const std::string& path, InputKind kind, std::string& text,
   // O_NONBLOCK: a FIFO swapped in after the check does not block the open.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    error = path + ": " + std::strerror(errno);
+    error = path + ": cannot open: " + std::strerror(errno);
     return false;
   }
   struct stat st {};

@@ -28,8 +28,15 @@ std::string image_problem(const std::string& path, std::string_view target) {
     return error.rfind(path + ": ", 0) == 0 ? error.substr(path.size() + 2) : error;
   }
   std::ifstream in(path, std::ios::binary);
-  char magic[4] = {};
-  if (!in.read(magic, sizeof magic) || std::string(magic, sizeof magic) != "\x7f" "ELF") return "not an ELF file";
+  unsigned char head[20] = {};
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head) || std::string(reinterpret_cast<char*>(head), 4) != "\x7f" "ELF") {
+    return "not an ELF file";
+  }
+  // ELFCLASS32, little-endian, an executable for EM_ARM (40): anything else would only make
+  // QEMU print its registers or spin.
+  if (head[4] != 1 || head[5] != 1 || head[16] != 2 || head[17] != 0 || head[18] != 40 || head[19] != 0) {
+    return "not a 32-bit little-endian ARM executable (ELF header)";
+  }
   return {};
 }
 

@@ -409,6 +409,12 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
       in.push_back({f, it.r->rec.timestamp_us});
       ++rep.frames;
     }
+    {
+      can::SensorSample s{};
+      can::TruthSample t{};
+      (void)sensors.take(s);
+      (void)truth.take(t);
+    }
     if (!target.step(in, sent, error)) {
       error = "tick " + std::to_string(k) + ": " + error;
       return std::nullopt;
@@ -441,8 +447,10 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
   for (const can::RxCounters* c : {&sensors.counters(), &truth.counters()}) {
     rep.incomplete_snapshots += c->incomplete_snapshot;
     rep.lost_frames += c->lost;
-    rep.overwritten_snapshots += c->overwritten;
   }
+  // The shadow pair takes its snapshots each tick, as the task does: "overwritten" counts a set
+  // replaced before its tick ran (two sets in one tick), not every set of a clean trace.
+  rep.overwritten_snapshots = sensors.counters().overwritten + truth.counters().overwritten;
   return rep;
 }
 

@@ -146,7 +146,7 @@ struct ReplayReport {
   std::uint64_t timestamps_backwards = 0;  ///< frames stamped before the one before them
   std::uint64_t incomplete_snapshots = 0;
   std::uint64_t lost_frames = 0;       ///< counter gaps the receivers accepted
-  std::uint64_t overwritten_snapshots = 0;
+  std::uint64_t overwritten_snapshots = 0;  ///< sensor sets replaced before the flight task took them
   app::FlightCounters fc{};
   double wall_s = 0.0;
   [[nodiscard]] bool match() const noexcept { return divergent == 0 && compared > 0; }

@@ -126,10 +126,17 @@ void print_replay(std::FILE* out, const ReplayOutcome& o) {
   if (r.first_divergence) std::fprintf(out, "  first divergence: %s\n", describe(*r.first_divergence).c_str());
   std::fprintf(out, "  anomalies: %llu frames refused", static_cast<unsigned long long>(r.refused_total));
   for (const auto& [why, n] : r.refused_by_reason) std::fprintf(out, ", %s %llu", why.c_str(), static_cast<unsigned long long>(n));
-  std::fprintf(out, "; %llu ticks without a snapshot, %llu incomplete snapshots, %llu timestamps backwards\n",
+  std::fprintf(out, "; %llu ticks without a snapshot, %llu incomplete snapshots, %llu timestamps backwards",
               static_cast<unsigned long long>(r.fc.missed_snapshots),
               static_cast<unsigned long long>(r.incomplete_snapshots),
               static_cast<unsigned long long>(r.timestamps_backwards));
+  // Every counter of the JSON's "anomalies" that is not zero (a clean trace shows none of these).
+  if (r.lost_frames != 0) std::fprintf(out, ", %llu lost frames", static_cast<unsigned long long>(r.lost_frames));
+  if (r.overwritten_snapshots != 0) {
+    std::fprintf(out, ", %llu overwritten snapshots", static_cast<unsigned long long>(r.overwritten_snapshots));
+  }
+  if (r.foreign_frames != 0) std::fprintf(out, ", %llu foreign frames", static_cast<unsigned long long>(r.foreign_frames));
+  std::fprintf(out, "\n");
   for (const RefusedFrame& f : r.refused) {
     std::fprintf(out, "    refused: line %zu, tick %llu, 0x%03X: %s\n", f.line, static_cast<unsigned long long>(f.tick),
                 f.id, f.reason.c_str());

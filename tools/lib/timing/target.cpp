@@ -3,7 +3,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <csignal>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -50,7 +53,21 @@ int run_qemu(const TargetOptions& opt, const std::string& image, const fs::path&
     _exit(127);
   }
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
+  // An image that never exits (a wrong ELF spinning in a fault handler) is killed, not waited for.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(opt.qemu_timeout_s);
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w < 0) return -1;
+    if (w == pid) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      log = "QEMU killed after --qemu-timeout " + std::to_string(static_cast<long long>(opt.qemu_timeout_s)) +
+            " s (the image did not exit)\n";
+      return -2;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   std::ifstream in(log_path);
   log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -63,6 +80,11 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
   // Absolute: QEMU runs in the exchange directory.
   const std::string image =
       opt.image.empty() ? default_image_path("cortex-m7", ImageKind::kTiming) : fs::absolute(opt.image).string();
+  if (const std::string why = image.empty() ? std::string() : image_problem(image, "cortex-m7");
+      !image.empty() && fs::exists(image) && !why.empty()) {
+    std::fprintf(stderr, "windhover-wcet: --image %s: %s\n", image.c_str(), why.c_str());
+    return 2;
+  }
   if (image.empty() || !fs::exists(image)) {
     std::fprintf(stderr,
                  "windhover-wcet: no Cortex-M7 image at '%s' (build it: cmake --preset cortex-m7 && "
@@ -90,6 +112,11 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
   }
   std::string log;
   const int rc = run_qemu(opt, image, dir, log);
+  if (rc == -2) {
+    if (opt.keep_dir.empty()) fs::remove_all(dir, ec);
+    std::fprintf(stderr, "windhover-wcet: %s", log.c_str());
+    return 1;
+  }
   std::vector<std::uint8_t> rec;
   {
     std::ifstream in(dir / "records.bin", std::ios::binary);
@@ -97,7 +124,10 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
   }
   if (opt.keep_dir.empty()) fs::remove_all(dir, ec);
   if (rc != 0) {
-    std::fprintf(stderr, "windhover-wcet: the image in QEMU exited with %d:\n%s", rc, log.c_str());
+    // One line: QEMU's first line says why; the whole log (registers and all) stays in --keep DIR.
+    const std::string first = log.substr(0, log.find('\n'));
+    std::fprintf(stderr, "windhover-wcet: the image in QEMU exited with %d%s%s%s\n", rc, first.empty() ? "" : ": ",
+                 first.substr(0, 200).c_str(), opt.keep_dir.empty() ? " (--keep DIR keeps QEMU's log)" : "");
     return 1;
   }
   if (rec.size() < 20 || word(rec.data()) != 0x52435357u || word(rec.data() + 4) != 1u ||

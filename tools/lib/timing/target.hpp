@@ -19,6 +19,7 @@ struct TargetOptions {
   double cpu_mhz = 480.0;                  ///< clock of the time estimate
   double budget = 0;                       ///< > 0: maximum instructions per tick
   double latency_budget = 0;               ///< > 0: maximum instructions to the rotor command
+  double qemu_timeout_s = 600;             ///< QEMU is killed after this long (an image that spins)
 };
 
 /// --image --qemu --keep --cpu-mhz --budget (tools/wcet/options.cpp).
