@@ -18,46 +18,85 @@ bus: the cases use an interface that does not exist, so a case that reached the 
 instead.
 """
 
+import concurrent.futures
+import hashlib
 import os
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bad_input_generated  # noqa: E402
 
 TIMEOUT_S = 60
 HINT = "Run with --help for more information."
 
 failures = []
-ran = 0
+counts = {"ran": 0, "crashes": 0, "hangs": 0, "changed": 0, "left": 0}
+lock = threading.Lock()
+pool = concurrent.futures.ThreadPoolExecutor(max_workers=2)
+pending = []
 
 
-def check(name, exe, args, needle, work, inputs, stdout_path=None, want_exit=None, max_lines=1):
-    """Runs exe args in a fresh directory under work; records a failure for each broken rule."""
-    global ran
-    ran += 1
+def digest(path):
+    """What a file holds, to see that a case left its inputs as they were (sparse giants: size)."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    if not os.path.isfile(path):
+        return ("not a file", st.st_mode)
+    if st.st_size > 64 * 1024 * 1024:
+        return ("size", st.st_size, st.st_mtime_ns)
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def check(name, exe, args, needle, work, inputs, stdout_path=None, want_exit=None, max_lines=1, want=None,
+          label=None, timeout_s=TIMEOUT_S):
+    """Queues one case: exe args in a fresh directory under work (run two at a time)."""
+    pending.append(pool.submit(run_one, name, exe, args, needle, work, stdout_path,
+                               want if want is not None else ((want_exit,) if want_exit is not None else None),
+                               max_lines, label, timeout_s))
+
+
+def run_one(name, exe, args, needle, work, stdout_path, want, max_lines, label, timeout_s):
+    """Runs one case; records a failure for each broken rule."""
     cwd = tempfile.mkdtemp(dir=work)
-    label = f"{name} {' '.join(repr(a) if (a == '' or ' ' in a) else a for a in args)}"
+    shown = f"{name} {' '.join(repr(a) if (a == '' or ' ' in a) else (a if len(a) < 80 else a[:40] + '...') for a in args)}"
+    if label:
+        shown = f"[{label}] " + shown
     if stdout_path:
-        label += f" > {stdout_path}"
+        shown += f" > {stdout_path}"
+    # Every file the case names that exists before it must be the same after it.
+    named = [a for a in args if a and os.path.isabs(a) and os.path.isfile(a)]
+    before = {a: digest(a) for a in named}
     out = open(stdout_path, "wb") if stdout_path else subprocess.PIPE
+    problems = []
     try:
         p = subprocess.run([exe] + args, cwd=cwd, stdout=out, stderr=subprocess.PIPE,
-                           stdin=subprocess.DEVNULL, timeout=TIMEOUT_S)
+                           stdin=subprocess.DEVNULL, timeout=timeout_s)
     except subprocess.TimeoutExpired:
-        failures.append(f"{label}: still running after {TIMEOUT_S} s (hang)")
+        with lock:
+            counts["ran"] += 1
+            counts["hangs"] += 1
+            failures.append(f"{shown}: still running after {timeout_s} s (hang)")
+        shutil.rmtree(cwd, ignore_errors=True)
         return
     finally:
         if stdout_path:
             out.close()
     err = p.stderr.decode(errors="replace")
     lines = [l for l in err.splitlines() if l.strip()]
-    problems = []
+    crashed = p.returncode < 0 or p.returncode >= 128
     if p.returncode == 0:
         problems.append("exit 0")
-    elif p.returncode < 0 or p.returncode >= 128:
+    elif crashed:
         problems.append(f"crashed (exit {p.returncode})")
-    elif want_exit is not None and p.returncode != want_exit:
-        problems.append(f"exit {p.returncode}, expected {want_exit}")
+    elif want is not None and p.returncode not in want:
+        problems.append(f"exit {p.returncode}, expected {' or '.join(map(str, want))}")
     body = [l for l in lines if l.strip() != HINT]
     if not 1 <= len(body) <= max_lines:
         problems.append(f"{len(body)} error lines, expected {'1' if max_lines == 1 else f'1..{max_lines}'}")
@@ -70,21 +109,43 @@ def check(name, exe, args, needle, work, inputs, stdout_path=None, want_exit=Non
         left += [os.path.relpath(os.path.join(root, f), cwd) for f in files]
     if left:
         problems.append(f"left files behind: {', '.join(sorted(left))}")
-    if problems:
-        failures.append(f"{label}: {'; '.join(problems)}\n    stderr: {err.strip()[:400]!r}")
+    changed = [a for a in named if digest(a) != before[a]]
+    if changed:
+        problems.append(f"changed its input {', '.join(changed)}")
+    shutil.rmtree(cwd, ignore_errors=True)
+    with lock:
+        counts["ran"] += 1
+        counts["crashes"] += crashed
+        counts["left"] += bool(left)
+        counts["changed"] += bool(changed)
+        if problems:
+            failures.append(f"{shown}: {'; '.join(problems)}\n    stderr: {err.strip()[:400]!r}")
+
+
+def drain():
+    while pending:
+        pending.pop(0).result()
 
 
 def main():
     progs = dict(a.split("=", 1) for a in sys.argv[1:])
     work = tempfile.mkdtemp(prefix="windhover-bad-input-")
     try:
-        run_all(progs, work)
+        summary = run_all(progs, work)
     finally:
+        drain()
         shutil.rmtree(work, ignore_errors=True)
     for f in failures:
         print("FAIL:", f)
-    print(f"{ran} cases over {len(progs)} programs, {len(failures)} failed")
-    return 1 if failures or ran == 0 else 0
+    if summary:
+        flags = sum(v[0] for v in summary.values())
+        gen = sum(v[1] for v in summary.values())
+        print(f"generated: {gen} cases over {len(summary)} programs and {flags} flags "
+              f"({', '.join(f'{k} {v[0]}/{v[1]}' for k, v in sorted(summary.items()))}: flags/cases)")
+    print(f"{counts['ran']} cases over {len(progs)} programs, {len(failures)} failed; "
+          f"{counts['crashes']} crashes, {counts['hangs']} hangs, {counts['changed']} inputs changed, "
+          f"{counts['left']} with files left")
+    return 1 if failures or counts["ran"] == 0 else 0
 
 
 def run_all(progs, work):
@@ -359,7 +420,103 @@ def run_all(progs, work):
     ]:
         c("faultproxy", args, needle)
     c("faultproxy", proxy, "--fc-iface", want_exit=2)  # the interface is missing
-    c("faultproxy", ["--fc-iface", "a" * 16, "--plant-iface", "nosuchcan9"], "interface name", want_exit=2)
+    c("faultproxy", ["--fc-iface", "a" * 16, "--plant-iface", "nosuchcan9"], "interface name", want_exit=105)
+
+
+    drain()
+    return run_findings_and_generated(progs, work, inp, make, c, flight, binary, empty)
+
+
+def run_findings_and_generated(progs, work, inp, make, c, flight, binary, empty):
+    """Issue 25's findings, each as a case that failed before its fix, then the generated suite."""
+    trace = os.path.join(inp, "flight.log")
+    if not os.path.exists(trace):
+        trace = make("flight.log", b"")
+    scenario = make("good.toml", b"windhover_scenario = 1\n")
+    dotted = make("finding-dotted.toml", b"windhover_scenario = 1\n" + b"a." * 50000 + b"a = 1\n")
+    deep = make("finding-deep.toml", b"windhover_scenario = 1\nx = " + b"[" * 50000 + b"]" * 50000 + b"\n")
+    bad_toml = make("finding-bad.toml", b'windhover_scenario = 1\ntrajectory = "circle-ish"\n')
+    no_bus = ["--iface", "nosuchcan9"]
+    T = 20  # a finding that used to hang fails fast
+    # Crashes: toml++'s recursion (SIGSEGV) in every program that reads scenarios; exit 2 everywhere.
+    for prog, pre in [("sim", []), ("pil", []), ("fc", no_bus), ("plant", no_bus), ("wcet", []), ("replay", [trace])]:
+        for f in (dotted, deep, bad_toml):
+            c(prog, pre + ["--scenario", f], f, want=(2,), label="finding: scenario nesting / exit 2", timeout_s=T)
+    for f in (dotted, deep, bad_toml):
+        c("campaign", [f], f, want=(2,), label="finding: scenario nesting / exit 2", timeout_s=T)
+    # windhover-wcet --evict-mib -1 or huge: std::length_error / bad_alloc.
+    for v in ("-1", "99999999999999"):
+        c("wcet", ["--cold-cache", "--evict-mib", v, "--ticks", "10"], "--evict-mib", want=(105,), label="finding: abort")
+    # /dev/zero and /dev/urandom read forever (or until bad_alloc).
+    c("campaign", ["/dev/zero"], "/dev/zero", want=(2,), label="finding: bad_alloc", timeout_s=T)
+    for dev in ("/dev/zero", "/dev/urandom"):
+        c("sim", ["--scenario", dev], dev, want=(2,), label="finding: hang", timeout_s=T)
+        c("sim", ["--weights", dev, "--estimator", "neuro", "--duration", "0.1"], dev, want=(2,), label="finding: hang", timeout_s=T)
+        c("qformat", ["--check", dev], dev, want=(2,), label="finding: hang", timeout_s=T)
+        c("replay", [dev], dev, want=(2,), label="finding: hang", timeout_s=T)
+    c("qformat", ["--update", "/dev/full"], "/dev/full", want=(2,), label="finding: hang", timeout_s=T)
+    # Data destroyed: an output over an input, two outputs on one file.
+    c("replay", [trace, "--plant-side", trace], "--plant-side", want=(2,), label="finding: input overwritten")
+    c("train", ["-o", flight, flight], "--out", want=(2,), label="finding: input overwritten")
+    c("sim", ["--csv", "X", "--save-weights", "X", "--estimator", "neuro", "--duration", "0.1"], "--save-weights",
+      want=(2,), label="finding: output lost")
+    # Reported late or wrongly: a directory as --csv after a 600 s flight; a failing stdout.
+    c("sim", ["--duration", "600", "--csv", "/tmp"], "is a directory", want=(2,), label="finding: late", timeout_s=T)
+    c("sim", ["--duration", "0.1", "--csv", "c.csv", "--trace", "t.log"], "standard output", want=(2,),
+      stdout_path="/dev/full", label="finding: files left after a failing stdout")
+    # Errors nobody saw.
+    for args, needle in [(["--budget", "nan"], "--budget"), (["--cpu-mhz", "-1"], "--cpu-mhz"),
+                         (["--latency-budget", "inf"], "--latency-budget"), (["--image", ""], "--image"),
+                         (["--histogram", ""], "--histogram")]:
+        c("wcet", args + ["--ticks", "10"], needle, want=(105,), label="finding: accepted")
+    c("wcet", ["--ticks", "10"], "standard output", want=(2,), stdout_path="/dev/full", label="finding: exit 0")
+    c("replay", ["--parse-only", trace], "standard output", want=(2,), stdout_path="/dev/full", label="finding")
+    c("faults", ["--faults", "drop:0.1,,burst"], "--faults", want=(105,), label="finding: empty case skipped")
+    # Floods instead of one line.
+    garbage_elf = make("finding-garbage.elf", open(binary, "rb").read()[:4096])
+    c("pil", ["--image", os.path.join(inp, "no-such.elf"), "--duration", "0.1"], "no-such.elf", want=(2,), label="finding: flood")
+    c("pil", ["--image", garbage_elf, "--duration", "0.1"], garbage_elf, want=(2,), label="finding: flood")
+    c("wcet", ["--target", "cortex-m7", "--image", garbage_elf, "--ticks", "10"], garbage_elf, want=(2,),
+      label="finding: QEMU's registers")
+    c("replay", [binary], binary, want=(2,), label="finding: ~100 lines")
+    c("faultproxy", ["--bogus"], "--bogus", want=(109,), label="finding: names --fc-iface, not --bogus")
+    drain()
+
+    # The anomaly counters: a clean trace of windhover-sim's own reports none of them.
+    if "replay" in progs and os.path.getsize(trace) > 0:
+        import json
+        p = subprocess.run([progs["replay"], "--json", trace], capture_output=True, timeout=TIMEOUT_S)
+        anomalies = json.loads(p.stdout)["anomalies"]
+        nonzero = {k: v for k, v in anomalies.items() if isinstance(v, int) and v != 0}
+        with lock:
+            counts["ran"] += 1
+            if p.returncode != 0 or nonzero:
+                failures.append(f"[finding: counters] replay --json {trace}: exit {p.returncode}, anomalies {nonzero}")
+
+    gen_inp = os.path.join(work, "generated-inputs")
+    os.mkdir(gen_inp)
+
+    def gmake(name, data):
+        path = os.path.join(gen_inp, name)
+        with open(path, "wb") as f:
+            f.write(data)
+        return path
+
+    def run_case(group, prog, args, needle, want, label, stdout_path=None):
+        check(prog, progs[prog], args, needle, work, gen_inp, stdout_path=stdout_path, want=want, label=label)
+
+    before = {f: digest(os.path.join(gen_inp, f)) for f in os.listdir(gen_inp)}
+    summary = bad_input_generated.generate(progs, gen_inp, gmake, run_case, flight, trace, scenario)
+    drain()
+    after = {f: digest(os.path.join(gen_inp, f)) for f in os.listdir(gen_inp)}
+    created = sorted(set(after) - set(before) - {"deep-arrays.toml", "deep-tables.toml", "dotted-key.toml",
+                                                  "deep-header.toml", "deep.json", "garbage.bin", "empty-file",
+                                                  "huge-sparse", "fifo", "cut.toml", "cut.json", "cut.log",
+                                                  "cut.csv", "cut.elf", "cut.md"})
+    if created:
+        failures.append(f"generated cases left files among the inputs: {', '.join(created)}")
+    return summary
+
 
 
 if __name__ == "__main__":

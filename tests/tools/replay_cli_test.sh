@@ -19,7 +19,7 @@ while read -r file line status; do
   n=$((n + 1))
   f="$data/malformed/$file"
   for mode in "--parse-only" ""; do
-    "$replay" $mode --json "$f" > "$work/out.json" 2> "$work/err.txt"
+    "$replay" $mode --verbose --json "$f" > "$work/out.json" 2> "$work/err.txt"
     rc=$?
     [ "$rc" -eq 2 ] || bad "$file $mode: exit $rc, expected 2 (over 128 is a crash)"
     grep -q "^$f:$line:[0-9]*: $status: " "$work/err.txt" ||

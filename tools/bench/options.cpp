@@ -9,7 +9,7 @@ namespace windhover::tools {
 CliParse parse_canbench_options(int argc, const char* const* argv, CanbenchOptions& o) {
   CLI::App app{"windhover-canbench: SocketCAN throughput (frames/s) and round-trip latency "
                "(median, p99) between two processes on one CAN interface."};
-  app.add_option("--iface", o.iface, "CAN interface")->capture_default_str();
+  app.add_option("--iface", o.iface, "CAN interface")->check(iface_name())->capture_default_str();
   // whole_number: CLI11 alone would wrap "-1" to 2^64-1 (for --warmup: round trips forever).
   app.add_option("--rounds", o.rounds, "ping/echo round trips to time")
       ->transform(whole_number(1, 100'000'000))

@@ -116,5 +116,5 @@ int main(int argc, char** argv) {
   } else {
     std::fputs(wt::summary_markdown(summary).c_str(), stdout);
   }
-  return wt::stdout_ok("windhover-campaign") ? 0 : 1;
+  return wt::stdout_ok("windhover-campaign") ? 0 : 2;
 }

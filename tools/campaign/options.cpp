@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include "tools/lib/campaign/campaign_run.hpp"
 
 #include <algorithm>
@@ -22,7 +24,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   o.estimators.assign(estimation::kModeNames.begin(), estimation::kModeNames.end());
   o.jobs = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("scenarios,--scenario", o.files, "scenario files (docs/scenario-format.md); each is one experiment")
-      ->check(CLI::ExistingFile);
+      ->check(file_name());  // read (and refused, exit 2) by the one input reader
   auto* experiments_opt =
       app.add_option("--experiments", o.experiments,
                      "the paper's experiments to fly, comma separated (default: all of them): undisturbed, "
@@ -41,7 +43,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   auto* seeds_opt = app.add_option("--seeds", o.seeds,
                                    "seeds 1..N: the wind noise and the networks' initial weights (default: "
                                    "each file's [campaign] seeds, else 10)")
-                        ->check(CLI::Range(1u, 100000u))
+                        ->transform(int_range(1, 100000))
                         ->capture_default_str();
   auto* duration_opt = app.add_option("--duration", o.duration_s, "flight time [s] (default: each file's, 15 s in the paper's)")
                            ->check(finite_range(0.01, 3600.0));
@@ -54,7 +56,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   app.add_flag("--all-seeds", o.all_seeds,
                "fly every seed even where it changes nothing (no wind, no sensor noise, no network)");
   app.add_option("--jobs,-j", o.jobs, "flights in parallel (default: the machine's cores)")
-      ->check(CLI::Range(1u, 1024u))
+      ->transform(int_range(1, 1024))
       ->capture_default_str();
   app.add_option("--out", o.out_dir,
                  "directory for one result file per case (cases/) and the summary (summary.md, .csv, "

@@ -15,8 +15,11 @@ CliParse parse_faultproxy_options(int argc, const char* const* argv, FaultProxyO
                "--idle-exit seconds or on SIGINT/SIGTERM, and prints its summary."};
   std::vector<std::string> faults;
   app.add_option("--fc-iface", o.fc_iface, "SocketCAN interface of the flight controller (e.g. vcan0)")
+      ->check(iface_name())
       ->required();
-  app.add_option("--plant-iface", o.plant_iface, "SocketCAN interface of the plant (e.g. vcan1)")->required();
+  app.add_option("--plant-iface", o.plant_iface, "SocketCAN interface of the plant (e.g. vcan1)")
+      ->check(iface_name())
+      ->required();
   app.add_option("--mode", o.mode,
                  "flight time of the fault windows: lockstep (the plant's tick k, k Ts) or realtime "
                  "(the monotonic clock since the plant's first frame); as the fc and plant run")

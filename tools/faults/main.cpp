@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "tools/faults/options.hpp"
+#include "tools/lib/io/output_file.hpp"
 #include "tools/lib/faults/fault_campaign.hpp"
 
 namespace wt = windhover::tools;
@@ -29,9 +30,5 @@ int main(int argc, char** argv) {
   } else {
     wt::print_fault_campaign_footer(stdout, bad);
   }
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "windhover-faults: error writing the table to stdout\n");
-    return 2;
-  }
-  return 0;
+  return wt::stdout_ok("windhover-faults") ? 0 : 2;
 }

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/fault_spec.hpp"
 #include "tools/lib/scenario/names.hpp"
@@ -47,7 +49,7 @@ CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& 
           },
           "SPEC[+SPEC]", "fault case"));
   app.add_option("--seeds", o.seeds, "seeds 1..N (the fault layer's random draws)")
-      ->check(CLI::Range(1u, 1000u))
+      ->transform(int_range(1, 1000))
       ->capture_default_str();
   app.add_option("--estimator", o.estimator, "nominal, neuro or oracle")
       ->check(CLI::IsMember(names_of(estimation::kModeNames)))

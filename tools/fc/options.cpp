@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
@@ -28,15 +30,15 @@ CliParse parse_fc_options(int argc, const char* const* argv, FcOptions& s) {
       ->capture_default_str();
   app.add_option("--phase-us", s.drive.phase_us,
                  "realtime: control deadline after the arrival of the plant's snapshot [us]")
-      ->check(CLI::Range(0, 9000))
+      ->transform(int_range(0, 9000))
       ->capture_default_str();
   app.add_option("--late-us", s.drive.late_us,
                  "realtime: a tick that wakes more than this after its deadline counts as late [us]")
-      ->check(CLI::Range(1, 1000000))
+      ->transform(int_range(1, 1000000))
       ->capture_default_str();
   app.add_option("--rt-priority", s.rt_priority,
                  "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
-      ->check(CLI::Range(0, 99))
+      ->transform(int_range(0, 99))
       ->capture_default_str();
   app.add_option("--weights", s.weights_path,
                  "start the neuro estimators from this weights file (windhover-train or "
@@ -44,6 +46,7 @@ CliParse parse_fc_options(int argc, const char* const* argv, FcOptions& s) {
   for (const char* flag : {"--weights", "--log"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) s.scenario = to_scenario(sflags);
+  s.proc.inputs = {{"--scenario", sflags.scenario_file}, {"--weights", s.weights_path}};
   return p;
 }
 

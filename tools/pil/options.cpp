@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
@@ -22,7 +24,7 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
   app.add_option("--icount", qemu.icount_shift,
                  "run QEMU with -icount shift=N,sleep=off (virtual time from instruction counts); "
                  "lockstep needs no clock, so this only changes speed")
-      ->check(CLI::Range(0, 10));
+      ->transform(int_range(0, 10));
   app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
       ->check(finite_range(0.1, 600.0))
       ->capture_default_str();
@@ -32,7 +34,7 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                "a rotor command differs");
   app.add_flag("--json", o.json, "print one JSON summary object on stdout");
   app.add_flag("--verbose", o.verbose, "when the image fails, print QEMU's output too (otherwise one line)");
-  for (const char* flag : {"--trace", "--image"}) app.get_option(flag)->check(file_name());
+  for (const char* flag : {"--trace", "--image", "--qemu"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) o.scenario = to_scenario(flags);
   o.scenario_path = flags.scenario_file;

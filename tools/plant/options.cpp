@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include "tools/lib/cli/scenario_cli.hpp"
 
 namespace windhover::tools {
@@ -28,11 +30,11 @@ CliParse parse_plant_options(int argc, const char* const* argv, PlantOptions& s)
       ->capture_default_str();
   app.add_option("--window-us", s.drive.window_us,
                  "realtime: commands received up to this long after a tick's publish apply to it [us]")
-      ->check(CLI::Range(100, 9900))
+      ->transform(int_range(100, 9900))
       ->capture_default_str();
   app.add_option("--late-us", s.drive.late_us,
                  "realtime: a wake-up more than this after its deadline counts as late [us]")
-      ->check(CLI::Range(1, 1000000))
+      ->transform(int_range(1, 1000000))
       ->capture_default_str();
   app.add_option("--linger-ms", s.linger_ms,
                  "after the last tick, keep reading until the bus is quiet this long (for --log) [ms]")
@@ -40,11 +42,12 @@ CliParse parse_plant_options(int argc, const char* const* argv, PlantOptions& s)
       ->capture_default_str();
   app.add_option("--rt-priority", s.rt_priority,
                  "realtime: run under SCHED_FIFO with this priority (1-99; 0 = normal scheduling)")
-      ->check(CLI::Range(0, 99))
+      ->transform(int_range(0, 99))
       ->capture_default_str();
   for (const char* flag : {"--log"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) s.scenario = to_scenario(sflags);
+  s.proc.inputs = {{"--scenario", sflags.scenario_file}};
   return p;
 }
 

@@ -64,20 +64,22 @@ int main(int argc, char** argv) {
   }
   if (!wt::read_trace_file(path, trace, error)) return bad_trace(error, nullptr);
   if (trace.error_count > 0) {
-    for (const wt::CandumpError& e : trace.errors) std::fprintf(stderr, "%s\n", trace.locate(e).c_str());
-    if (trace.error_count > trace.errors.size()) {
+    for (const wt::CandumpError& e : trace.errors) {
+      if (o.verbose) std::fprintf(stderr, "%s\n", trace.locate(e).c_str());
+    }
+    if (o.verbose && trace.error_count > trace.errors.size()) {
       std::fprintf(stderr, "(%zu more)\n", trace.error_count - trace.errors.size());
     }
     return bad_trace(path + ": " + std::to_string(trace.error_count) + " malformed line" +
                          (trace.error_count == 1 ? "" : "s") + "; first: " + trace.locate(trace.errors.front()),
                      &trace);
   }
-  // The reader's reason says that the log was cut (candump_log.cpp): said once.
-  if (trace.cut) std::fprintf(stderr, "%s: %s\n", kProgram, trace.locate(*trace.cut).c_str());
   if (trace.records.empty()) {
     return bad_trace(path + (trace.lines == 0 ? ": empty file" : ": no CAN frame in " + std::to_string(trace.lines) + " lines"),
                      &trace);
   }
+  // The reader's reason says that the log was cut (candump_log.cpp): said once.
+  if (trace.cut) std::fprintf(stderr, "%s: %s\n", kProgram, trace.locate(*trace.cut).c_str());
 
   if (!o.plant_side_path.empty()) {
     std::size_t kept = 0;

@@ -38,6 +38,7 @@ CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptio
   app.add_flag("--parse-only", o.parse_only,
                "only validate the file: frame counts by kind and interface, every malformed line");
   app.add_flag("--json", o.json, "print one JSON object on stdout");
+  app.add_flag("--verbose", o.verbose, "a malformed trace: list its first 8 bad lines on stderr, not only the first");
   app.add_option("--iface", opt.iface,
                  "replay the frames of this interface (default: the one carrying the first sensor frame)");
   app.add_option("--from", opt.from_s, "compare commands from this trace time on [s]")
@@ -73,7 +74,8 @@ CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptio
       ->check(finite_range(0.1, 600.0))
       ->capture_default_str();
   add_scenario_flags(app, o.flags);
-  for (const char* flag : {"--weights", "--plant-side", "--image"}) app.get_option(flag)->check(file_name());
+  for (const char* flag : {"--weights", "--plant-side", "--image", "--qemu"}) app.get_option(flag)->check(file_name());
+  app.get_option("--iface")->check(iface_name());
   // A refused command line exits with CLI11's code like every program's (docs/cli.md); a bad
   // file or contradicting flags exit 2, like a bad trace.
   CliParse p = parse_cli(app, argc, argv);

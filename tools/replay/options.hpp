@@ -16,6 +16,7 @@ struct ReplayToolOptions {
   std::string path;  ///< the trace
   bool parse_only = false;
   bool json = false;
+  bool verbose = false;  ///< list the malformed lines of a bad trace (up to 8) before its summary line
   ReplayOptions replay;
   std::string weights_path;
   std::string plant_side_path;

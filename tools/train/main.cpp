@@ -120,11 +120,7 @@ int main(int argc, char** argv) {
                   {"seed", seed},
                   {"networks", nets}};
   weights.provenance = {{"tool", "windhover-train"}, {"training", summary}};
-  std::string error;
-  if (!wt::write_weights_file(out_path, weights, error)) {
-    std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
-    return 2;
-  }
+  // The report first: a failing standard output leaves no weights file.
   if (json_out) {
     std::printf("%s\n", summary.dump().c_str());
   } else {
@@ -139,5 +135,10 @@ int main(int argc, char** argv) {
                   s[std::string("rms_final_") + j.unit].get<double>(), j.unit);
     }
   }
-  return wt::stdout_ok("windhover-train") ? 0 : 2;
+  if (!wt::stdout_ok("windhover-train")) return 2;
+  if (std::string error; !wt::write_weights_file(out_path, weights, error)) {
+    std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
+    return 2;
+  }
+  return 0;
 }

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/cli/checks.hpp"
+
 #include <cstdio>
 
 #include "tools/lib/cli/scenario_cli.hpp"
@@ -25,7 +27,7 @@ CliParse parse_train_options(int argc, const char* const* argv, TrainOptions& o)
       ->check(file_name());
   app.add_option("-o,--out", o.out_path, "weights file to write")->required()->type_name("FILE");
   app.add_option("--epochs", o.epochs, "maximum accepted LM steps per network (the firmware uses 15)")
-      ->check(CLI::Range(1, 100000))
+      ->transform(int_range(1, 100000))
       ->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the networks' initial weights (Nguyen-Widrow)")
       ->transform(whole_number(0, UINT64_MAX - 2))  // seed + 2 is the last network's

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   scfg.min_ticks = o.ticks != 0 ? o.ticks : (target == "cortex-m7" ? 4500 : 100'000);
   scfg.cycle = o.cycle;
 
-  if (std::string error; !wt::check_output_paths({{"--image", topt.image}},
+  if (std::string error; !wt::check_output_paths({{"--image", topt.image}, {"--scenario", o.scenario_path}},
                                                   {{"--histogram", histogram_path}, {"--stream-out", stream_out}}, error)) {
     std::fprintf(stderr, "windhover-wcet: cannot write %s\n", error.c_str());
     return 2;

@@ -57,10 +57,10 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
       ->transform(whole_number(1, 4096))
       ->capture_default_str();
   app.add_option("--rt-priority", o.rt_priority, "host: SCHED_FIFO priority (0: do not ask)")
-      ->check(CLI::Range(0, 99))
+      ->transform(int_range(0, 99))
       ->capture_default_str();
   app.add_option("--cpu", o.cpu, "host: pin to this CPU (-1: do not pin; default: the last CPU)")
-      ->check(CLI::Range(-1, 4095));
+      ->transform(int_range(-1, 4095));
   app.add_option("--histogram", o.histogram_path, "write the per-tick costs as CSV (tick,cost,phase) to FILE");
   app.add_option("--stream-out", o.stream_out, "write the recorded stream (binary, for the Cortex-M7 image) to FILE");
   app.add_option("--callgrind-tick", o.callgrind_tick,
@@ -71,23 +71,23 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   for (const char* flag : {"--histogram", "--stream-out"}) app.get_option(flag)->check(file_name());
   app.add_option("--batch-units", sched.batch_units_per_tick,
                  "offline training units per tick (0: the bank's default, 4)")
-      ->check(CLI::Range(0, 1000));
+      ->transform(int_range(0, 1000));
   app.add_option("--batch-rows", sched.batch.accumulate_rows,
                  "rows per accumulate unit, 1..50, row by row (0: 50 rows, one blocked update)")
-      ->check(CLI::Range(0, 50));
+      ->transform(int_range(0, 50));
   app.add_option("--batch-trial-rows", sched.batch.trial_rows, "rows per trial-error unit, 1..50 (0: 50)")
-      ->check(CLI::Range(0, 50));
+      ->transform(int_range(0, 50));
   app.add_option("--batch-factor-macs", sched.batch.factor_macs,
                  "multiply-adds per unit of a resumable LDL' factorisation (0: one unit, Eigen's LDLT)")
-      ->check(CLI::Range(0, 10'000'000));
+      ->transform(int_range(0, 10'000'000));
   app.add_option("--batch-tick-budget", sched.batch.tick_budget,
                  "packing: as many offline-training units per tick as fit this cost budget after the tick's "
                  "online learning (counted rows, multiply-adds and trials weighed in Cortex-M7 instructions, "
                  "nn::WorkCosts; needs --batch-factor-macs > 0); 0: --batch-units units per tick")
-      ->check(CLI::Range(0L, 100'000'000L));
+      ->transform(int_range(0, 100'000'000));
   app.add_option("--online-trials", sched.online_trials_per_tick,
                  "online mu trials per tick for the three networks together, each at least one (0: no shared bound)")
-      ->check(CLI::Range(0, 100));
+      ->transform(int_range(0, 100));
   add_target_flags(app, o.topt);
   CliParse p = parse_cli(app, argc, argv);
   if (!p.run) return p;
@@ -98,6 +98,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
                         "--batch-factor-macs (the units it packs)");
   }
   o.scenario = to_scenario(flags);
+  o.scenario_path = flags.scenario_file;
   o.cycle.clear();
   std::size_t pos = 0;
   while (pos <= episodes.size()) {
@@ -107,7 +108,8 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
     else if (item == "stuck") o.cycle.push_back(Episode::kStuck);
     else if (item == "reset") o.cycle.push_back(Episode::kReset);
     else {
-      return cli_error(2, "windhover-wcet: --episodes: unknown kind '" + item + "' (plain, stuck, reset)");
+      // A refused value, like every flag's check (docs/cli.md).
+      return cli_error(105, "windhover-wcet: --episodes: unknown kind '" + item + "' (plain, stuck, reset)");
     }
     if (comma == std::string::npos) break;
     pos = comma + 1;

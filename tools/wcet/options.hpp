@@ -16,6 +16,7 @@ namespace windhover::tools::wcet {
 
 struct WcetOptions {
   Scenario scenario;  ///< the scenario flags; defaults --estimator neuro --wind step
+  std::string scenario_path;  ///< --scenario FILE (an input no output may overwrite)
   std::string target = "host";
   std::uint64_t ticks = 0;  ///< 0: the target's default
   bool json = false;

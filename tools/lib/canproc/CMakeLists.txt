@@ -22,7 +22,7 @@ if(TARGET windhover_hal_socketcan)
   add_library(windhover_canproc STATIC bus_setup.cpp socket_process.cpp)
   target_link_libraries(windhover_canproc
     PUBLIC windhover_canproc_core windhover_hal_socketcan windhover_can windhover_candump
-           CLI11::CLI11 nlohmann_json::nlohmann_json
+           windhover_cli_core windhover_input_file CLI11::CLI11 nlohmann_json::nlohmann_json
     PRIVATE windhover_warnings)
 
   # windhover-canbench's measurement: throughput and round trips between two processes.

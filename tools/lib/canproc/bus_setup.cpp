@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/lib/canproc/tick_done.hpp"
+#include "tools/lib/cli/checks.hpp"
 
 #include <cstdio>
 
@@ -36,6 +37,7 @@ void add_sensor_and_truth(std::vector<Filter>& f) {
 
 void add_process_flags(CLI::App& app, ProcessFlags& fl) {
   app.add_option("--iface", fl.iface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
+      ->check(iface_name())
       ->capture_default_str();
   app.add_option("--mode", fl.mode,
                  "lockstep: one tick per sensor snapshot/rotor command exchange, deterministic; "

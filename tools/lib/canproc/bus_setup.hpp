@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hal/socketcan/socketcan_port.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 namespace windhover::tools {
 
@@ -19,6 +20,7 @@ struct ProcessFlags {
   std::string iface = "vcan0";
   std::string mode = "lockstep";
   std::string log_path;  ///< candump-format log of the traffic the process sees; empty: none
+  std::vector<NamedPath> inputs;  ///< the files the process read (--scenario, --weights): --log must not be one
   bool json = false;
   [[nodiscard]] ProcessMode process_mode() const noexcept {
     return mode == "realtime" ? ProcessMode::kRealtime : ProcessMode::kLockstep;

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "tools/lib/canproc/rt_timing.hpp"
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 
 namespace windhover::tools {
@@ -28,8 +29,8 @@ bool open_process_bus(const char* program, const ProcessFlags& flags, std::vecto
   const bool logging = !flags.log_path.empty();
   // A bad --log path is refused before the bus is touched.
   std::string error;
-  if (logging && !can_create_file(flags.log_path, error)) {
-    std::fprintf(stderr, "%s: cannot write --log %s\n", program, error.c_str());
+  if (logging && !check_output_paths(flags.inputs, {{"--log", flags.log_path}}, error)) {
+    std::fprintf(stderr, "%s: cannot write %s\n", program, error.c_str());
     return false;
   }
   sc::Options opt;
