@@ -287,6 +287,12 @@ def generate(progs, inp, make, run_case, flight, trace, scenario):
                         case(given("same.out") + CONTEXT.get((prog, g.name), []) + [g.name, "same.out"], "same.out",
                              (BAD_INPUT,), f"outputs {f.name} and {g.name} the same file")
         if prog not in ON_A_BUS and runs and os.path.exists("/dev/full"):
-            case(base, "standard output", (BAD_INPUT,), "stdout /dev/full", stdout_path="/dev/full")
+            # With every output it can write on its own: none of them may be left behind.
+            extra = []
+            for i, g in enumerate(outputs):
+                if not CONTEXT.get((prog, g.name)) and (prog, g.name) != ("replay", "--plant-side") and \
+                        not set(g.names) & base_flags:
+                    extra += [g.name, f"out{i}"]
+            case(base + extra, "standard output", (BAD_INPUT,), "stdout /dev/full", stdout_path="/dev/full")
         summary[prog] = (len(flags), n_cases)
     return summary

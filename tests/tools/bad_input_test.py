@@ -486,7 +486,10 @@ def run_findings_and_generated(progs, work, inp, make, c, flight, binary, empty)
     if "replay" in progs and os.path.getsize(trace) > 0:
         import json
         p = subprocess.run([progs["replay"], "--json", trace], capture_output=True, timeout=TIMEOUT_S)
-        anomalies = json.loads(p.stdout)["anomalies"]
+        try:
+            anomalies = json.loads(p.stdout)["anomalies"]
+        except (ValueError, KeyError):
+            anomalies = {"no report": 1}
         nonzero = {k: v for k, v in anomalies.items() if isinstance(v, int) and v != 0}
         with lock:
             counts["ran"] += 1

@@ -195,7 +195,7 @@ TEST(ToolOptions, FaultproxyRefusesBadInputOnOneLine) {
       {{"--plant-iface", "vcan1"}, "--fc-iface is required"},
       {{"--fc-iface", "vcan0"}, "--plant-iface is required"},
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan0"}, "both name 'vcan0'"},
-      {{"--fc-iface", "", "--plant-iface", "vcan1"}, "need an interface name"},
+      {{"--fc-iface", "", "--plant-iface", "vcan1"}, "--fc-iface: empty interface name"},  // the parser checks names
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--fault", "drop:2"},
        "--fault: bad fault 'drop:2': probability '2' is not a number in [0, 1]"},
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--seed", "abc"}, "is not a whole number"},

@@ -94,17 +94,19 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  if (!histogram_path.empty()) {
-    if (!ww::write_histogram_csv(histogram_path, table, phases)) {
-      std::fprintf(stderr, "windhover-wcet: cannot write --histogram %s\n", histogram_path.c_str());
-      return 2;
-    }
-  }
-
+  // The report first: a failing standard output leaves neither --histogram nor --stream-out.
   if (json) {
     std::printf("%s\n", ww::host_timing_json(table).dump().c_str());
   } else {
     ww::print_host_timing(stdout, table, stream, cold, rt, pacer.describe());
   }
-  return wt::stdout_ok("windhover-wcet") ? 0 : 2;
+  if (!wt::stdout_ok("windhover-wcet")) {
+    if (!stream_out.empty() && !wt::is_special_file(stream_out)) std::remove(stream_out.c_str());
+    return 2;
+  }
+  if (!histogram_path.empty() && !ww::write_histogram_csv(histogram_path, table, phases)) {
+    std::fprintf(stderr, "windhover-wcet: cannot write --histogram %s\n", histogram_path.c_str());
+    return 2;
+  }
+  return 0;
 }
