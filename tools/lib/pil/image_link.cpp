@@ -13,6 +13,18 @@
 
 namespace windhover::tools {
 
+namespace {
+
+/// QEMU's and the image's output in an error line: its first line only (one line per error,
+/// docs/cli.md); windhover-pil --verbose prints all of it.
+std::string first_line(const std::string& text) {
+  std::string line = text.substr(0, text.find('\n'));
+  if (line.size() > 160) line = line.substr(0, 160) + "...";
+  return line.empty() ? "(none)" : line;
+}
+
+}  // namespace
+
 bool ImageLink::start(const QemuOptions& options, std::string& error) {
   return qemu_.start(options, error);
 }
@@ -84,13 +96,13 @@ bool ImageLink::tick(const std::vector<hal::CanFrame>& in, std::vector<hal::CanF
   }
   burst += "A\r";
   if (!write_all(burst, timeout_s, error)) {
-    error += "; image output: " + output();
+    error += "; image output: " + first_line(output());
     return false;
   }
   for (;;) {
     std::string line;
     if (!next_line(line, timeout_s, error)) {
-      error += "; image output: " + output();
+      error += "; image output: " + first_line(output());
       return false;
     }
     if (line == "A") return true;
@@ -112,7 +124,7 @@ bool ImageLink::close(double timeout_s, std::string& error) {
   counters_ = image_close_counters(output());
   if (rc != 0 || counters_.empty()) {
     error = "the image did not close cleanly (QEMU exit code " + std::to_string(rc) + "); image output: " +
-            output();
+            first_line(output());
     return false;
   }
   return true;

@@ -1,4 +1,5 @@
 #include "tools/lib/timing/stream.hpp"
+#include "tools/lib/io/output_file.hpp"
 
 #include "tools/lib/runner/plant_rig.hpp"
 
@@ -158,7 +159,9 @@ Stream record_stream(const StreamConfig& cfg) {
 }
 
 bool write_stream_file(const Stream& s, const std::string& path, std::string& error) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
+  // Under a partial name, renamed when complete (output_file.hpp).
+  const std::string partial = partial_name(path);
+  std::FILE* f = std::fopen(partial.c_str(), "wb");
   if (f == nullptr) {
     error = "cannot write " + path;
     return false;
@@ -194,10 +197,11 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
   }
   const bool ok = std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) {
+    discard_file(partial, path);
     error = "write error on " + path;
     return false;
   }
-  return true;
+  return publish_file(partial, path, error);
 }
 
 }  // namespace windhover::tools::wcet
