@@ -35,7 +35,8 @@ windhover_fuzzer(candump RUNS 50000 MAX_LEN 1024
 windhover_fuzzer(weights RUNS 25000 MAX_LEN 16384
   SOURCES fuzz_weights.cpp LIBS windhover_weights)
 windhover_fuzzer(flight_csv RUNS 100000 MAX_LEN 4096
-  SOURCES fuzz_flight_csv.cpp ${PROJECT_SOURCE_DIR}/tools/lib/train/recorded_flight.cpp)
+  SOURCES fuzz_flight_csv.cpp ${PROJECT_SOURCE_DIR}/tools/lib/train/recorded_flight.cpp
+  LIBS windhover_input_file)
 target_include_directories(fuzz_flight_csv PRIVATE ${PROJECT_SOURCE_DIR})
 windhover_fuzzer(scenario_file RUNS 50000 MAX_LEN 4096
   SOURCES fuzz_scenario_file.cpp LIBS windhover_scenario_file)
