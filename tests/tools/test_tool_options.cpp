@@ -87,7 +87,7 @@ TEST(ToolOptions, EmptyInputNamesAreRefused) {
     wt::ReplayToolOptions o;
     const wt::CliParse p = wt::parse_replay_options(a.argc(), a.ptrs.data(), o);
     EXPECT_FALSE(p.run);
-    EXPECT_EQ(p.exit_code, 2);  // bad arguments exit like a bad trace
+    EXPECT_EQ(p.exit_code, 105);  // a refused value, as in every program (docs/cli.md)
     EXPECT_NE(p.err.find("TRACE: empty file name"), std::string::npos) << p.err;
   }
 }
@@ -195,7 +195,7 @@ TEST(ToolOptions, FaultproxyRefusesBadInputOnOneLine) {
       {{"--plant-iface", "vcan1"}, "--fc-iface is required"},
       {{"--fc-iface", "vcan0"}, "--plant-iface is required"},
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan0"}, "both name 'vcan0'"},
-      {{"--fc-iface", "", "--plant-iface", "vcan1"}, "need an interface name"},
+      {{"--fc-iface", "", "--plant-iface", "vcan1"}, "--fc-iface: empty interface name"},  // the parser checks names
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--fault", "drop:2"},
        "--fault: bad fault 'drop:2': probability '2' is not a number in [0, 1]"},
       {{"--fc-iface", "vcan0", "--plant-iface", "vcan1", "--seed", "abc"}, "is not a whole number"},

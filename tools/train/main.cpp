@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/lib/io/weights_file.hpp"
 #include "tools/train/options.hpp"
@@ -36,9 +37,11 @@ int main(int argc, char** argv) {
   const double to_s = o.to_s;
   // The output path is checked before the training (minutes on long flights).
   {
+    std::vector<wt::NamedPath> flights;
+    for (const std::string& path : csv_paths) flights.push_back({"flight", path});
     std::string error;
-    if (!wt::can_create_file(out_path, error)) {
-      std::fprintf(stderr, "windhover-train: cannot write --out %s\n", error.c_str());
+    if (!wt::check_output_paths(flights, {{"--out", out_path}}, error)) {
+      std::fprintf(stderr, "windhover-train: cannot write %s\n", error.c_str());
       return 2;
     }
   }
@@ -117,11 +120,7 @@ int main(int argc, char** argv) {
                   {"seed", seed},
                   {"networks", nets}};
   weights.provenance = {{"tool", "windhover-train"}, {"training", summary}};
-  std::string error;
-  if (!wt::write_weights_file(out_path, weights, error)) {
-    std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
-    return 2;
-  }
+  // The report first: a failing standard output leaves no weights file.
   if (json_out) {
     std::printf("%s\n", summary.dump().c_str());
   } else {
@@ -136,5 +135,10 @@ int main(int argc, char** argv) {
                   s[std::string("rms_final_") + j.unit].get<double>(), j.unit);
     }
   }
-  return wt::stdout_ok("windhover-train") ? 0 : 2;
+  if (!wt::stdout_ok("windhover-train")) return 2;
+  if (std::string error; !wt::write_weights_file(out_path, weights, error)) {
+    std::fprintf(stderr, "windhover-train: %s\n", error.c_str());
+    return 2;
+  }
+  return 0;
 }

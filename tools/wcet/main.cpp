@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <string>
 
+#include "tools/lib/io/input_file.hpp"
+#include "tools/lib/io/output_file.hpp"
 #include "tools/lib/timing/callgrind_tick.hpp"
 #include "tools/lib/timing/host_report.hpp"
 #include "tools/lib/timing/host_timing.hpp"
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
   scfg.min_ticks = o.ticks != 0 ? o.ticks : (target == "cortex-m7" ? 4500 : 100'000);
   scfg.cycle = o.cycle;
 
+  if (std::string error; !wt::check_output_paths({{"--image", topt.image}, {"--scenario", o.scenario_path}},
+                                                  {{"--histogram", histogram_path}, {"--stream-out", stream_out}}, error)) {
+    std::fprintf(stderr, "windhover-wcet: cannot write %s\n", error.c_str());
+    return 2;
+  }
   const ww::Stream stream = ww::record_stream(scfg);
   if (!stream_out.empty()) {
     std::string error;
@@ -55,7 +62,7 @@ int main(int argc, char** argv) {
     }
     const std::string phase = ww::callgrind_tick(scfg, stream, k);
     std::printf("tick %llu: %s\n", static_cast<unsigned long long>(k), phase.c_str());
-    return 0;
+    return wt::stdout_ok("windhover-wcet") ? 0 : 2;
   }
 
   if (target == "cortex-m7") return ww::run_target(scfg, stream, topt, json);
@@ -87,17 +94,19 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  if (!histogram_path.empty()) {
-    if (!ww::write_histogram_csv(histogram_path, table, phases)) {
-      std::fprintf(stderr, "windhover-wcet: cannot write --histogram %s\n", histogram_path.c_str());
-      return 2;
-    }
-  }
-
+  // The report first: a failing standard output leaves neither --histogram nor --stream-out.
   if (json) {
     std::printf("%s\n", ww::host_timing_json(table).dump().c_str());
   } else {
     ww::print_host_timing(stdout, table, stream, cold, rt, pacer.describe());
+  }
+  if (!wt::stdout_ok("windhover-wcet")) {
+    if (!stream_out.empty() && !wt::is_special_file(stream_out)) std::remove(stream_out.c_str());
+    return 2;
+  }
+  if (!histogram_path.empty() && !ww::write_histogram_csv(histogram_path, table, phases)) {
+    std::fprintf(stderr, "windhover-wcet: cannot write --histogram %s\n", histogram_path.c_str());
+    return 2;
   }
   return 0;
 }

@@ -1,4 +1,5 @@
 #include "tools/lib/replay/replay.hpp"
+#include "tools/lib/io/input_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -54,11 +55,7 @@ TraceFile read_trace(std::istream& is, std::string name) {
 }
 
 bool read_trace_file(const std::string& path, TraceFile& out, std::string& error) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    error = path + " is a directory, not a trace file";
-    return false;
-  }
+  if (!check_input_file(path, InputKind::kTrace, error)) return false;
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = "cannot open " + path + ": " + std::strerror(errno);
@@ -412,6 +409,12 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
       in.push_back({f, it.r->rec.timestamp_us});
       ++rep.frames;
     }
+    {
+      can::SensorSample s{};
+      can::TruthSample t{};
+      (void)sensors.take(s);
+      (void)truth.take(t);
+    }
     if (!target.step(in, sent, error)) {
       error = "tick " + std::to_string(k) + ": " + error;
       return std::nullopt;
@@ -444,8 +447,10 @@ std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::Flig
   for (const can::RxCounters* c : {&sensors.counters(), &truth.counters()}) {
     rep.incomplete_snapshots += c->incomplete_snapshot;
     rep.lost_frames += c->lost;
-    rep.overwritten_snapshots += c->overwritten;
   }
+  // The shadow pair takes its snapshots each tick, as the task does: "overwritten" counts a set
+  // replaced before its tick ran (two sets in one tick), not every set of a clean trace.
+  rep.overwritten_snapshots = sensors.counters().overwritten + truth.counters().overwritten;
   return rep;
 }
 
