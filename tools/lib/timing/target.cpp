@@ -7,12 +7,12 @@
 #include <cmath>
 #include <csignal>
 #include <cstddef>
-#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
