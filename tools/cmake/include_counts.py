@@ -28,7 +28,8 @@ import sys
 LIBRARIES = {
     "eigen3": re.compile(r"/eigen3/"),
     "CLI11": re.compile(r"/CLI/"),
-    "nlohmann": re.compile(r"/nlohmann/"),
+    # the library itself, not <nlohmann/json_fwd.hpp> (its forward declarations, a few lines)
+    "nlohmann": re.compile(r"/nlohmann/json\.hpp$"),
 }
 OBJECT = re.compile(r"^(\S.*): #deps (\d+)")
 
