@@ -102,9 +102,6 @@ int main(int argc, char** argv) {
     if (!pil.image_output.empty() && o.verbose) std::fprintf(stderr, "image output:\n%s", pil.image_output.c_str());
     return 1;
   }
-  std::fprintf(stderr, "windhover-pil: %.2f s flight in %.2f s wall time (%s, %s)\n", sc.duration_s,
-               pil.wall_time_s, qemu.board.c_str(), qemu.image.c_str());
-
   nlohmann::json pil_json = {{"board", qemu.board},
                              {"image", qemu.image},
                              {"wall_time_s", pil.wall_time_s},
@@ -137,5 +134,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "windhover-pil: cannot write --trace %s\n", trace->error().c_str());
     return 2;
   }
+  // Said last, so that a failed run's stderr is its one error line.
+  std::fprintf(stderr, "windhover-pil: %.2f s flight in %.2f s wall time (%s, %s)\n", sc.duration_s,
+               pil.wall_time_s, qemu.board.c_str(), qemu.image.c_str());
   return 0;
 }
