@@ -22,12 +22,11 @@ bool get_bit(std::span<const std::uint8_t> buf, std::size_t pos) noexcept {
   return (buf[pos / 8u] & (0x80u >> (pos % 8u))) != 0;
 }
 
-/// Rounds m / 2^shift (shift >= 1) to nearest, ties to even.
-std::uint32_t shift_round_even(std::uint32_t m, unsigned shift) noexcept {
+/// Rounds m / 2^shift (shift >= 1) to nearest, ties away from zero.
+std::uint32_t shift_round_half_away(std::uint32_t m, unsigned shift) noexcept {
   const std::uint32_t q = m >> shift;
   const std::uint32_t rem = m & ((1u << shift) - 1u);
-  const std::uint32_t half = 1u << (shift - 1u);
-  return (rem > half || (rem == half && (q & 1u) != 0)) ? q + 1u : q;
+  return rem >= (1u << (shift - 1u)) ? q + 1u : q;
 }
 
 }  // namespace
@@ -68,15 +67,13 @@ std::uint16_t float_to_float16(float value) noexcept {
     // A float32 subnormal or anything below 2^-25 rounds to zero.
     if (exp32 < 102u) return sign;  // < 2^-25: below half the smallest subnormal
     const std::uint32_t m = mant32 | 0x800000u;
-    return static_cast<std::uint16_t>(sign | shift_round_even(m, 126u - exp32));
+    return static_cast<std::uint16_t>(sign | shift_round_half_away(m, 126u - exp32));
   }
   // Normal: rebias the exponent (127 -> 15) and round the 23-bit mantissa to 10 bits; a carry
   // out of the mantissa moves into the exponent, which is the right result. Values above 65504
   // were saturated above, so the carry never reaches the Inf pattern.
   const std::uint32_t biased = ((exp32 - 112u) << 10) | (mant32 >> 13);
-  const std::uint32_t rem = mant32 & 0x1FFFu;
-  const std::uint32_t rounded =
-      (rem > 0x1000u || (rem == 0x1000u && (biased & 1u) != 0)) ? biased + 1u : biased;
+  const std::uint32_t rounded = (mant32 & 0x1FFFu) >= 0x1000u ? biased + 1u : biased;
   return static_cast<std::uint16_t>(sign | rounded);
 }
 

@@ -6,10 +6,12 @@
 // written MSB first, fields back to back from bit 0 = MSB of byte 0. write_bits64 agrees with
 // write_bits for every width up to 32 (tests/firmware/can/test_dsdl_bits.cpp).
 //
-// float16 (IEEE 754 binary16), DSDL's default saturated cast: finite values beyond +-65504 and
-// +-Inf encode as +-65504, NaN as 0x7FFF with the sign (the pattern libcanard and pydronecan
-// send), everything else rounded to nearest, ties to even, subnormals included. Decoding is
-// exact: every binary16 value is a float.
+// float16 (IEEE 754 binary16), DSDL's default saturated cast as pydronecan applies it: values
+// beyond +-65504 and +-Inf encode as +-65504, NaN as 0x7FFF with the sign, everything else
+// rounded to nearest with ties away from zero, subnormals included. That rounding is the one
+// of libcanard's canardConvertNativeFloatToFloat16 and pydronecan's f16_from_f32 (not IEEE's
+// ties-to-even: 4466.0f gives 0x6C5D, not 0x6C5C), so the bits on the wire are the ones those
+// references send for every float in range. Decoding is exact: every binary16 is a float.
 // float32: the value's own bits; NaN and Inf travel as they are (the float is already the
 // caller's saturation point).
 #pragma once
@@ -27,7 +29,7 @@ void write_bits64(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned 
 std::uint64_t read_bits64(std::span<const std::uint8_t> buf, std::size_t bit_offset,
                           unsigned bits) noexcept;
 
-/// Saturated, round-to-nearest-even conversion to binary16 (see the file comment).
+/// Saturated conversion to binary16, ties away from zero (see the file comment).
 std::uint16_t float_to_float16(float value) noexcept;
 /// Exact conversion from binary16.
 float float16_to_float(std::uint16_t half) noexcept;

@@ -12,6 +12,16 @@ bool session_timed_out(const RxSession& s, std::uint64_t now_us) noexcept {
   return now_us - s.start_us > kTransferTimeoutUs;
 }
 
+/// The recent set after delivering tid: tid and those of the kRecentTransfers - 1 before it.
+std::uint32_t remember(std::uint32_t recent, std::uint8_t tid) noexcept {
+  std::uint32_t kept = 1u << tid;
+  for (unsigned back = 1; back < kRecentTransfers; ++back) {
+    const unsigned t = (tid + kTransferIdModulus - back) % kTransferIdModulus;
+    kept |= recent & (1u << t);
+  }
+  return kept;
+}
+
 }  // namespace
 
 std::uint16_t crc16_add(std::uint16_t crc, std::span<const std::uint8_t> bytes) noexcept {
@@ -217,7 +227,7 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
     if (!eot) return RxOutcome::kInProgress;
     s->in_progress = false;
     if (s->running_crc != s->expected_crc) return RxOutcome::kCrcMismatch;
-    s->delivered = true;
+    s->recent_tids = remember(s->recent_tids, tid);
     transfer_ = RxTransfer{type_id, source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu),
                            tid,     s->start_us, now_us,
                            std::span<const std::uint8_t>(buf.data(), s->length)};
@@ -234,15 +244,15 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
       ++counters_.dropped_by_restart;
     }
   }
-  if (!timed_out && s->delivered && tid == s->transfer_id) return RxOutcome::kUnexpectedTid;
+  if (timed_out) s->recent_tids = 0;
+  if ((s->recent_tids & (1u << tid)) != 0) return RxOutcome::kUnexpectedTid;
 
   s->start_us = now_us;
   s->transfer_id = tid;
-  s->delivered = false;
   if (eot) {
     for (std::size_t i = 0; i < data_len; ++i) buf[i] = frame.data[i];
     s->length = static_cast<std::uint16_t>(data_len);
-    s->delivered = true;
+    s->recent_tids = remember(s->recent_tids, tid);
     transfer_ = RxTransfer{type_id, source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu),
                            tid,     now_us, now_us,
                            std::span<const std::uint8_t>(buf.data(), data_len)};

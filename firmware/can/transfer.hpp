@@ -18,8 +18,12 @@
 //   - every frame of a multi-frame transfer but the last carries 8 bytes, the last at least
 //     one payload byte (what every DroneCAN sender transmits): kMalformed otherwise;
 //   - a single-frame transfer must have toggle 0 (kWrongToggle);
-//   - a start frame repeating the transfer ID of the last transfer delivered on the session
-//     within the timeout is a duplicate (kUnexpectedTid), for single-frame transfers too;
+//   - a start frame repeating the transfer ID of one of the last kRecentTransfers transfers
+//     delivered on the session within the timeout is a repeat (kUnexpectedTid), for
+//     single-frame transfers too (libcanard only refuses the last one, and only multi-frame):
+//     a repeated or reordered old transfer is not delivered twice. The price: after an outage
+//     of 29..32 transfers shorter than the timeout, up to 4 new transfers whose IDs fall in that
+//     window are refused;
 //   - a frame equal to the last one accepted into the transfer in progress is a duplicate
 //     (kDuplicateFrame) and changes nothing; any other frame with the wrong toggle means
 //     frames were lost or reordered: the transfer is dropped (kWrongToggle);
@@ -43,6 +47,7 @@ namespace windhover::can::dronecan {
 inline constexpr std::uint64_t kTransferTimeoutUs = 2'000'000;  ///< libcanard's 2 s
 inline constexpr std::size_t kFramePayload = 7;                 ///< data bytes before the tail
 inline constexpr std::size_t kTransferCrcBytes = 2;
+inline constexpr unsigned kRecentTransfers = 4;  ///< transfer IDs remembered per session
 
 /// A data type a node sends or accepts: its ID, DSDL signature and largest payload [bytes].
 struct DataTypeSpec {
@@ -161,12 +166,12 @@ struct RxSession {
   std::uint16_t expected_crc = 0;
   std::uint16_t running_crc = 0;
   std::uint8_t source_node = 0;
-  std::uint8_t transfer_id = 0;      ///< of the transfer in progress / the last delivered
+  std::uint32_t recent_tids = 0;     ///< bit t: transfer ID t among the last delivered
+  std::uint8_t transfer_id = 0;      ///< of the transfer in progress / the last started
   std::uint8_t next_toggle = 0;
   std::uint8_t spec_index = 0;
   bool used = false;
   bool in_progress = false;
-  bool delivered = false;            ///< transfer_id is the one of a delivered transfer
   hal::CanFrame last_frame{};        ///< the last frame accepted into the transfer
 };
 

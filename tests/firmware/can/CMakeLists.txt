@@ -23,3 +23,15 @@ add_test(NAME dbc_decodes_a_flight_trace
           ${CMAKE_CURRENT_BINARY_DIR}/dbc-trace
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dbc_decodes_a_flight_trace PROPERTIES LABELS "interop")
+
+# DroneCAN multi-frame transfers and the sensor messages of issue 22 (firmware/can/transfer.*,
+# dsdl_bits.*, sensor_messages.*); reference vectors from libcanard's tests and pydronecan
+# (dronecan_reference.hpp, printed by dronecan_vectors.py).
+windhover_test(windhover_can_multiframe_tests
+  SOURCES
+    test_dsdl_bits.cpp
+    test_transfer.cpp
+    test_sensor_messages.cpp
+    test_bus_load.cpp
+  LIBS windhover_can
+  LABELS unit)
