@@ -60,12 +60,9 @@ struct DataTypeSpec {
 
 /// One byte into CRC-16-CCITT (poly 0x1021, MSB first).
 constexpr std::uint16_t crc16_add(std::uint16_t crc, std::uint8_t byte) noexcept {
-  crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(byte) << 8));
-  for (int bit = 0; bit < 8; ++bit) {
-    crc = (crc & 0x8000u) != 0 ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u)
-                               : static_cast<std::uint16_t>(crc << 1);
-  }
-  return crc;
+  unsigned c = crc ^ (static_cast<unsigned>(byte) << 8);
+  for (int bit = 0; bit < 8; ++bit) c = (c & 0x8000u) != 0 ? (c << 1) ^ 0x1021u : c << 1;
+  return static_cast<std::uint16_t>(c & 0xFFFFu);
 }
 inline constexpr std::uint16_t kCrc16Init = 0xFFFF;
 /// The CRC state after the 8 signature bytes, least significant first: every transfer of the

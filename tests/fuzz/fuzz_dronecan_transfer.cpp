@@ -14,17 +14,17 @@
 //  - a delivered transfer is of an accepted type, from a node 1..127, no longer than its
 //    type allows; a single-frame one is the data of the frame that completed it; a
 //    multi-frame one carries the CRC of the start frame the reassembler accepted for it;
-//  - without injected frames: a delivered transfer is the last one sent under its (type,
-//    source, transfer ID), and is delivered once, unless two or more of its frames were
-//    dropped (then a transfer CRC collision is possible: CRC-16 is not a proof against a
-//    spliced payload, and such a delivery is tolerated, not required);
+//  - without injected frames: a delivered transfer is the one its last frame was sent with,
+//    delivered once, unless two or more frames were dropped from it (or from the two
+//    transfers whose start and end were joined): then a transfer CRC collision is possible
+//    (CRC-16 is no proof against a spliced payload) and such a delivery is tolerated, not
+//    required;
 //  - the three sessions never hold more than three keys.
 #include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
 #include <random>
-#include <tuple>
 #include <vector>
 
 #include "firmware/can/sensor_messages.hpp"
@@ -47,8 +47,6 @@ struct Pending {
   std::size_t serial;
 };
 
-using Key = std::tuple<std::uint16_t, std::uint8_t, std::uint8_t>;  // type, source, tid
-
 std::size_t random_length(std::mt19937& rng, std::size_t type_index) {
   switch (type_index) {
     case 0: return dc::kRawImuFixedBytes + 2u * (rng() % 37u);
@@ -68,13 +66,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   dc::Reassembler<3, dc::kSensorMaxPayload> rx(dc::kSensorDataTypes);
   std::array<std::array<dc::TransferId, 4>, 2> tids{};
   std::vector<Sent> sent;
-  std::map<Key, std::size_t> latest;
   std::map<std::pair<std::uint16_t, std::uint8_t>, std::uint16_t> start_crc;
+  std::map<std::pair<std::uint16_t, std::uint8_t>, std::size_t> start_serial;
   std::deque<Pending> pending;
   std::uint64_t now_us = 0;
   std::uint32_t pushes = 0;
 
-  auto push = [&](const CanFrame& f, bool genuine) {
+  // serial: the sent transfer the frame belongs to (genuine frames only).
+  auto push = [&](const CanFrame& f, bool genuine, std::size_t serial) {
     now_us += 100;
     ++pushes;
     const dc::RxOutcome o = rx.push(f, now_us);
@@ -84,7 +83,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto source = static_cast<std::uint8_t>(f.id & 0x7Fu);
     const std::uint8_t tail = f.len >= 1 && f.len <= 8 ? f.data[f.len - 1u] : 0;
     if (o == dc::RxOutcome::kInProgress && (tail & dc::kTailStart) != 0) {
-      start_crc[{type, source}] = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+      start_crc[std::pair(type, source)] = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+      start_serial[std::pair(type, source)] = serial;
     }
     if (o != dc::RxOutcome::kTransferComplete) return;
     const dc::RxTransfer& t = rx.transfer();
@@ -101,16 +101,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FUZZ_CHECK(t.payload.size() + 1u == f.len);
       for (std::size_t i = 0; i < t.payload.size(); ++i) FUZZ_CHECK(t.payload[i] == f.data[i]);
     } else {
-      FUZZ_CHECK(dc::transfer_crc(spec->signature, t.payload) == start_crc[{type, source}]);
+      FUZZ_CHECK(dc::transfer_crc(spec->signature, t.payload) == start_crc[std::pair(type, source)]);
     }
     if (inject) return;
     FUZZ_CHECK(genuine);
-    const auto it = latest.find({t.data_type_id, t.source_node, t.transfer_id});
-    FUZZ_CHECK(it != latest.end());
-    Sent& s = sent[it->second];
+    Sent& s = sent[serial];
     const bool same = std::vector<std::uint8_t>(t.payload.begin(), t.payload.end()) == s.payload;
-    FUZZ_CHECK(same || s.dropped >= 2);
-    if (same) {
+    if (!same) {
+      // Only a splice the CRC missed: two or more frames lost from the transfer, or from the
+      // two whose start and end frames were joined.
+      FUZZ_CHECK((tail & dc::kTailStart) == 0);
+      const std::size_t first = start_serial[std::pair(type, source)];
+      FUZZ_CHECK(s.dropped + (first != serial ? sent[first].dropped : 0u) >= 2);
+    } else {
       FUZZ_CHECK(!s.delivered);
       s.delivered = true;
     }
@@ -133,10 +136,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if ((how & 8u) != 0 && !pending.empty()) {
       const Pending next = pending.front();
       pending.pop_front();
-      push(next.frame, true);
+      push(next.frame, true, next.serial);
     }
-    push(p.frame, true);
-    if ((how & 2u) != 0) push(p.frame, true);
+    push(p.frame, true, p.serial);
+    if ((how & 2u) != 0) push(p.frame, true, p.serial);
   };
 
   while (!in.empty()) {
@@ -152,13 +155,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (std::uint8_t& b : s.payload) b = static_cast<std::uint8_t>(rng());
         const auto node = static_cast<std::uint8_t>(10u + sender);
         dc::TransferId& tid = tids[sender][type_index];
-        const std::uint8_t t = tid.value();
         std::array<CanFrame, 32> frames{};
         const dc::TxResult tx = dc::encode_transfer(spec, 16, node, tid, s.payload, frames);
         FUZZ_CHECK(tx.status == dc::TxStatus::kOk);
         FUZZ_CHECK(tx.frames == dc::frames_for_payload(s.payload.size()));
         sent.push_back(s);
-        latest[{spec.id, node, t}] = sent.size() - 1u;
         for (std::size_t i = 0; i < tx.frames; ++i) pending.push_back({frames[i], sent.size() - 1u});
         break;
       }
@@ -186,7 +187,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         f.error = (flags & 4u) != 0;
         f.len = static_cast<std::uint8_t>(in.u8() % 10u);  // 9 is not a CAN length
         for (auto& b : f.data) b = in.u8();
-        push(f, false);
+        push(f, false, 0);
         break;
       }
       default:
