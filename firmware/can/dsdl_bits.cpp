@@ -7,7 +7,7 @@ namespace {
 
 constexpr std::uint32_t kF32SignMask = 0x80000000u;
 constexpr std::uint32_t kF32Inf = 0x7F800000u;
-constexpr std::uint32_t kF32Max16 = 0x477FE000u;      // 65504.0f, the largest binary16
+constexpr std::uint32_t kF32Max16 = 0x477FE000u;        // 65504.0f, the largest binary16
 constexpr std::uint32_t kF32MinNormal16 = 0x38800000u;  // 2^-14, the smallest normal binary16
 constexpr std::uint16_t kF16Max = 0x7BFFu;
 constexpr std::uint16_t kF16NaN = 0x7FFFu;

@@ -51,8 +51,8 @@ inline constexpr std::uint64_t kTimestampMask = (std::uint64_t{1} << 56) - 1u;  
 // ---- uavcan.equipment.ahrs.RawIMU (1003) -------------------------------------------------------
 
 struct RawImu {
-  std::uint64_t timestamp_usec = 0;           ///< uavcan.Timestamp (uint56) [us]
-  float integration_interval_s = 0.0f;        ///< float32; <= 0: no integrals
+  std::uint64_t timestamp_usec = 0;                   ///< uavcan.Timestamp (uint56) [us]
+  float integration_interval_s = 0.0f;                ///< float32; <= 0: no integrals
   std::array<float, 3> rate_gyro_latest_radps{};      ///< float16, body x y z
   std::array<float, 3> rate_gyro_integral_rad{};      ///< float32, delta angle
   std::array<float, 3> accelerometer_latest_mps2{};   ///< float16
@@ -74,25 +74,25 @@ struct EcefPositionVelocity {
 };
 
 struct Fix2 {
-  std::uint64_t timestamp_usec = 0;       ///< uavcan.Timestamp (uint56) [us]
-  std::uint64_t gnss_timestamp_usec = 0;  ///< uavcan.Timestamp (uint56) [us]
-  std::uint8_t gnss_time_standard = 0;    ///< uint3: 0 none, 1 TAI, 2 UTC, 3 GPS
-  std::uint8_t num_leap_seconds = 0;      ///< uint8, 0 unknown
-  std::int64_t longitude_deg_1e8 = 0;     ///< int37 [1e-8 deg]
-  std::int64_t latitude_deg_1e8 = 0;      ///< int37 [1e-8 deg]
-  std::int32_t height_ellipsoid_mm = 0;   ///< int27 [mm]
-  std::int32_t height_msl_mm = 0;         ///< int27 [mm]
+  std::uint64_t timestamp_usec = 0;         ///< uavcan.Timestamp (uint56) [us]
+  std::uint64_t gnss_timestamp_usec = 0;    ///< uavcan.Timestamp (uint56) [us]
+  std::uint8_t gnss_time_standard = 0;      ///< uint3: 0 none, 1 TAI, 2 UTC, 3 GPS
+  std::uint8_t num_leap_seconds = 0;        ///< uint8, 0 unknown
+  std::int64_t longitude_deg_1e8 = 0;       ///< int37 [1e-8 deg]
+  std::int64_t latitude_deg_1e8 = 0;        ///< int37 [1e-8 deg]
+  std::int32_t height_ellipsoid_mm = 0;     ///< int27 [mm]
+  std::int32_t height_msl_mm = 0;           ///< int27 [mm]
   std::array<float, 3> ned_velocity_mps{};  ///< float32, north east down
-  std::uint8_t sats_used = 0;             ///< uint6
-  std::uint8_t status = 0;                ///< uint2: 0 no fix, 1 time only, 2 2-D, 3 3-D
-  std::uint8_t mode = 0;                  ///< uint4: 0 single, 1 DGPS, 2 RTK, 3 PPP
-  std::uint8_t sub_mode = 0;              ///< uint6
-  BoundedArray<float, 36> covariance{};   ///< float16[<=36], 6-bit length prefix
-  float pdop = 0.0f;                      ///< float16
+  std::uint8_t sats_used = 0;               ///< uint6
+  std::uint8_t status = 0;                  ///< uint2: 0 no fix, 1 time only, 2 2-D, 3 3-D
+  std::uint8_t mode = 0;                    ///< uint4: 0 single, 1 DGPS, 2 RTK, 3 PPP
+  std::uint8_t sub_mode = 0;                ///< uint6
+  BoundedArray<float, 36> covariance{};     ///< float16[<=36], 6-bit length prefix
+  float pdop = 0.0f;                        ///< float16
   BoundedArray<EcefPositionVelocity, 1> ecef_position_velocity{};  ///< tail array
   friend bool operator==(const Fix2&, const Fix2&) = default;
 };
-inline constexpr std::size_t kFix2MinPayload = 50;  // 400 bits
+inline constexpr std::size_t kFix2MinPayload = 50;   // 400 bits
 inline constexpr std::size_t kFix2MaxPayload = 221;  // 400 + 576 + 216 + 576 bits
 inline constexpr DataTypeSpec kFix2Type{1063, 0xCA41E7000F37435Full, kFix2MaxPayload};
 
@@ -142,8 +142,7 @@ struct PayloadResult {
 PayloadResult encode_payload(const RawImu& m, std::span<std::uint8_t> out) noexcept;
 PayloadResult encode_payload(const Fix2& m, std::span<std::uint8_t> out) noexcept;
 PayloadResult encode_payload(const StaticPressure& m, std::span<std::uint8_t> out) noexcept;
-PayloadResult encode_payload(const MagneticFieldStrength2& m,
-                             std::span<std::uint8_t> out) noexcept;
+PayloadResult encode_payload(const MagneticFieldStrength2& m, std::span<std::uint8_t> out) noexcept;
 
 MsgStatus decode_payload(std::span<const std::uint8_t> payload, RawImu& out) noexcept;
 MsgStatus decode_payload(std::span<const std::uint8_t> payload, Fix2& out) noexcept;

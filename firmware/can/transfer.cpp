@@ -34,9 +34,8 @@ std::uint16_t transfer_crc(std::uint64_t signature,
   return crc16_add(transfer_crc_seed(signature), payload);
 }
 
-TxResult encode_transfer(const DataTypeSpec& type, std::uint8_t priority,
-                         std::uint8_t source_node, TransferId& tid,
-                         std::span<const std::uint8_t> payload,
+TxResult encode_transfer(const DataTypeSpec& type, std::uint8_t priority, std::uint8_t source_node,
+                         TransferId& tid, std::span<const std::uint8_t> payload,
                          std::span<hal::CanFrame> out) noexcept {
   if (priority > kMaxPriority || source_node < kMinNodeId || source_node > kMaxNodeId) {
     return {TxStatus::kBadArgument, 0};
@@ -93,8 +92,7 @@ std::uint32_t RxCounters::total_frames() const noexcept {
 }
 
 ReassemblerCore::ReassemblerCore(std::span<const DataTypeSpec> accepted,
-                                 std::span<RxSession> sessions,
-                                 std::span<std::uint8_t> buffers,
+                                 std::span<RxSession> sessions, std::span<std::uint8_t> buffers,
                                  std::size_t buffer_per_session) noexcept
     : accepted_(accepted),
       sessions_(sessions),
@@ -220,7 +218,8 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
       return RxOutcome::kPayloadTooLong;
     }
     for (std::size_t i = 0; i < data_len; ++i) buf[s->length + i] = frame.data[i];
-    s->running_crc = crc16_add(s->running_crc, std::span<const std::uint8_t>(frame.data.data(), data_len));
+    s->running_crc =
+        crc16_add(s->running_crc, std::span<const std::uint8_t>(frame.data.data(), data_len));
     s->length = static_cast<std::uint16_t>(s->length + data_len);
     s->next_toggle ^= 1u;
     s->last_frame = frame;
@@ -228,9 +227,9 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
     s->in_progress = false;
     if (s->running_crc != s->expected_crc) return RxOutcome::kCrcMismatch;
     s->recent_tids = remember(s->recent_tids, tid);
-    transfer_ = RxTransfer{type_id, source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu),
-                           tid,     s->start_us, now_us,
-                           std::span<const std::uint8_t>(buf.data(), s->length)};
+    transfer_ =
+        RxTransfer{type_id,     source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu), tid,
+                   s->start_us, now_us, std::span<const std::uint8_t>(buf.data(), s->length)};
     return RxOutcome::kTransferComplete;
   }
 
@@ -253,9 +252,9 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
     for (std::size_t i = 0; i < data_len; ++i) buf[i] = frame.data[i];
     s->length = static_cast<std::uint16_t>(data_len);
     s->recent_tids = remember(s->recent_tids, tid);
-    transfer_ = RxTransfer{type_id, source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu),
-                           tid,     now_us, now_us,
-                           std::span<const std::uint8_t>(buf.data(), data_len)};
+    transfer_ =
+        RxTransfer{type_id, source, static_cast<std::uint8_t>((frame.id >> 24) & 0x1Fu), tid,
+                   now_us,  now_us, std::span<const std::uint8_t>(buf.data(), data_len)};
     return RxOutcome::kTransferComplete;
   }
   // First frame of a multi-frame transfer: CRC (low byte first), then 5 payload bytes.

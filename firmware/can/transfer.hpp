@@ -103,9 +103,8 @@ struct TxResult {
 
 /// Writes the transfer's frames to the front of out and advances tid, or, on any refusal,
 /// writes nothing and leaves tid as it was.
-TxResult encode_transfer(const DataTypeSpec& type, std::uint8_t priority,
-                         std::uint8_t source_node, TransferId& tid,
-                         std::span<const std::uint8_t> payload,
+TxResult encode_transfer(const DataTypeSpec& type, std::uint8_t priority, std::uint8_t source_node,
+                         TransferId& tid, std::span<const std::uint8_t> payload,
                          std::span<hal::CanFrame> out) noexcept;
 
 // ---- Receive --------------------------------------------------------------------------------
@@ -157,19 +156,19 @@ struct RxTransfer {
 /// The state of one (data type, source node) key. Public so that the size-erased core can
 /// work on the storage the Reassembler template owns.
 struct RxSession {
-  std::uint64_t start_us = 0;        ///< receive time of the last start frame
+  std::uint64_t start_us = 0;  ///< receive time of the last start frame
   std::uint16_t data_type_id = 0;
-  std::uint16_t length = 0;          ///< payload bytes gathered
+  std::uint16_t length = 0;  ///< payload bytes gathered
   std::uint16_t expected_crc = 0;
   std::uint16_t running_crc = 0;
   std::uint8_t source_node = 0;
-  std::uint32_t recent_tids = 0;     ///< bit t: transfer ID t among the last delivered
-  std::uint8_t transfer_id = 0;      ///< of the transfer in progress / the last started
+  std::uint32_t recent_tids = 0;  ///< bit t: transfer ID t among the last delivered
+  std::uint8_t transfer_id = 0;   ///< of the transfer in progress / the last started
   std::uint8_t next_toggle = 0;
   std::uint8_t spec_index = 0;
   bool used = false;
   bool in_progress = false;
-  hal::CanFrame last_frame{};        ///< the last frame accepted into the transfer
+  hal::CanFrame last_frame{};  ///< the last frame accepted into the transfer
 };
 
 /// The reassembly logic over caller-owned storage: sessions.size() sessions, each with

@@ -49,10 +49,14 @@ struct Pending {
 
 std::size_t random_length(std::mt19937& rng, std::size_t type_index) {
   switch (type_index) {
-    case 0: return dc::kRawImuFixedBytes + 2u * (rng() % 37u);
-    case 1: return dc::kFix2MinPayload + (rng() % (dc::kFix2MaxPayload - dc::kFix2MinPayload + 1u));
-    case 2: return dc::kStaticPressurePayload;
-    default: return dc::kMagFixedBytes + 2u * (rng() % 10u);
+    case 0:
+      return dc::kRawImuFixedBytes + 2u * (rng() % 37u);
+    case 1:
+      return dc::kFix2MinPayload + (rng() % (dc::kFix2MaxPayload - dc::kFix2MinPayload + 1u));
+    case 2:
+      return dc::kStaticPressurePayload;
+    default:
+      return dc::kMagFixedBytes + 2u * (rng() % 10u);
   }
 }
 
@@ -101,7 +105,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       FUZZ_CHECK(t.payload.size() + 1u == f.len);
       for (std::size_t i = 0; i < t.payload.size(); ++i) FUZZ_CHECK(t.payload[i] == f.data[i]);
     } else {
-      FUZZ_CHECK(dc::transfer_crc(spec->signature, t.payload) == start_crc[std::pair(type, source)]);
+      FUZZ_CHECK(dc::transfer_crc(spec->signature, t.payload) ==
+                 start_crc[std::pair(type, source)]);
     }
     if (inject) return;
     FUZZ_CHECK(genuine);
@@ -130,7 +135,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const std::uint8_t tail = p.frame.data[p.frame.len - 1u];
     if ((how & 4u) != 0 && (tail & 0xC0u) != 0xC0u && p.frame.len > 1 && s.flips < 3) {
-      p.frame.data[(how >> 4) % (p.frame.len - 1u)] ^= static_cast<std::uint8_t>(1u << ((how >> 1) & 7u));
+      p.frame.data[(how >> 4) % (p.frame.len - 1u)] ^=
+          static_cast<std::uint8_t>(1u << ((how >> 1) & 7u));
       ++s.flips;
     }
     if ((how & 8u) != 0 && !pending.empty()) {
@@ -160,7 +166,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         FUZZ_CHECK(tx.status == dc::TxStatus::kOk);
         FUZZ_CHECK(tx.frames == dc::frames_for_payload(s.payload.size()));
         sent.push_back(s);
-        for (std::size_t i = 0; i < tx.frames; ++i) pending.push_back({frames[i], sent.size() - 1u});
+        for (std::size_t i = 0; i < tx.frames; ++i)
+          pending.push_back({frames[i], sent.size() - 1u});
         break;
       }
       case 2:

@@ -16,9 +16,7 @@ namespace windhover::can::dronecan::reference {
 
 inline std::vector<std::uint8_t> hex_bytes(std::string_view hex) {
   std::vector<std::uint8_t> out;
-  auto nib = [](char c) {
-    return static_cast<std::uint8_t>(c <= '9' ? c - '0' : c - 'A' + 10);
-  };
+  auto nib = [](char c) { return static_cast<std::uint8_t>(c <= '9' ? c - '0' : c - 'A' + 10); };
   for (std::size_t i = 0; i + 1 < hex.size(); i += 2) {
     out.push_back(static_cast<std::uint8_t>((nib(hex[i]) << 4) | nib(hex[i + 1])));
   }
@@ -139,9 +137,8 @@ inline MagneticFieldStrength2 mag(bool with_covariance) {
   return m;
 }
 inline const Vector kMag{"02003400B80036", {"1003EA2A#02003400B80036C9"}, 9};
-inline const Vector kMagCov2{"02003400B80036002C0098",
-                             {"1003EA2A#571602003400B88A", "1003EA2A#0036002C00986A"},
-                             10};
+inline const Vector kMagCov2{
+    "02003400B80036002C0098", {"1003EA2A#571602003400B88A", "1003EA2A#0036002C00986A"}, 10};
 
 inline constexpr std::uint8_t kPriority = 16;
 inline constexpr std::uint8_t kNode = 42;

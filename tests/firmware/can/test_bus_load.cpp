@@ -105,7 +105,9 @@ TEST(DroneCanBusLoad, PrintsTheTableOfDocs) {
   EXPECT_EQ(rows[8].frames, 1u);
   EXPECT_EQ(rows[10].frames, 4u);
 
-  std::printf("| message | payload [B] | frames | bits per transfer | rate [Hz] | load [kbit/s] | share of 1 Mbit/s |\n");
+  std::printf(
+      "| message | payload [B] | frames | bits per transfer | rate [Hz] | load [kbit/s] | share of "
+      "1 Mbit/s |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     std::printf("| %s | %zu | %zu | %u | %g | %.1f | %.2f %% |\n", r.name.c_str(), r.payload,

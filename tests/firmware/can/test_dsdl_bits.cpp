@@ -2,8 +2,6 @@
 // up to 32 bits and round-trip at every width and offset; float16 against libcanard's test
 // vectors (tests/test_float16.cpp) and against an oracle built here from the 65536 binary16
 // values (nearest, ties away from zero, saturated); the writer's and reader's bounds.
-#include "firmware/can/dsdl_bits.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include <vector>
 
 #include "firmware/can/dronecan.hpp"
+#include "firmware/can/dsdl_bits.hpp"
 
 namespace dc = windhover::can::dronecan;
 
@@ -86,7 +85,7 @@ TEST(DsdlBits, WriterAndReaderBounds) {
   EXPECT_FALSE(w.overflow());
   w.put_unsigned(5, 0x1F);  // one bit too many: nothing written
   EXPECT_TRUE(w.overflow());
-  w.put_unsigned(1, 1);     // and nothing after it either
+  w.put_unsigned(1, 1);  // and nothing after it either
   EXPECT_EQ(buf, (std::array<std::uint8_t, 2>{0xFF, 0xF0}));
   EXPECT_EQ(w.bit_count(), 12u);
   dc::BitReader r(buf);

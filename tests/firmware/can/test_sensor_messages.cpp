@@ -3,8 +3,6 @@
 // every array length the DSDL allows (payload codec alone and through frames and the
 // reassembler), range refusals, and decoders that refuse every payload length the contents
 // do not account for.
-#include "firmware/can/sensor_messages.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <vector>
 
 #include "firmware/can/dsdl_bits.hpp"
+#include "firmware/can/sensor_messages.hpp"
 #include "tests/firmware/can/dronecan_reference.hpp"
 
 namespace dc = windhover::can::dronecan;
@@ -67,9 +66,12 @@ struct Gen {
   std::int64_t signed_bits(unsigned n) {
     // Half the draws at the ends of the range, where sign and width mistakes show.
     switch (rng() % 4) {
-      case 0: return dc::signed_min(n);
-      case 1: return dc::signed_max(n);
-      default: return static_cast<std::int64_t>(bits(n)) + dc::signed_min(n);
+      case 0:
+        return dc::signed_min(n);
+      case 1:
+        return dc::signed_max(n);
+      default:
+        return static_cast<std::int64_t>(bits(n)) + dc::signed_min(n);
     }
   }
   template <std::size_t N>
@@ -98,8 +100,8 @@ void round_trip_through_frames(const Msg& m, std::size_t expected_payload) {
   dc::Reassembler<2, dc::kSensorMaxPayload> rx(dc::kSensorDataTypes);
   for (std::size_t i = 0; i < tx.frames; ++i) {
     const dc::RxOutcome o = rx.push(frames[i], 1000 + i);
-    ASSERT_EQ(o, i + 1 == tx.frames ? dc::RxOutcome::kTransferComplete
-                                    : dc::RxOutcome::kInProgress);
+    ASSERT_EQ(o,
+              i + 1 == tx.frames ? dc::RxOutcome::kTransferComplete : dc::RxOutcome::kInProgress);
   }
   Msg through;
   ASSERT_TRUE(dc::decode_transfer(rx.transfer(), through));
@@ -273,7 +275,8 @@ TEST(DroneCanMessages, EncodersRefuseOutOfRangeFields) {
   t.timestamp_usec = 0xFF00000000000001ull;
   ASSERT_EQ(dc::encode_payload(t, buf).status, dc::MsgStatus::kOk);
   dc::Fix2 back;
-  ASSERT_EQ(dc::decode_payload(std::span<const std::uint8_t>(buf.data(), dc::encode_payload(t, buf).bytes), back),
+  ASSERT_EQ(dc::decode_payload(
+                std::span<const std::uint8_t>(buf.data(), dc::encode_payload(t, buf).bytes), back),
             dc::MsgStatus::kOk);
   EXPECT_EQ(back.timestamp_usec, 1u);
 

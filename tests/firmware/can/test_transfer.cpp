@@ -3,8 +3,6 @@
 // frames, encoder refusals, one hand-made case per reassembler outcome, and a seeded
 // randomized channel (loss, duplicates, reordering, corruption, outages, two senders) in which
 // every frame is counted once and no delivered transfer differs from one that was sent.
-#include "firmware/can/transfer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -18,6 +16,7 @@
 
 #include "firmware/can/dsdl_bits.hpp"
 #include "firmware/can/sensor_messages.hpp"
+#include "firmware/can/transfer.hpp"
 #include "tests/firmware/can/dronecan_reference.hpp"
 
 namespace dc = windhover::can::dronecan;
@@ -160,10 +159,10 @@ TEST(DroneCanTransferTx, RefusalsWriteNothing) {
             dc::TxStatus::kBadArgument);
   EXPECT_EQ(dc::encode_transfer(dc::kMagneticFieldStrength2Type, 16, 42, tid, payload, out).status,
             dc::TxStatus::kPayloadTooLong);
-  EXPECT_EQ(dc::encode_transfer(dc::kRawImuType, 16, 42, tid, payload,
-                                std::span<CanFrame>(out.data(), 7))
-                .status,
-            dc::TxStatus::kOutputTooSmall);
+  EXPECT_EQ(
+      dc::encode_transfer(dc::kRawImuType, 16, 42, tid, payload, std::span<CanFrame>(out.data(), 7))
+          .status,
+      dc::TxStatus::kOutputTooSmall);
   EXPECT_TRUE(untouched());
   const dc::TxResult ok = dc::encode_transfer(dc::kRawImuType, 16, 42, tid, payload, out);
   EXPECT_EQ(ok.status, dc::TxStatus::kOk);
@@ -268,8 +267,8 @@ TEST_F(DroneCanReassembler, LostFrameIsAWrongToggleAndDropsTheTransfer) {
   std::vector<CanFrame> lost = imu;
   lost.erase(lost.begin() + 3);
   const std::vector<O> got = push(lost);
-  EXPECT_EQ(got, (std::vector<O>{O::kInProgress, O::kInProgress, O::kInProgress,
-                                 O::kWrongToggle, O::kMissedStart, O::kMissedStart}));
+  EXPECT_EQ(got, (std::vector<O>{O::kInProgress, O::kInProgress, O::kInProgress, O::kWrongToggle,
+                                 O::kMissedStart, O::kMissedStart}));
   EXPECT_EQ(rx.counters().dropped_by_error, 1u);
   EXPECT_EQ(rx.counters()[O::kTransferComplete], 0u);
 }
@@ -420,8 +419,8 @@ TEST_F(DroneCanReassembler, InterleavedSourcesAndTypes) {
   // The same with two sessions: the third key finds none busy-free.
   const std::vector<O> first = push(imu);
   EXPECT_EQ(first.back(), O::kTransferComplete);
-  EXPECT_EQ(push(g[0], 2000), O::kInProgress);       // second session
-  EXPECT_EQ(push(b[0], 2100), O::kNoSession);        // both taken, neither timed out
+  EXPECT_EQ(push(g[0], 2000), O::kInProgress);  // second session
+  EXPECT_EQ(push(b[0], 2100), O::kNoSession);   // both taken, neither timed out
   EXPECT_EQ(push(b[0], 2000 + dc::kTransferTimeoutUs + 1), O::kInProgress);  // evicts one
   EXPECT_EQ(rx.counters()[O::kNoSession], 1u);
 }
@@ -449,7 +448,9 @@ struct Sender {
 std::vector<std::uint8_t> random_payload(std::mt19937_64& rng, int kind) {
   // Valid messages of each type at a random array length, random contents.
   auto f16 = [&] { return dc::float16_to_float(static_cast<std::uint16_t>(rng() & 0x7BFFu)); };
-  auto f32 = [&] { return static_cast<float>(static_cast<double>(rng() % 2000001) * 1e-3 - 1000.0); };
+  auto f32 = [&] {
+    return static_cast<float>(static_cast<double>(rng() % 2000001) * 1e-3 - 1000.0);
+  };
   std::array<std::uint8_t, dc::kSensorMaxPayload> buf{};
   dc::PayloadResult r;
   switch (kind) {
@@ -537,9 +538,8 @@ ChannelResult run_channel(std::uint64_t seed, std::size_t transfers, double p_lo
       Sent sent{spec.id, s.node, s.tids[static_cast<std::size_t>(kind)].value(),
                 random_payload(rng, kind), res.sent++};
       std::array<CanFrame, 32> frames{};
-      const dc::TxResult tx =
-          dc::encode_transfer(spec, 16, s.node, s.tids[static_cast<std::size_t>(kind)],
-                              sent.payload, frames);
+      const dc::TxResult tx = dc::encode_transfer(
+          spec, 16, s.node, s.tids[static_cast<std::size_t>(kind)], sent.payload, frames);
       EXPECT_EQ(tx.status, dc::TxStatus::kOk);
       s.queue.assign(frames.begin(), frames.begin() + static_cast<std::ptrdiff_t>(tx.frames));
       latest[{sent.type, sent.node, sent.tid}] = sent;
@@ -572,9 +572,9 @@ ChannelResult run_channel(std::uint64_t seed, std::size_t transfers, double p_lo
 
 void print(const char* name, const ChannelResult& r) {
   static constexpr std::array<const char*, dc::kRxOutcomeCount> kNames{
-      "transfer_complete", "in_progress", "not_dronecan", "service_frame", "anonymous",
-      "not_wanted", "no_session", "missed_start", "wrong_toggle", "duplicate_frame",
-      "unexpected_tid", "malformed", "payload_too_long", "crc_mismatch", "timed_out"};
+      "transfer_complete", "in_progress", "not_dronecan",     "service_frame", "anonymous",
+      "not_wanted",        "no_session",  "missed_start",     "wrong_toggle",  "duplicate_frame",
+      "unexpected_tid",    "malformed",   "payload_too_long", "crc_mismatch",  "timed_out"};
   std::printf("%s: %zu transfers sent, %zu delivered, %zu wrong, %zu twice; frames %u:", name,
               r.sent, r.delivered, r.wrong, r.twice, r.pushed);
   for (std::size_t i = 0; i < kNames.size(); ++i) {
