@@ -57,6 +57,8 @@ windhover_fuzzer(sensor_frames RUNS 30000 MAX_LEN 1024
   SOURCES fuzz_sensor_frames.cpp LIBS windhover_can)
 windhover_fuzzer(dronecan_transfer RUNS 30000 MAX_LEN 1024
   SOURCES fuzz_dronecan_transfer.cpp LIBS windhover_can)
+windhover_fuzzer(dronecan_messages RUNS 200000 MAX_LEN 240
+  SOURCES fuzz_dronecan_messages.cpp LIBS windhover_can)
 
 # Every program's own command-line parser (tools/*/options.cpp), one target for all of them:
 # the first input byte chooses the program (fuzz_tool_cli.cpp, docs/fuzzing.md).
