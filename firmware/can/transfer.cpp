@@ -233,9 +233,12 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
     return RxOutcome::kTransferComplete;
   }
 
-  // A start frame.
+  // A start frame. A repeat (of this transfer's start, or of a recent transfer) is refused
+  // before anything is dropped: a stale frame must not cost the transfer in progress.
+  if (timed_out) s->recent_tids = 0;
+  if (s->in_progress && !timed_out && frame == s->last_frame) return RxOutcome::kDuplicateFrame;
+  if ((s->recent_tids & (1u << tid)) != 0) return RxOutcome::kUnexpectedTid;
   if (s->in_progress) {
-    if (!timed_out && frame == s->last_frame) return RxOutcome::kDuplicateFrame;
     drop(*s);
     if (timed_out) {
       ++counters_.dropped_by_timeout;
@@ -243,8 +246,6 @@ RxOutcome ReassemblerCore::handle(const hal::CanFrame& frame, std::uint64_t now_
       ++counters_.dropped_by_restart;
     }
   }
-  if (timed_out) s->recent_tids = 0;
-  if ((s->recent_tids & (1u << tid)) != 0) return RxOutcome::kUnexpectedTid;
 
   s->start_us = now_us;
   s->transfer_id = tid;

@@ -313,6 +313,20 @@ TEST_F(DroneCanReassembler, RepeatedTransferIsNotDeliveredTwiceUntilTheTimeout) 
   EXPECT_EQ(rx.counters()[O::kTransferComplete], 2u);
 }
 
+TEST_F(DroneCanReassembler, AStaleStartFrameDoesNotCostTheTransferInProgress) {
+  // Transfer tid 3 delivered, tid 4 in progress, then tid 3's start frame again (late).
+  EXPECT_EQ(push(imu, 1000).back(), O::kTransferComplete);
+  const std::vector<CanFrame> next = frames_of(ref::kRawImuCov3);  // tid 4, 8 frames
+  EXPECT_EQ(push(next[0], 3000), O::kInProgress);
+  EXPECT_EQ(push(next[1], 3100), O::kInProgress);
+  EXPECT_EQ(push(imu[0], 3200), O::kUnexpectedTid);
+  std::vector<O> rest;
+  for (std::size_t i = 2; i < next.size(); ++i) rest.push_back(push(next[i], 3300 + 100 * i));
+  EXPECT_EQ(rest.back(), O::kTransferComplete);
+  EXPECT_EQ(rx.transfer().transfer_id, 4);
+  EXPECT_EQ(rx.counters().dropped_by_restart, 0u);
+}
+
 TEST_F(DroneCanReassembler, CorruptedPayloadIsACrcMismatch) {
   for (std::size_t frame = 0; frame < imu.size(); ++frame) {
     for (std::size_t byte = 0; byte + 1 < imu[frame].len; ++byte) {
