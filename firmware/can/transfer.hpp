@@ -41,6 +41,7 @@
 
 #include "firmware/can/dronecan.hpp"
 #include "hal/can_frame.hpp"
+#include "hal/can_port.hpp"  // ReceivedFrame
 
 namespace windhover::can::dronecan {
 
@@ -214,6 +215,10 @@ class Reassembler {
   /// Feeds one received frame with its receive time [us].
   RxOutcome push(const hal::CanFrame& frame, std::uint64_t rx_time_us) noexcept {
     return core_.push(frame, rx_time_us);
+  }
+  /// The same for a frame as a hal::CanPort hands it over.
+  RxOutcome push(const hal::ReceivedFrame& rx) noexcept {
+    return core_.push(rx.frame, rx.timestamp_us);
   }
   [[nodiscard]] const RxTransfer& transfer() const noexcept { return core_.transfer(); }
   [[nodiscard]] const RxCounters& counters() const noexcept { return core_.counters(); }

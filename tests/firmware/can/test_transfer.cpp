@@ -206,6 +206,17 @@ TEST_F(DroneCanReassembler, DeliversTheReferenceTransfer) {
   EXPECT_EQ(rx.counters()[O::kInProgress], 6u);
 }
 
+TEST_F(DroneCanReassembler, TakesFramesAsACanPortHandsThemOver) {
+  std::vector<O> got;
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    ++pushed;
+    got.push_back(rx.push(windhover::hal::ReceivedFrame{imu[i], 5000 + 10 * i}));
+  }
+  EXPECT_EQ(got, in_progress_then(7, O::kTransferComplete));
+  EXPECT_EQ(rx.transfer().first_frame_us, 5000u);
+  EXPECT_EQ(rx.transfer().last_frame_us, 5060u);
+}
+
 TEST_F(DroneCanReassembler, SingleFrameTransfers) {
   const CanFrame baro = ref::frame(ref::kStaticPressure.frames[0]);
   EXPECT_EQ(push(baro, 10), O::kTransferComplete);
