@@ -3,7 +3,8 @@
 namespace windhover::sitl {
 
 Plant::Plant(const PlantConfig& config, WindModel& wind) noexcept
-    : cfg_(config), wind_(wind), x_(config.initial), sensor_rng_(config.sensor_noise.seed) {
+    : cfg_(config), wind_(wind), x_(config.initial), sensor_rng_(config.sensor_noise.seed),
+      sensors_(config.sensors, config.period_s, config.substeps, config.initial) {
   draw_sensor_error();
 }
 
@@ -27,6 +28,7 @@ void Plant::step_period() noexcept {
   wind_.begin_period(t0);
   const double h = cfg_.period_s / static_cast<double>(cfg_.substeps);
   const std::array<double, 3> v0 = x_.vel_mps;
+  sensors_.begin_period();
   for (unsigned j = 0; j < cfg_.substeps; ++j) {
     const double t = t0 + static_cast<double>(j) * h;
     const StateDerivative k1 = derivative(x_, forces_at(t, x_), cfg_.airframe);
@@ -44,12 +46,15 @@ void Plant::step_period() noexcept {
       sum.ang_acc_radps2[i] = (k1.ang_acc_radps2[i] + 2.0 * (k2.ang_acc_radps2[i] + k3.ang_acc_radps2[i]) +
                                k4.ang_acc_radps2[i]) / 6.0;
     }
+    const State before = x_;
     x_ = advance(x_, sum, h);
+    sensors_.on_step(before, x_);  // the IMU samples every integrator step
   }
   for (std::size_t i = 0; i < 3; ++i) mean_acc_mps2_[i] = (x_.vel_mps[i] - v0[i]) / cfg_.period_s;
   have_mean_acc_ = true;
   ++tick_;
   draw_sensor_error();
+  sensors_.end_period(tick_, x_);
 }
 
 SensorReading Plant::sense() const noexcept {

@@ -9,6 +9,7 @@
 #include "sitl/payload.hpp"
 #include "sitl/rigid_body.hpp"
 #include "sitl/rotor_map.hpp"
+#include "sitl/sensors/sensor_suite.hpp"
 #include "sitl/wind.hpp"
 #include "sitl/wind_profile.hpp"
 
@@ -35,6 +36,7 @@ struct PlantConfig {
   unsigned substeps = 10;  ///< RK4 steps per period: 10 -> 1 kHz
   State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
   SensorNoise sensor_noise{};
+  SensorSuiteParams sensors{};  ///< the sensor models (sitl/sensors/); ideal: none
 };
 
 /// What the flight controller's sensors report (noise-free): the state and the inertial
@@ -72,6 +74,8 @@ class Plant {
   [[nodiscard]] SensorReading sense() const noexcept;
   [[nodiscard]] PlantTruth truth() const noexcept;
   [[nodiscard]] const PlantConfig& config() const noexcept { return cfg_; }
+  /// What the sensor models produced in the period that ended last (sitl/sensors/).
+  [[nodiscard]] const SensorSuite& sensors() const noexcept { return sensors_; }
 
  private:
   Forces forces_at(double t_s, const State& x) const noexcept;
@@ -87,6 +91,7 @@ class Plant {
   GaussianNoise sensor_rng_;
   std::array<double, 15> sensor_error_{};  ///< this period's draw: pos, vel, acc, att, rate
   void draw_sensor_error() noexcept;
+  SensorSuite sensors_;
 };
 
 }  // namespace windhover::sitl

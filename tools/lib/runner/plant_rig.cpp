@@ -11,6 +11,8 @@ PlantRig::PlantRig(const Scenario& sc) {
   pcfg.payload = sc.payload;
   pcfg.sensor_noise = sc.sensor_noise;
   pcfg.sensor_noise.seed = sc.seed ^ 0x5E45'0125'0000'0000ULL;  // not the wind's sequence
+  pcfg.sensors = sc.sensors;
+  pcfg.sensors.seed = sc.seed ^ 0x5E45'0522'0000'0000ULL;  // the sensor models' own streams
   sitl::WindModel* air = &calm_;
   if (sc.wind.profile != sitl::WindProfile::kNone) {
     sitl::WindParams wp = sc.wind;

@@ -47,6 +47,7 @@ struct Scenario {
   control::CascadeGains gains{};     ///< Table 2
   EstimatorSettings estimator_settings{};
   sitl::SensorNoise sensor_noise{};  ///< its seed is ignored: derived from Scenario::seed
+  sitl::SensorSuiteParams sensors{};  ///< [sensors] profile and overrides; seed from Scenario::seed
   std::vector<sitl::FaultSpec> faults;  ///< injected on the flight task's link (seeded by seed)
 };
 

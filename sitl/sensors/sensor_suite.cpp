@@ -1,0 +1,104 @@
+#include "sitl/sensors/sensor_suite.hpp"
+
+namespace windhover::sitl {
+
+namespace {
+
+// One stream per sensor (noise_process.hpp).
+enum Stream : std::uint64_t { kImuStream = 1, kGnssStream, kMocapStream, kBaroStream, kMagStream };
+
+std::uint32_t periods_of(double s, double period_s) noexcept {
+  std::uint32_t n = 0;
+  return whole_periods(s, period_s, n) ? n : 0U;
+}
+std::uint32_t every_of(double rate_hz, double period_s) noexcept {
+  const std::uint32_t n = rate_hz > 0.0 ? periods_of(1.0 / rate_hz, period_s) : 0U;
+  return n == 0 ? 1U : n;
+}
+
+}  // namespace
+
+SensorSuite::SensorSuite(const SensorSuiteParams& p, double period_s, unsigned substeps,
+                         const State& initial) noexcept
+    : p_(p),
+      period_s_(period_s),
+      active_(p.any()),
+      imu_s_{p.imu.enabled, 1, periods_of(p.imu.latency_s, period_s)},
+      gnss_s_{p.gnss.enabled, every_of(p.gnss.rate_hz, period_s), periods_of(p.gnss.latency_s, period_s)},
+      mocap_s_{p.mocap.enabled, every_of(p.mocap.rate_hz, period_s), periods_of(p.mocap.latency_s, period_s)},
+      baro_s_{p.baro.enabled, every_of(p.baro.rate_hz, period_s), periods_of(p.baro.latency_s, period_s)},
+      mag_s_{p.mag.enabled, every_of(p.mag.rate_hz, period_s), periods_of(p.mag.latency_s, period_s)},
+      imu_(p.imu, sensor_stream_seed(p.seed, kImuStream), period_s / static_cast<double>(substeps)),
+      gnss_(p.gnss, sensor_stream_seed(p.seed, kGnssStream), static_cast<double>(gnss_s_.every) * period_s),
+      mocap_(p.mocap, sensor_stream_seed(p.seed, kMocapStream)),
+      baro_(p.baro, sensor_stream_seed(p.seed, kBaroStream), static_cast<double>(baro_s_.every) * period_s),
+      mag_(p.mag, sensor_stream_seed(p.seed, kMagStream), static_cast<double>(mag_s_.every) * period_s) {
+  if (!active_) return;
+  history_[0] = initial;
+  sample_aiding(0);
+}
+
+bool SensorSuite::due(const Schedule& s, std::uint64_t tick) noexcept {
+  return s.enabled && tick % s.every == 0 && tick >= s.latency;
+}
+
+void SensorSuite::begin_period() noexcept {
+  if (imu_s_.enabled) imu_.begin_period();
+}
+
+void SensorSuite::on_step(const State& x0, const State& x1) noexcept {
+  if (imu_s_.enabled) imu_.sample_step(x0, x1);
+}
+
+void SensorSuite::end_period(std::uint64_t tick, const State& x) noexcept {
+  if (!active_) return;
+  history_[tick % kHistory] = x;
+  out_.imu.fresh = false;
+  if (imu_s_.enabled) {
+    imu_queue_[tick % kImuQueue] = imu_.end_period(static_cast<double>(tick) * period_s_);
+    // The deltas of the period that ended latency periods ago (tick 0 has none).
+    if (tick >= 1 + static_cast<std::uint64_t>(imu_s_.latency)) out_.imu = imu_queue_[(tick - imu_s_.latency) % kImuQueue];
+  }
+  sample_aiding(tick);
+}
+
+void SensorSuite::sample_aiding(std::uint64_t tick) noexcept {
+  out_.tick = tick;
+  out_.t_s = static_cast<double>(tick) * period_s_;
+  out_.gnss.fresh = out_.mocap.fresh = out_.baro.fresh = out_.mag.fresh = false;
+  const auto valid = [&](const Schedule& s, std::uint64_t& k) {
+    if (!due(s, tick)) return false;
+    k = tick - s.latency;
+    return true;
+  };
+  std::uint64_t k = 0;
+  if (valid(gnss_s_, k)) {
+    const double t = static_cast<double>(k) * period_s_;
+    // The receiver's errors run on during an outage; only the fix is missing.
+    const GnssSample s = gnss_.measure(history_[k % kHistory], t);
+    if (!gnss_.in_outage(t)) out_.gnss = s;
+  }
+  if (valid(mocap_s_, k)) out_.mocap = mocap_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+  if (valid(baro_s_, k)) out_.baro = baro_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+  if (valid(mag_s_, k)) out_.mag = mag_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+}
+
+std::optional<const char*> check_sensor_params(const SensorSuiteParams& p, double period_s) noexcept {
+  std::uint32_t n = 0;
+  const auto rate_ok = [&](double hz) { return hz > 0.0 && whole_periods(1.0 / hz, period_s, n) && n >= 1; };
+  const auto latency_ok = [&](double s, std::size_t limit) {
+    return whole_periods(s, period_s, n) && n < limit;
+  };
+  if (!latency_ok(p.imu.latency_s, SensorSuite::kImuQueue)) return "imu.latency_s: not a whole number of control periods below 0.16 s";
+  if (!rate_ok(p.gnss.rate_hz)) return "gnss.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.gnss.latency_s, SensorSuite::kHistory)) return "gnss.latency_s: not a whole number of control periods below 1.28 s";
+  if (!rate_ok(p.mocap.rate_hz)) return "mocap.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.mocap.latency_s, SensorSuite::kHistory)) return "mocap.latency_s: not a whole number of control periods below 1.28 s";
+  if (!rate_ok(p.baro.rate_hz)) return "baro.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.baro.latency_s, SensorSuite::kHistory)) return "baro.latency_s: not a whole number of control periods below 1.28 s";
+  if (!rate_ok(p.mag.rate_hz)) return "mag.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.mag.latency_s, SensorSuite::kHistory)) return "mag.latency_s: not a whole number of control periods below 1.28 s";
+  return std::nullopt;
+}
+
+}  // namespace windhover::sitl

@@ -1,0 +1,76 @@
+// The plant's sensors as one object the plant owns: the IMU sampled inside the integrator, the
+// aiding sensors sampled on their own rates from a history of the true state (for their
+// latencies), and the output of each control period (sensor_output.hpp) for the node that
+// publishes it. Fixed sizes, no allocation. A suite with no sensor enabled (the ideal profile)
+// does nothing at all, so the plant's flights stay bit-identical to those without it.
+//
+// Timing. Period k integrates [k Ts, (k+1) Ts]; its output has tick k+1. A sensor of rate f
+// samples at the ticks that are multiples of 1 / (f Ts); a sample taken at tick n with latency
+// L describes the state at tick n - L / Ts (its time of validity) and arrives in the output of
+// tick n. No sample is produced before its time of validity reaches 0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "sitl/rigid_body.hpp"
+#include "sitl/sensors/aiding.hpp"
+#include "sitl/sensors/imu.hpp"
+#include "sitl/sensors/sensor_output.hpp"
+#include "sitl/sensors/sensor_params.hpp"
+
+namespace windhover::sitl {
+
+class SensorSuite {
+ public:
+  static constexpr std::size_t kHistory = 128;   ///< periods of true state kept: latency < 1.28 s
+  static constexpr std::size_t kImuQueue = 16;   ///< IMU deltas in flight: latency < 0.16 s
+
+  /// Rates and latencies must be whole periods (check_sensor_params); the initial state is the
+  /// truth at tick 0.
+  SensorSuite(const SensorSuiteParams& params, double period_s, unsigned substeps,
+              const State& initial) noexcept;
+
+  [[nodiscard]] bool active() const noexcept { return active_; }
+  void begin_period() noexcept;
+  /// One integrator step inside the period.
+  void on_step(const State& x0, const State& x1) noexcept;
+  /// The period ended at tick (t = tick Ts) with state x.
+  void end_period(std::uint64_t tick, const State& x) noexcept;
+
+  [[nodiscard]] const SensorOutput& output() const noexcept { return out_; }
+  [[nodiscard]] const SensorSuiteParams& params() const noexcept { return p_; }
+  [[nodiscard]] const ImuModel& imu() const noexcept { return imu_; }
+  [[nodiscard]] const GnssModel& gnss() const noexcept { return gnss_; }
+  [[nodiscard]] const BaroModel& baro() const noexcept { return baro_; }
+  [[nodiscard]] const MagModel& mag() const noexcept { return mag_; }
+
+ private:
+  struct Schedule {
+    bool enabled = false;
+    std::uint32_t every = 1;    ///< ticks between samples
+    std::uint32_t latency = 0;  ///< ticks
+  };
+  void sample_aiding(std::uint64_t tick) noexcept;
+  [[nodiscard]] static bool due(const Schedule& s, std::uint64_t tick) noexcept;
+
+  SensorSuiteParams p_;
+  double period_s_;
+  bool active_;
+  Schedule imu_s_, gnss_s_, mocap_s_, baro_s_, mag_s_;
+  ImuModel imu_;
+  GnssModel gnss_;
+  MocapModel mocap_;
+  BaroModel baro_;
+  MagModel mag_;
+  std::array<State, kHistory> history_{};
+  std::array<ImuSample, kImuQueue> imu_queue_{};
+  SensorOutput out_{};
+};
+
+/// Empty when the parameters are usable with this control period, otherwise what is wrong
+/// (naming the parameter as a scenario file does: "gnss.rate_hz: ...").
+std::optional<const char*> check_sensor_params(const SensorSuiteParams& params, double period_s) noexcept;
+
+}  // namespace windhover::sitl
