@@ -155,4 +155,27 @@ constexpr bool whole_periods(double duration_s, double period_s, std::uint32_t& 
   return true;
 }
 
+/// The latencies the suite can hold, in control periods (sitl/sensors/sensor_suite.hpp).
+inline constexpr std::size_t kSensorHistoryPeriods = 128;  ///< aiding sensors: latency < 128 periods
+inline constexpr std::size_t kImuQueuePeriods = 16;        ///< IMU: latency < 16 periods
+
+/// Empty when the parameters are usable with this control period, otherwise what is wrong,
+/// naming the parameter as a scenario file does ("gnss.rate_hz: ...").
+constexpr std::optional<const char*> check_sensor_params(const SensorSuiteParams& p, double period_s) noexcept {
+  std::uint32_t n = 0;
+  const auto rate_ok = [&](double hz) { return hz > 0.0 && whole_periods(1.0 / hz, period_s, n) && n >= 1; };
+  const auto latency_ok = [&](double s, std::size_t limit) { return whole_periods(s, period_s, n) && n < limit; };
+  constexpr std::size_t kH = kSensorHistoryPeriods;
+  if (!latency_ok(p.imu.latency_s, kImuQueuePeriods)) return "imu.latency_s: not a whole number of control periods below 16";
+  if (!rate_ok(p.gnss.rate_hz)) return "gnss.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.gnss.latency_s, kH)) return "gnss.latency_s: not a whole number of control periods below 128";
+  if (!rate_ok(p.mocap.rate_hz)) return "mocap.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.mocap.latency_s, kH)) return "mocap.latency_s: not a whole number of control periods below 128";
+  if (!rate_ok(p.baro.rate_hz)) return "baro.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.baro.latency_s, kH)) return "baro.latency_s: not a whole number of control periods below 128";
+  if (!rate_ok(p.mag.rate_hz)) return "mag.rate_hz: not a whole number of control periods per sample";
+  if (!latency_ok(p.mag.latency_s, kH)) return "mag.latency_s: not a whole number of control periods below 128";
+  return std::nullopt;
+}
+
 }  // namespace windhover::sitl

@@ -83,22 +83,4 @@ void SensorSuite::sample_aiding(std::uint64_t tick) noexcept {
   if (valid(mag_s_, k)) out_.mag = mag_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
 }
 
-std::optional<const char*> check_sensor_params(const SensorSuiteParams& p, double period_s) noexcept {
-  std::uint32_t n = 0;
-  const auto rate_ok = [&](double hz) { return hz > 0.0 && whole_periods(1.0 / hz, period_s, n) && n >= 1; };
-  const auto latency_ok = [&](double s, std::size_t limit) {
-    return whole_periods(s, period_s, n) && n < limit;
-  };
-  if (!latency_ok(p.imu.latency_s, SensorSuite::kImuQueue)) return "imu.latency_s: not a whole number of control periods below 0.16 s";
-  if (!rate_ok(p.gnss.rate_hz)) return "gnss.rate_hz: not a whole number of control periods per sample";
-  if (!latency_ok(p.gnss.latency_s, SensorSuite::kHistory)) return "gnss.latency_s: not a whole number of control periods below 1.28 s";
-  if (!rate_ok(p.mocap.rate_hz)) return "mocap.rate_hz: not a whole number of control periods per sample";
-  if (!latency_ok(p.mocap.latency_s, SensorSuite::kHistory)) return "mocap.latency_s: not a whole number of control periods below 1.28 s";
-  if (!rate_ok(p.baro.rate_hz)) return "baro.rate_hz: not a whole number of control periods per sample";
-  if (!latency_ok(p.baro.latency_s, SensorSuite::kHistory)) return "baro.latency_s: not a whole number of control periods below 1.28 s";
-  if (!rate_ok(p.mag.rate_hz)) return "mag.rate_hz: not a whole number of control periods per sample";
-  if (!latency_ok(p.mag.latency_s, SensorSuite::kHistory)) return "mag.latency_s: not a whole number of control periods below 1.28 s";
-  return std::nullopt;
-}
-
 }  // namespace windhover::sitl

@@ -24,8 +24,8 @@ namespace windhover::sitl {
 
 class SensorSuite {
  public:
-  static constexpr std::size_t kHistory = 128;   ///< periods of true state kept: latency < 1.28 s
-  static constexpr std::size_t kImuQueue = 16;   ///< IMU deltas in flight: latency < 0.16 s
+  static constexpr std::size_t kHistory = kSensorHistoryPeriods;  ///< true states kept, one per period
+  static constexpr std::size_t kImuQueue = kImuQueuePeriods;      ///< IMU deltas in flight
 
   /// Rates and latencies must be whole periods (check_sensor_params); the initial state is the
   /// truth at tick 0.
@@ -68,9 +68,5 @@ class SensorSuite {
   std::array<ImuSample, kImuQueue> imu_queue_{};
   SensorOutput out_{};
 };
-
-/// Empty when the parameters are usable with this control period, otherwise what is wrong
-/// (naming the parameter as a scenario file does: "gnss.rate_hz: ...").
-std::optional<const char*> check_sensor_params(const SensorSuiteParams& params, double period_s) noexcept;
 
 }  // namespace windhover::sitl

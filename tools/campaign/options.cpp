@@ -69,6 +69,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   app.add_flag("--stats", o.stats, "print cases, wall time and throughput on stderr (always on a terminal)");
   app.add_flag("--json", o.json, "print one JSON object on stdout instead of Markdown tables");
   add_plant_flags(app, o.plant_scale);
+  add_sensors_flag(app, o.sensors);
   for (const char* flag : {"--out"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (!p.run) return p;
@@ -79,6 +80,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   o.given_duration = duration_opt->count() > 0;
   o.given_esc = esc_opt->count() > 0;
   o.given_mass_handover = handover_opt->count() > 0;
+  o.given_sensors = app.get_option("--sensors")->count() > 0;
   for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
                            "--plant-drag-scale", "--plant-arm-scale"}) {
     if (app.get_option(flag)->count() > 0) o.given_plant_scale = true;

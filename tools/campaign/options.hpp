@@ -37,6 +37,8 @@ struct CampaignOptions {
   bool given_duration = false;
   bool given_esc = false;
   bool given_mass_handover = false;
+  std::string sensors = "ideal";
+  bool given_sensors = false;
   bool given_plant_scale = false;
 };
 

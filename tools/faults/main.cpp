@@ -14,7 +14,8 @@ namespace wt = windhover::tools;
 int main(int argc, char** argv) {
   wt::FaultsOptions o;
   if (const wt::CliParse p = wt::parse_faults_options(argc, argv, o); !p.run) return wt::finish(p);
-  const wt::FaultCampaignConfig cfg{o.trajectories, o.faults, o.seeds, o.estimator, o.payload, o.duration_s};
+  const wt::FaultCampaignConfig cfg{o.trajectories, o.faults, o.seeds, o.estimator, o.payload, o.duration_s,
+                                       o.sensors};
 
   nlohmann::json trajectories = nlohmann::json::array();
   if (!o.json) wt::print_fault_campaign_header(stdout, cfg);

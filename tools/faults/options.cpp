@@ -57,6 +57,7 @@ CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& 
   app.add_option("--payload", o.payload, "payload profile: none, step, sine")
       ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)))
       ->capture_default_str();
+  add_sensors_flag(app, o.sensors);
   app.add_option("--duration", o.duration_s, "flight time [s]")
       ->check(finite_range(0.01, 3600.0))
       ->capture_default_str();

@@ -16,6 +16,7 @@ struct FaultsOptions {
   std::string estimator = "nominal";
   std::string payload = "step";
   double duration_s = 15.0;
+  std::string sensors = "ideal";
   bool json = false;
 };
 

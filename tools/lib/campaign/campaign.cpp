@@ -9,6 +9,7 @@
 #include <span>
 #include <sstream>
 
+#include "tools/lib/cli/sensor_gate.hpp"
 #include "tools/lib/scenario/scenario_file.hpp"
 
 #ifndef WINDHOVER_SOURCE_DIR
@@ -41,6 +42,9 @@ std::string fnv1a_hex(std::string_view text) {
 }  // namespace
 
 Experiment experiment_from_file(const ScenarioFile& f, const std::string& text) {
+  if (const std::string why = sensor_profile_refusal(f.scenario.sensors.profile); !why.empty()) {
+    throw ScenarioFileError(f.path + ": [sensors] " + why);
+  }
   Experiment e;
   e.name = f.name;
   e.base = f.scenario;
@@ -161,7 +165,7 @@ CellStats cell_stats(const std::vector<Cells>& per_seed) {
 }
 
 bool seed_matters(const Scenario& sc) {
-  return sc.wind.profile != sitl::WindProfile::kNone || sc.sensor_noise.any() ||
+  return sc.wind.profile != sitl::WindProfile::kNone || sc.sensor_noise.any() || sc.sensors.any() ||
          sc.estimator == estimation::Mode::kNeuro;
 }
 
@@ -185,6 +189,7 @@ std::vector<CampaignCase> campaign_cases(const Experiment& e, std::size_t index,
       if (cfg.duration_s) sc.duration_s = *cfg.duration_s;
       if (cfg.reversible_rotors) set_reversible_escs(sc, *cfg.reversible_rotors);
       if (cfg.mass_handover) sc.estimator_settings.mass_handover = *cfg.mass_handover;
+      if (cfg.sensors && *cfg.sensors != sc.sensors.profile) sc.sensors = sitl::sensor_profile_params(*cfg.sensors);
       if (cfg.plant_scale) sc.plant = sitl::scaled(sc.plant, *cfg.plant_scale);
       // A flight the seed does not change is flown once: the first seed only.
       std::span<const std::uint64_t> row_seeds(seeds);

@@ -22,6 +22,7 @@ std::string settings_key(const Experiment& e, const RunSettings& s) {
     k << ";plant=" << p.mass << "," << p.inertia << "," << p.thrust << "," << p.drag << "," << p.arm;
   }
   if (s.mass_handover) k << ";handover=" << (*s.mass_handover ? "on" : "off");
+  if (s.sensors) k << ";sensors=" << sitl::name(*s.sensors);
   return k.str();
 }
 

@@ -10,6 +10,7 @@
 #include "tools/lib/scenario/scenario_file.hpp"
 #include "tools/lib/cli/fault_cli.hpp"
 #include "tools/lib/cli/input_file_error.hpp"
+#include "tools/lib/cli/sensor_gate.hpp"
 
 namespace windhover::tools {
 
@@ -20,11 +21,14 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->check([&f](const std::string& path) {
         try {
           f.from_file = load_scenario_file(path).scenario;
-          return std::string();
         } catch (const ScenarioFileError& e) {
           // A bad file is bad input (exit 2, docs/cli.md), not a refused command line.
           throw InputFileError("--scenario " + std::string(e.what()));
         }
+        if (const std::string why = sensor_profile_refusal(f.from_file->sensors.profile); !why.empty()) {
+          throw InputFileError("--scenario " + path + ": [sensors] " + why);
+        }
+        return std::string();
       });
   std::vector<std::string> trajectory_names;
   for (trajectory::Kind k : trajectory::kAllKinds) trajectory_names.emplace_back(trajectory::name(k));
@@ -61,9 +65,10 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                  "not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  add_sensors_flag(app, f.sensors);
   add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
-                           "--mass-handover", "--fault"}) {
+                           "--mass-handover", "--sensors", "--fault"}) {
     f.options[flag] = app.get_option(flag);
   }
   add_plant_flags(app, f.plant_scale);
@@ -71,6 +76,21 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                            "--plant-drag-scale", "--plant-arm-scale"}) {
     f.options[flag] = app.get_option(flag);
   }
+}
+
+void add_sensors_flag(CLI::App& app, std::string& profile) {
+  std::vector<std::string> names;
+  std::string help = "the plant's sensors (docs/model.md, \"Sensors\"):";
+  for (const sitl::SensorProfileName& p : sitl::kSensorProfiles) {
+    names.emplace_back(p.name);
+    help += " " + std::string(p.name) + " (" + std::string(p.summary) + ")";
+  }
+  app.add_option("--sensors", profile, help + "; only ideal until the onboard estimator is wired")
+      ->check(CLI::IsMember(names))
+      ->check(CLI::Validator(
+          [](std::string& name) { return sensor_profile_refusal(*sitl::sensor_profile_from_name(name)); },
+          "PROFILE", "sensor profile"))
+      ->capture_default_str();
 }
 
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& s) {
@@ -105,6 +125,11 @@ Scenario to_scenario(const ScenarioFlags& f) {
   if (given("--seed")) sc.seed = f.seed;
   if (given("--duration")) sc.duration_s = f.duration_s;
   if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
+  // A profile other than the file's replaces its sensors with that profile's defaults.
+  if (given("--sensors")) {
+    const sitl::SensorProfile p = sitl::sensor_profile_from_name(f.sensors).value_or(sc.sensors.profile);
+    if (!f.from_file || p != sc.sensors.profile) sc.sensors = sitl::sensor_profile_params(p);
+  }
   if (given("--fault")) {
     sc.faults = to_fault_specs(f.faults);
   }

@@ -71,6 +71,7 @@ std::uint64_t run_fault_campaign(const FaultCampaignConfig& cfg,
   base.estimator = cfg.estimator;
   base.payload = cfg.payload;
   base.duration_s = cfg.duration_s;
+  base.sensors = cfg.sensors;
   std::vector<std::string> all = {""};
   all.insert(all.end(), cfg.faults.begin(), cfg.faults.end());
   std::uint64_t bad = 0;

@@ -24,6 +24,7 @@ struct FaultCampaignConfig {
   std::string estimator = "nominal";
   std::string payload = "step";
   double duration_s = 15.0;
+  std::string sensors = "ideal";  ///< --sensors (sitl/sensors/sensor_params.hpp)
 };
 
 /// One fault case over the seeds (fault "" = the fault-free flight every case is compared with).

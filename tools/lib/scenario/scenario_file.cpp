@@ -2,6 +2,7 @@
 #include "tools/lib/io/input_file.hpp"
 
 #include "sitl/fault_spec.hpp"
+#include "sitl/sensors/sensor_params.hpp"
 #include "tools/lib/scenario/names.hpp"
 
 #include <array>
@@ -443,6 +444,110 @@ void read_campaign(Reader& r, CampaignSpec& c) {
   if (auto s = r.string("max_table")) c.max_table = *s;
 }
 
+/// [sensors] profile and the [sensors.imu] / .gnss / .mocap / .baro / .mag overrides of its
+/// models (sitl/sensors/sensor_params.hpp; docs/scenario-format.md). Overrides apply on top of
+/// the profile's defaults; `enabled` adds or removes a sensor.
+void read_sensor_models(Reader& r, sitl::SensorSuiteParams& out) {
+  std::vector<std::string> names;
+  for (const sitl::SensorProfileName& p : sitl::kSensorProfiles) names.emplace_back(p.name);
+  const auto profile = r.choice("profile", names);
+  out = sitl::sensor_profile_params(profile ? *sitl::sensor_profile_from_name(*profile) : sitl::SensorProfile::kIdeal);
+  const auto sub = [&](const char* key, const auto& read) {
+    if (const toml::table* t = r.subtable(key)) {
+      Reader v(*t, r.full(key), r.file());
+      if (out.profile == sitl::SensorProfile::kIdeal) {
+        v.fail_at(t->source(), r.full(key), "the ideal profile has no sensor models: set profile = \"mocap\" or \"gnss\"");
+      }
+      read(v);
+      v.finish();
+    }
+  };
+  constexpr double kMaxLatency_s = 1.0;
+  sub("imu", [&](Reader& v) {
+    sitl::ImuParams& p = out.imu;
+    if (auto b = v.boolean("enabled")) p.enabled = *b;
+    v.set("gyro_noise_density_radps_rthz", p.gyro_noise_density_radps_rthz, 0.0, 1.0);
+    v.set("gyro_random_walk_radps2_rthz", p.gyro_random_walk_radps2_rthz, 0.0, 1.0);
+    v.set("gyro_turn_on_bias_radps", p.gyro_turn_on_bias_radps, 0.0, 1.0);
+    v.set("accel_noise_density_mps2_rthz", p.accel_noise_density_mps2_rthz, 0.0, 10.0);
+    v.set("accel_random_walk_mps3_rthz", p.accel_random_walk_mps3_rthz, 0.0, 10.0);
+    v.set("accel_turn_on_bias_mps2", p.accel_turn_on_bias_mps2, 0.0, 10.0);
+    v.vec("gyro_scale_error", p.gyro_scale_error, -0.5, 0.5);
+    v.vec("accel_scale_error", p.accel_scale_error, -0.5, 0.5);
+    v.set("latency_s", p.latency_s, 0.0, 0.15);
+  });
+  sub("gnss", [&](Reader& v) {
+    sitl::GnssParams& p = out.gnss;
+    if (auto b = v.boolean("enabled")) p.enabled = *b;
+    v.set("rate_hz", p.rate_hz, 5.0, 10.0);
+    v.set("latency_s", p.latency_s, 0.0, kMaxLatency_s);
+    v.set("pos_noise_h_m", p.pos_noise_h_m, 0.0, 100.0);
+    v.set("pos_noise_v_m", p.pos_noise_v_m, 0.0, 100.0);
+    v.set("vel_noise_h_mps", p.vel_noise_h_mps, 0.0, 100.0);
+    v.set("vel_noise_v_mps", p.vel_noise_v_mps, 0.0, 100.0);
+    v.set("pos_bias_h_m", p.pos_bias_h_m, 0.0, 100.0);
+    v.set("pos_bias_v_m", p.pos_bias_v_m, 0.0, 100.0);
+    v.set("bias_correlation_s", p.bias_correlation_s, 0.01, 1.0e6);
+    if (const toml::array* a = v.array("outages")) {
+      if (a->size() > sitl::GnssParams::kMaxOutages) {
+        v.fail("outages", "at most " + std::to_string(sitl::GnssParams::kMaxOutages) + " windows, got " +
+                              std::to_string(a->size()));
+      }
+      p.outage_count = static_cast<std::uint8_t>(a->size());
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::node& n = *a->get(i);
+        const std::string key = v.full("outages") + "[" + std::to_string(i) + "]";
+        const auto* w = n.as_array();
+        if (w == nullptr || w->size() != 2) v.fail_at(n.source(), key, "expected [start_s, end_s]");
+        const double start = v.number_of(*w->get(0), key + "[0]", 0.0, kMaxTime_s);
+        const double end = v.number_of(*w->get(1), key + "[1]", 0.0, kMaxTime_s);
+        if (!(end > start)) v.fail_at(n.source(), key, "the window ends before it starts");
+        p.outages[i] = {start, end};
+      }
+    }
+  });
+  sub("mocap", [&](Reader& v) {
+    sitl::MocapParams& p = out.mocap;
+    if (auto b = v.boolean("enabled")) p.enabled = *b;
+    v.set("rate_hz", p.rate_hz, 1.0, 100.0);
+    v.set("latency_s", p.latency_s, 0.0, kMaxLatency_s);
+    v.set("pos_noise_m", p.pos_noise_m, 0.0, 10.0);
+    v.set("att_noise_rad", p.att_noise_rad, 0.0, 1.0);
+  });
+  sub("baro", [&](Reader& v) {
+    sitl::BaroParams& p = out.baro;
+    if (auto b = v.boolean("enabled")) p.enabled = *b;
+    v.set("rate_hz", p.rate_hz, 1.0, 100.0);
+    v.set("latency_s", p.latency_s, 0.0, kMaxLatency_s);
+    v.set("noise_m", p.noise_m, 0.0, 100.0);
+    v.set("drift_m", p.drift_m, 0.0, 100.0);
+    v.set("drift_correlation_s", p.drift_correlation_s, 0.01, 1.0e6);
+    v.set("ground_pressure_pa", p.ground_pressure_pa, 1.0e4, 1.2e5);
+    v.set("temperature_k", p.temperature_k, 180.0, 340.0);
+  });
+  sub("mag", [&](Reader& v) {
+    sitl::MagParams& p = out.mag;
+    if (auto b = v.boolean("enabled")) p.enabled = *b;
+    v.set("rate_hz", p.rate_hz, 1.0, 100.0);
+    v.set("latency_s", p.latency_s, 0.0, kMaxLatency_s);
+    v.set("field_gauss", p.field_gauss, 0.0, 10.0);
+    v.set("inclination_deg", p.inclination_deg, -90.0, 90.0);
+    v.set("declination_deg", p.declination_deg, -180.0, 180.0);
+    v.set("noise_density_gauss_rthz", p.noise_density_gauss_rthz, 0.0, 1.0);
+    v.vec("offset_gauss", p.offset_gauss, -10.0, 10.0);
+  });
+  // Rates and latencies live on the control period's grid (sitl/sensors/sensor_suite.hpp).
+  if (const std::optional<const char*> bad = sitl::check_sensor_params(out, static_cast<double>(control::kTs_s))) {
+    const std::string what = *bad;
+    const std::size_t colon = what.find(':');
+    const std::string key = what.substr(0, colon);
+    const std::size_t dot = key.find('.');
+    const toml::node* t = r.table().get(key.substr(0, dot));
+    const toml::node* n = t != nullptr && t->as_table() != nullptr ? t->as_table()->get(key.substr(dot + 1)) : nullptr;
+    r.fail_at(n != nullptr ? n->source() : r.table().source(), r.full(key), what.substr(colon + 2));
+  }
+}
+
 ScenarioFile read_root(const toml::table& root, const std::string& file) {
   ScenarioFile out;
   out.path = file;
@@ -501,6 +606,7 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
     v.set("acc_sigma_mps2", n.acc_mps2, 0.0, 100.0);
     v.set("att_sigma_rad", n.att_rad, 0.0, 1.0);
     v.set("rate_sigma_radps", n.rate_radps, 0.0, 10.0);
+    read_sensor_models(v, sc.sensors);
   });
   table("estimator", [&](Reader& v) { read_estimator(v, sc); });
   table("campaign", [&](Reader& v) { read_campaign(v, out.campaign); });
