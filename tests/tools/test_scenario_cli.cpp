@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "tools/lib/cli/scenario_cli.hpp"
+#include "tools/lib/cli/sensor_gate.hpp"
 
 namespace wt = windhover::tools;
 
@@ -122,4 +123,26 @@ TEST(ScenarioCli, SeedIsAWholeDecimalNumber) {
   EXPECT_EQ(flags.seed, 10u);
   ASSERT_EQ(parse({"--seed", "0"}, flags), "");
   EXPECT_EQ(flags.seed, 0u);
+}
+
+// --sensors: ideal flies; the others are refused with the gate's reason until the onboard
+// estimator is wired (tools/lib/cli/sensor_gate.hpp), then they select their profile.
+TEST(ScenarioCli, SensorsFlagAndTheEstimatorGate) {
+  wt::ScenarioFlags ideal;
+  EXPECT_EQ(parse({"--sensors", "ideal"}, ideal), "");
+  EXPECT_EQ(wt::to_scenario(ideal).sensors.profile, windhover::sitl::SensorProfile::kIdeal);
+  EXPECT_FALSE(wt::to_scenario(ideal).sensors.any());
+  wt::ScenarioFlags unknown;
+  EXPECT_NE(parse({"--sensors", "sonar"}, unknown).find("sonar not in {ideal,mocap,gnss}"), std::string::npos);
+  for (const char* p : {"mocap", "gnss"}) {
+    wt::ScenarioFlags f;
+    const std::string msg = parse({"--sensors", p}, f);
+    if (wt::kOnboardEstimatorWired) {
+      EXPECT_EQ(msg, "");
+      EXPECT_EQ(windhover::sitl::name(wt::to_scenario(f).sensors.profile), p);
+    } else {
+      EXPECT_NE(msg.find(std::string("sensor profile \"") + p + "\" is refused"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("not wired yet"), std::string::npos) << msg;
+    }
+  }
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tools/lib/campaign/campaign.hpp"
+#include "tools/lib/cli/sensor_gate.hpp"
 #include "tools/lib/scenario/scenario_file.hpp"
 
 namespace {
@@ -240,6 +241,84 @@ TEST(ScenarioFile, ShippedExamplesLoad) {
     ++n;
   }
   EXPECT_GE(n, 1u);
+}
+
+// [sensors] profile and the overrides of its models (sitl/sensors/sensor_params.hpp).
+TEST(ScenarioFile, SensorProfileAndOverrides) {
+  const tools::Scenario none = tools::parse_scenario_text("windhover_scenario = 1\n", "none.toml").scenario;
+  EXPECT_EQ(none.sensors.profile, sitl::SensorProfile::kIdeal);
+  EXPECT_FALSE(none.sensors.any());
+
+  const tools::Scenario sc = tools::parse_scenario_text(R"(windhover_scenario = 1
+[sensors]
+pos_sigma_m = 0.02
+profile = "gnss"
+[sensors.imu]
+gyro_noise_density_radps_rthz = 8.727e-4
+gyro_scale_error = [0.01, 0, -0.02]
+[sensors.gnss]
+rate_hz = 10
+latency_s = 0.1
+outages = [[5, 10], [12.5, 13]]
+[sensors.baro]
+enabled = false
+[sensors.mocap]
+enabled = true
+)", "gnss.toml").scenario;
+  EXPECT_EQ(sc.sensor_noise.pos_m, 0.02);  // the white-noise keys still work beside a profile
+  EXPECT_EQ(sc.sensors.profile, sitl::SensorProfile::kGnss);
+  EXPECT_TRUE(sc.sensors.imu.enabled);
+  EXPECT_EQ(sc.sensors.imu.gyro_noise_density_radps_rthz, 8.727e-4);
+  EXPECT_EQ(sc.sensors.imu.accel_noise_density_mps2_rthz, sitl::ImuParams{}.accel_noise_density_mps2_rthz);
+  EXPECT_EQ(sc.sensors.imu.gyro_scale_error[2], -0.02);
+  EXPECT_EQ(sc.sensors.gnss.rate_hz, 10.0);
+  EXPECT_EQ(sc.sensors.gnss.latency_s, 0.1);
+  ASSERT_EQ(sc.sensors.gnss.outage_count, 2u);
+  EXPECT_EQ(sc.sensors.gnss.outages[1][0], 12.5);
+  EXPECT_FALSE(sc.sensors.baro.enabled);
+  EXPECT_TRUE(sc.sensors.mag.enabled);
+  EXPECT_TRUE(sc.sensors.mocap.enabled);
+
+  const tools::Scenario lab =
+      tools::parse_scenario_text("windhover_scenario = 1\n[sensors]\nprofile = \"mocap\"\n", "lab.toml").scenario;
+  EXPECT_TRUE(lab.sensors.imu.enabled && lab.sensors.mocap.enabled);
+  EXPECT_FALSE(lab.sensors.gnss.enabled || lab.sensors.baro.enabled || lab.sensors.mag.enabled);
+}
+
+TEST(ScenarioFile, BadSensorValuesNameTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"[sensors]\nprofile = \"lidar\"\n", "3:11: sensors.profile: unknown value \"lidar\" (one of: ideal, mocap, gnss)"},
+      {"[sensors]\nprofile = \"gnss\"\n[sensors.gnss]\nrate_hz = 7\n", "5:11: sensors.gnss.rate_hz: not a whole number"},
+      {"[sensors]\nprofile = \"gnss\"\n[sensors.gnss]\nrate_hz = 20\n", "5:11: sensors.gnss.rate_hz: out of range"},
+      {"[sensors]\nprofile = \"gnss\"\n[sensors.gnss]\nlatency_s = 0.125\n", "5:13: sensors.gnss.latency_s: not a whole number"},
+      {"[sensors]\nprofile = \"gnss\"\n[sensors.gnss]\noutages = [[3, 2]]\n", "sensors.gnss.outages[0]: the window ends before it starts"},
+      {"[sensors]\nprofile = \"mocap\"\n[sensors.imu]\ngyro_noise = 1\n", "5:1: sensors.imu.gyro_noise: unknown key"},
+      {"[sensors]\nprofile = \"mocap\"\n[sensors.imu]\ngyro_scale_error = [0.1, 0]\n", "sensors.imu.gyro_scale_error: expected 3 numbers"},
+      {"[sensors]\n[sensors.gnss]\nrate_hz = 5\n", "sensors.gnss: the ideal profile has no sensor models"},
+  };
+  for (const auto& [body, expected] : cases) {
+    try {
+      (void)tools::parse_scenario_text(std::string("windhover_scenario = 1\n") + body, "bad.toml");
+      ADD_FAILURE() << "accepted: " << body;
+    } catch (const ScenarioFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(ScenarioFile, CampaignRefusesUnwiredSensorProfiles) {
+  const std::string text = "windhover_scenario = 1\n[sensors]\nprofile = \"mocap\"\n";
+  const tools::ScenarioFile f = tools::parse_scenario_text(text, "lab.toml");
+  if (tools::kOnboardEstimatorWired) {
+    EXPECT_EQ(tools::experiment_from_file(f, text).base.sensors.profile, sitl::SensorProfile::kMocap);
+  } else {
+    try {
+      (void)tools::experiment_from_file(f, text);
+      ADD_FAILURE() << "a mocap campaign was accepted before the estimator is wired";
+    } catch (const ScenarioFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("not wired yet"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace
