@@ -1,6 +1,6 @@
 // libFuzzer target: the command-line parser every flying program shares (tools/lib/cli/
 // scenario_cli.hpp: --scenario --trajectory --payload --wind --estimator --esc --seed
-// --duration --mass-handover and the --plant-*-scale flags), through CLI11 as the programs
+// --duration --mass-handover --sensors and the --plant-*-scale flags), through CLI11 as the programs
 // use it.
 //
 // The input is the argument list, split at NUL bytes. The harness runs in an empty temporary

@@ -89,7 +89,7 @@ void add_sensors_flag(CLI::App& app, std::string& profile) {
       ->check(CLI::IsMember(names))
       ->check(CLI::Validator(
           [](std::string& name) { return sensor_profile_refusal(*sitl::sensor_profile_from_name(name)); },
-          "PROFILE", "sensor profile"))
+          "", "sensor profile"))
       ->capture_default_str();
 }
 
