@@ -8,6 +8,7 @@
 
 #include "tools/lib/campaign/campaign.hpp"
 #include "tools/lib/cli/sensor_gate.hpp"
+#include "tools/lib/runner/plant_rig.hpp"
 #include "tools/lib/scenario/scenario_file.hpp"
 
 namespace {
@@ -319,6 +320,27 @@ TEST(ScenarioFile, CampaignRefusesUnwiredSensorProfiles) {
       EXPECT_NE(std::string(e.what()).find("not wired yet"), std::string::npos) << e.what();
     }
   }
+}
+
+// The plant a scenario builds carries its sensors, seeded from the scenario's seed.
+TEST(ScenarioFile, PlantRigCarriesTheScenariosSensors) {
+  const std::string text = "windhover_scenario = 1\nseed = 3\n[sensors]\nprofile = \"gnss\"\n[sensors.gnss]\nrate_hz = 10\n";
+  const tools::Scenario sc = tools::parse_scenario_text(text, "gnss.toml").scenario;
+  tools::Scenario other = sc;
+  other.seed = 4;
+  tools::PlantRig a(sc), b(sc), c(other), ideal(tools::Scenario{});
+  EXPECT_TRUE(a.plant().sensors().active());
+  EXPECT_FALSE(ideal.plant().sensors().active());
+  EXPECT_EQ(a.plant().sensors().params().gnss.rate_hz, 10.0);
+  int fixes = 0;
+  for (int k = 0; k < 50; ++k) {
+    for (tools::PlantRig* r : {&a, &b, &c}) r->plant().step_period();
+    const sitl::SensorOutput& oa = a.plant().sensors().output();
+    EXPECT_EQ(oa.imu.delta_velocity_mps, b.plant().sensors().output().imu.delta_velocity_mps);
+    EXPECT_NE(oa.imu.delta_velocity_mps, c.plant().sensors().output().imu.delta_velocity_mps);
+    fixes += oa.gnss.fresh ? 1 : 0;
+  }
+  EXPECT_EQ(fixes, 4);  // 10 Hz with 120 ms latency over ticks 1..50: ticks 20, 30, 40, 50
 }
 
 }  // namespace
