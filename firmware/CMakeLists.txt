@@ -6,6 +6,7 @@ add_subdirectory(control)     # windhover_control: PID, position/attitude contro
 add_subdirectory(trajectory)  # windhover_trajectory: reference trajectories (25)-(30)
 add_subdirectory(nn)          # windhover_nn: fixed-size MLP, Levenberg-Marquardt trainers
 add_subdirectory(estimation)  # windhover_estimation: estimator slot, the three neural estimators
+add_subdirectory(nav)         # windhover_nav: the onboard state estimator (error-state EKF)
 add_subdirectory(safety)      # windhover_safety: failsafe state machine, tick guard (late/missing data)
 add_subdirectory(app)         # windhover_flight: the flight task wiring algorithms to ports
 add_subdirectory(image)       # the bare-metal images' composition roots (and windhover_image_config)

@@ -1,0 +1,267 @@
+// The onboard state estimator: an error-state extended Kalman filter on a delayed time horizon.
+//
+// Nominal state: attitude quaternion (body to world), velocity and position in the world frame
+// (z up, as the plant's X Y Z), gyro bias, accelerometer bias, barometer bias. Error state (16):
+// attitude error in the body frame (true q = q_est (x) exp(dtheta)), velocity, position, the
+// three biases. Predicted once per control period from the IMU's delta-angle and delta-velocity;
+// every measurement is fused as scalar updates in Joseph form, at its time of validity, on a
+// horizon delayed by the largest sensor latency, and an output predictor brings the estimate to
+// the current time through a fixed FIFO of the IMU deltas (the structure of PX4's EKF2; the
+// scalar Joseph updates and covariance clamps of Crazyflie's kalman_core). docs/estimator.md
+// gives the equations, the noise, the horizon and the costs.
+//
+// Fixed sizes, no heap, no exceptions, the project's Real and elementary functions; the same
+// code on the host and the Cortex-M7 image.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/math/real.hpp"
+#include "firmware/nav/fixed_queue.hpp"
+#include "firmware/nav/nav_math.hpp"
+
+namespace windhover::nav {
+
+/// Error-state layout: index of each block's first component.
+inline constexpr int kAtt = 0;        ///< attitude error, body frame [rad]
+inline constexpr int kVel = 3;        ///< velocity, world [m/s]
+inline constexpr int kPos = 6;        ///< position, world [m]
+inline constexpr int kGyroBias = 9;   ///< [rad/s]
+inline constexpr int kAccelBias = 12; ///< [m/s^2]
+inline constexpr int kBaroBias = 15;  ///< [m]
+inline constexpr int kStates = 16;
+/// Longest delayed horizon, in IMU periods (32 x 10 ms: the 120 ms of a GNSS receiver with room).
+inline constexpr int kMaxHorizonPeriods = 32;
+
+using Covariance = std::array<std::array<Real, kStates>, kStates>;
+using StateVector = std::array<Real, kStates>;
+
+/// One IMU integration interval, ending at time_us (DroneCAN RawIMU's integrals).
+struct ImuDelta {
+  std::uint64_t time_us = 0;  ///< end of the interval
+  Real dt_s = Real(0);        ///< integration interval
+  Vec3 dangle_rad{};          ///< integral of the body rate over the interval
+  Vec3 dvel_mps{};            ///< integral of the specific force (body) over the interval
+};
+
+struct GnssSample {
+  std::uint64_t time_us = 0;  ///< time of validity
+  Vec3 pos_m{};               ///< world frame
+  Vec3 vel_mps{};
+};
+struct MocapSample {
+  std::uint64_t time_us = 0;  ///< time of validity
+  Vec3 pos_m{};
+  Quat att{Real(1), Real(0), Real(0), Real(0)};  ///< body to world
+};
+struct BaroSample {
+  std::uint64_t time_us = 0;
+  Real height_m = Real(0);  ///< barometric height, z up, with the baro bias in it
+};
+struct MagSample {
+  std::uint64_t time_us = 0;
+  Vec3 field_body{};  ///< magnetic field in the body frame [the unit of EkfConfig::earth_field]
+};
+
+struct EkfConfig {
+  // IMU noise (process noise): white-noise densities and bias random walks. Defaults: PX4's
+  // Gazebo IMU densities and the ADIS16448 random walks (issue 22).
+  Real gyro_noise_radps_rthz = Real(8.727e-4);
+  Real accel_noise_mps2_rthz = Real(6.37e-3);
+  Real gyro_bias_walk_radps2_rthz = Real(3.88e-5);
+  Real accel_bias_walk_mps3_rthz = Real(6e-3);
+  Real baro_bias_walk_mps_rthz = Real(2e-3);
+  Real gravity_mps2 = Real(9.81);  ///< as the plant (sitl/airframe.hpp)
+
+  // Measurement noise (1 sigma).
+  Real gnss_pos_xy_m = Real(0.3);
+  Real gnss_pos_z_m = Real(0.5);
+  Real gnss_vel_mps = Real(0.1);
+  Real mocap_pos_m = Real(0.002);
+  Real mocap_att_rad = Real(0.005);
+  Real baro_m = Real(0.1);
+  Real mag_field = Real(0.01);
+  Vec3 earth_field{Real(0.21), Real(0), Real(-0.43)};  ///< world frame [gauss]
+
+  // Innovation gates [sigma of the innovation]: a sample whose any component exceeds it is
+  // rejected whole (EKF2's gates are 5 sigma for GNSS, 3 sigma for the rest by default).
+  Real gnss_gate_sigma = Real(5);
+  Real mocap_gate_sigma = Real(5);
+  Real baro_gate_sigma = Real(5);
+  Real mag_gate_sigma = Real(5);
+
+  /// The delayed horizon in IMU periods: at least the largest latency of a fused sensor
+  /// divided by the period (120 ms GNSS at 10 ms: 12).
+  int horizon_periods = 12;
+  /// false: fuse every measurement on arrival as if it were valid now (no horizon), for the
+  /// comparison of docs/estimator.md.
+  bool delay_compensation = true;
+
+  // Numerical hygiene: bounds of the covariance diagonal (Crazyflie clamps to [1e-6, 100]).
+  Real max_variance = Real(100);
+  Real min_variance = Real(1e-12);
+
+  // Health thresholds.
+  std::uint64_t position_timeout_us = 2'000'000;  ///< no position fused for longer: flag
+  std::uint32_t rejection_limit = 10;             ///< consecutive rejections of one sensor: flag
+  Real max_tilt_sigma_rad = Real(0.1);            ///< attitude not aligned above this
+  Real max_pos_sigma_m = Real(10);                ///< covariance blowing up above this
+};
+
+/// The initial estimate and its uncertainty (1 sigma per axis).
+struct EkfInit {
+  std::uint64_t time_us = 0;
+  Quat att{Real(1), Real(0), Real(0), Real(0)};
+  Vec3 vel_mps{};
+  Vec3 pos_m{};
+  Real att_sigma_rad = Real(0.1);
+  Real vel_sigma_mps = Real(1);
+  Real pos_sigma_m = Real(1);
+  Real gyro_bias_sigma_radps = Real(0.0175);    ///< 1 deg/s
+  Real accel_bias_sigma_mps2 = Real(0.3);
+  Real baro_bias_sigma_m = Real(2);
+};
+
+/// The estimate at the current time (the output predictor's).
+struct NavState {
+  std::uint64_t time_us = 0;  ///< end of the last IMU interval
+  Vec3 pos_m{};
+  Vec3 vel_mps{};
+  Quat att{Real(1), Real(0), Real(0), Real(0)};
+  Real roll_rad = Real(0), pitch_rad = Real(0), yaw_rad = Real(0);  ///< Z-Y-X (nav_math.hpp)
+  Vec3 rate_radps{};          ///< body rates of the last IMU interval, bias removed
+  Vec3 specific_force_mps2{}; ///< body frame, last IMU interval, bias removed
+  Vec3 gyro_bias_radps{};
+  Vec3 accel_bias_mps2{};
+  Real baro_bias_m = Real(0);
+};
+
+/// The nominal state the filter keeps on its (delayed) horizon.
+struct Nominal {
+  Quat att{Real(1), Real(0), Real(0), Real(0)};
+  Vec3 vel_mps{};
+  Vec3 pos_m{};
+  Vec3 gyro_bias_radps{};
+  Vec3 accel_bias_mps2{};
+  Real baro_bias_m = Real(0);
+};
+
+enum class Sensor : int { gnss = 0, mocap = 1, baro = 2, mag = 3 };
+inline constexpr int kSensors = 4;
+
+struct SensorCounters {
+  std::uint32_t received = 0;
+  std::uint32_t fused = 0;
+  std::uint32_t rejected_gate = 0;   ///< innovation outside the gate
+  std::uint32_t rejected_late = 0;   ///< time of validity already behind the horizon
+  std::uint32_t rejected_input = 0;  ///< non-finite, from the future, or the buffer full
+  std::uint32_t consecutive_rejections = 0;
+  Real last_test_ratio = Real(0);    ///< largest (innovation / its sigma)^2 / gate^2 of the last sample
+};
+
+struct EkfCounters {
+  std::uint32_t predictions = 0;     ///< covariance propagations on the horizon
+  std::uint32_t bad_imu = 0;         ///< IMU deltas refused (non-finite, dt out of range, time not increasing)
+  std::uint32_t variance_clamps = 0; ///< diagonal entries brought back into their bounds
+  std::array<SensorCounters, kSensors> sensor{};
+};
+
+/// Health flags for the flight task's failsafe (bits of EkfHealth::flags).
+enum HealthFlag : std::uint32_t {
+  kNotInitialised = 1u << 0,
+  kNotAligned = 1u << 1,        ///< tilt sigma above max_tilt_sigma_rad
+  kPositionTimeout = 1u << 2,   ///< no position (GNSS or mocap) fused for position_timeout_us
+  kRejectingGnss = 1u << 3,     ///< rejection_limit consecutive rejections of the sensor
+  kRejectingMocap = 1u << 4,
+  kRejectingBaro = 1u << 5,
+  kRejectingMag = 1u << 6,
+  kCovarianceBlowup = 1u << 7,  ///< position sigma above max_pos_sigma_m, or a variance at max
+  kNumerical = 1u << 8,         ///< a non-finite value reached the state (latched until init)
+};
+
+struct EkfHealth {
+  std::uint32_t flags = kNotInitialised;
+  [[nodiscard]] bool healthy() const noexcept { return flags == 0; }
+};
+
+class Ekf {
+ public:
+  /// Resets everything to `init`. false (and the filter left uninitialised) when the
+  /// configuration is unusable: non-positive noise, horizon outside [0, kMaxHorizonPeriods].
+  bool init(const EkfConfig& config, const EkfInit& init) noexcept;
+
+  /// One IMU interval: queues it, advances the delayed horizon by the oldest queued interval
+  /// (covariance included), fuses the measurements valid at the new horizon time, and brings
+  /// the output forward. false when the delta is refused (counted in bad_imu).
+  bool predict(const ImuDelta& imu) noexcept;
+
+  /// Queue a measurement for fusion at its time of validity (or, without delay compensation,
+  /// fuse it now). false when it is refused at once (counted; the state is unchanged).
+  bool fuse_gnss(const GnssSample& s) noexcept;
+  bool fuse_mocap(const MocapSample& s) noexcept;
+  bool fuse_baro(const BaroSample& s) noexcept;
+  bool fuse_mag(const MagSample& s) noexcept;
+
+  [[nodiscard]] const NavState& state() const noexcept { return out_; }
+  /// Variances of the error state on the horizon (kAtt... order) [SI units squared].
+  [[nodiscard]] StateVector covariance_diag() const noexcept;
+  [[nodiscard]] const Covariance& covariance() const noexcept { return P_; }
+  /// The nominal state on the delayed horizon and its time (for consistency tests).
+  [[nodiscard]] const Nominal& horizon_state() const noexcept { return x_; }
+  [[nodiscard]] std::uint64_t horizon_time_us() const noexcept { return horizon_time_us_; }
+  [[nodiscard]] EkfHealth health() const noexcept;
+  [[nodiscard]] const EkfCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const EkfConfig& config() const noexcept { return cfg_; }
+
+ private:
+  /// A scalar measurement row with at most three non-zero entries.
+  struct Row {
+    int n = 0;
+    std::array<int, 3> idx{};
+    std::array<Real, 3> val{};
+  };
+
+  void propagate(const ImuDelta& imu) noexcept;
+  /// One scalar Joseph-form update and its injection into the nominal state.
+  void scalar_update(const Row& h, Real innovation, Real variance) noexcept;
+  [[nodiscard]] Real innovation_variance(const Row& h, Real variance) const noexcept;
+  void inject(const StateVector& dx) noexcept;
+  void hygiene() noexcept;
+
+  void fuse_gnss_now(const GnssSample& s) noexcept;
+  void fuse_mocap_now(const MocapSample& s) noexcept;
+  void fuse_baro_now(const BaroSample& s) noexcept;
+  void fuse_mag_now(const MagSample& s) noexcept;
+  /// Counts a sample's gate verdict; true when it passed.
+  bool gate(Sensor s, Real worst_ratio) noexcept;
+  void fuse_due() noexcept;
+  void update_output() noexcept;
+  /// Refuses a sample at once: non-finite, from the future, or already behind the horizon.
+  bool admit(Sensor s, std::uint64_t time_us, bool finite) noexcept;
+
+  EkfConfig cfg_{};
+  bool initialised_ = false;
+  bool numerical_fault_ = false;
+  bool variance_at_max_ = false;
+  Nominal x_{};
+  Covariance P_{};
+  std::uint64_t horizon_time_us_ = 0;
+  std::uint64_t now_us_ = 0;
+  std::uint64_t last_position_us_ = 0;
+  Real last_dt_s_ = Real(0.01);
+  ImuDelta last_imu_{};  ///< the newest interval: the output's rates and specific force
+  Covariance work_a_{};  ///< propagation workspace (F P, then its transpose)
+  Covariance work_b_{};
+
+  FixedQueue<ImuDelta, kMaxHorizonPeriods + 1> imu_{};
+  FixedQueue<GnssSample, 4> gnss_{};
+  FixedQueue<MocapSample, kMaxHorizonPeriods + 4> mocap_{};
+  FixedQueue<BaroSample, kMaxHorizonPeriods + 4> baro_{};
+  FixedQueue<MagSample, kMaxHorizonPeriods + 4> mag_{};
+
+  NavState out_{};
+  EkfCounters counters_{};
+};
+
+}  // namespace windhover::nav
