@@ -283,6 +283,7 @@ void Ekf::hygiene() noexcept {
         P_[i][j] *= f;
         P_[j][i] *= f;
       }
+      P_[i][i] = cfg_.max_variance;  // f * f * v, exactly
       variance_at_max_ = true;
       ++counters_.variance_clamps;
     }
