@@ -95,6 +95,7 @@ bool Ekf::init(const EkfConfig& config, const EkfInit& in) noexcept {
   counters_ = EkfCounters{};
   numerical_fault_ = false;
   variance_at_max_ = false;
+  pending_reset_rad_ = Vec3{};
   initialised_ = true;
   update_output();
   return true;
@@ -215,9 +216,15 @@ void Ekf::scalar_update(const Row& h, Real innovation, Real variance) noexcept {
     dx[i] = k[i] * innovation;
   }
   // Joseph form (I - K H) P (I - K H)^T + K R K^T as two rank-one corrections: with
-  // P1 = P - K (H P) = P - K ph^T, (I - K H) P (I - K H)^T = P1 - (P1 H^T) K^T.
+  // P1 = P - K (H P) = P - K ph^T (symmetric: K ph^T = ph ph^T / s) and w = P1 H^T,
+  // (I - K H) P (I - K H)^T = P1 - w K^T. Its symmetric part is written, upper triangle
+  // computed and mirrored: P1 - (w K^T + K w^T) / 2 + R K K^T.
   for (Idx i = 0; i < u(kStates); ++i)
-    for (Idx j = 0; j < u(kStates); ++j) P_[i][j] -= k[i] * ph[j];
+    for (Idx j = i; j < u(kStates); ++j) {
+      const Real v = P_[i][j] - k[i] * ph[j];
+      P_[i][j] = v;
+      P_[j][i] = v;
+    }
   StateVector w{};
   for (Idx i = 0; i < u(kStates); ++i) {
     Real t = Real(0);
@@ -225,12 +232,10 @@ void Ekf::scalar_update(const Row& h, Real innovation, Real variance) noexcept {
     w[i] = t;
   }
   for (Idx i = 0; i < u(kStates); ++i)
-    for (Idx j = 0; j < u(kStates); ++j) P_[i][j] += -w[i] * k[j] + variance * k[i] * k[j];
-  for (Idx i = 0; i < u(kStates); ++i)
-    for (Idx j = i + 1; j < u(kStates); ++j) {
-      const Real m = Real(0.5) * (P_[i][j] + P_[j][i]);
-      P_[i][j] = m;
-      P_[j][i] = m;
+    for (Idx j = i; j < u(kStates); ++j) {
+      const Real v = P_[i][j] - Real(0.5) * (w[i] * k[j] + k[i] * w[j]) + variance * k[i] * k[j];
+      P_[i][j] = v;
+      P_[j][i] = v;
     }
   inject(dx);
 }
@@ -245,8 +250,16 @@ void Ekf::inject(const StateVector& dx) noexcept {
     x_.accel_bias_mps2[i] += dx[u(kAccelBias) + i];
   }
   x_.baro_bias_m += dx[u(kBaroBias)];
-  // The error is reset to zero about the corrected attitude: P <- G P G^T with
-  // G = I - [dtheta / 2]x on the attitude block (the other blocks are additive, G = I).
+  pending_reset_rad_ = add(pending_reset_rad_, dtheta);
+}
+
+void Ekf::reset_attitude_error() noexcept {
+  // After a measurement's scalar updates the attitude error is reset to zero about the
+  // corrected attitude: P <- G P G^T with G = I - [dtheta / 2]x on the attitude block (the
+  // other blocks are additive, G = I), dtheta the sum of the measurement's corrections (once
+  // per measurement, as Crazyflie's finalize; the neglected cross terms are third order).
+  const Vec3 dtheta = pending_reset_rad_;
+  pending_reset_rad_ = Vec3{};
   Mat3 g = skew(scale(dtheta, Real(-0.5)));
   for (Idx i = 0; i < 3; ++i) g[i][i] += Real(1);
   for (Idx c = 0; c < u(kStates); ++c) {  // rows: G P
@@ -439,6 +452,7 @@ void Ekf::fuse_gnss_now(const GnssSample& s) noexcept {
     scalar_update(Row{1, {kVel + i, 0, 0}, {Real(1), Real(0), Real(0)}},
                   s.vel_mps[u(i)] - x_.vel_mps[u(i)], var_vel);
   }
+  reset_attitude_error();
   last_position_us_ = s.time_us;
 }
 
@@ -468,6 +482,7 @@ void Ekf::fuse_mocap_now(const MocapSample& s) noexcept {
     scalar_update(Row{1, {kAtt + i, 0, 0}, {Real(1), Real(0), Real(0)}}, att_innov[u(i)],
                   var_att);
   }
+  reset_attitude_error();
   last_position_us_ = s.time_us;
 }
 
@@ -477,6 +492,7 @@ void Ekf::fuse_baro_now(const BaroSample& s) noexcept {
   const Real innov = s.height_m - (x_.pos_m[2] + x_.baro_bias_m);
   if (!gate(Sensor::baro, test_ratio(innov, innovation_variance(h, var), cfg_.baro_gate_sigma))) return;
   scalar_update(h, innov, var);
+  reset_attitude_error();
 }
 
 void Ekf::fuse_mag_now(const MagSample& s) noexcept {
@@ -497,6 +513,7 @@ void Ekf::fuse_mag_now(const MagSample& s) noexcept {
     predicted = mul_transposed(rotation(x_.att), cfg_.earth_field);
     scalar_update(row(predicted, i), s.field_body[u(i)] - predicted[u(i)], var);
   }
+  reset_attitude_error();
 }
 
 StateVector Ekf::covariance_diag() const noexcept {

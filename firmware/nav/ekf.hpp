@@ -226,7 +226,10 @@ class Ekf {
   /// One scalar Joseph-form update and its injection into the nominal state.
   void scalar_update(const Row& h, Real innovation, Real variance) noexcept;
   [[nodiscard]] Real innovation_variance(const Row& h, Real variance) const noexcept;
+  /// Adds dx to the nominal state (the attitude as q (x) exp(dtheta)).
   void inject(const StateVector& dx) noexcept;
+  /// The covariance's reset about the corrected attitude, once per measurement.
+  void reset_attitude_error() noexcept;
   void hygiene() noexcept;
 
   void fuse_gnss_now(const GnssSample& s) noexcept;
@@ -250,6 +253,7 @@ class Ekf {
   std::uint64_t now_us_ = 0;
   std::uint64_t last_position_us_ = 0;
   Real last_dt_s_ = Real(0.01);
+  Vec3 pending_reset_rad_{};  ///< attitude corrections of the measurement being fused
   ImuDelta last_imu_{};  ///< the newest interval: the output's rates and specific force
   Covariance work_a_{};  ///< propagation workspace (F P, then its transpose)
   Covariance work_b_{};

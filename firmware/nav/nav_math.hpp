@@ -69,14 +69,18 @@ inline Quat normalized(const Quat& q) noexcept {
 }
 
 /// The rotation by the rotation vector r [rad] (axis times angle) as a unit quaternion.
+/// Below 0.01 rad (every IMU interval under 1 rad/s at 100 Hz, every correction) the series
+///   cos(a/2) = 1 - a^2/8 + a^4/384,  sin(a/2)/a = 1/2 - a^2/48 + a^4/3840,
+/// whose first neglected terms (a^6/46080) are below 1e-16: exact in double, and no sin, cos
+/// or square root.
 inline Quat quat_exp(const Vec3& r_rad) noexcept {
-  const Real angle = norm(r_rad);
-  if (angle < Real(1e-6)) {
-    // Second-order series: cos(a/2) ~ 1 - a^2/8, sin(a/2)/a ~ 1/2 - a^2/48.
-    const Real a2 = angle * angle;
-    const Real k = Real(0.5) - a2 / Real(48);
-    return normalized({Real(1) - a2 / Real(8), r_rad[0] * k, r_rad[1] * k, r_rad[2] * k});
+  const Real a2 = dot(r_rad, r_rad);
+  if (a2 < Real(1e-4)) {
+    const Real a4 = a2 * a2;
+    const Real k = Real(0.5) - a2 / Real(48) + a4 / Real(3840);
+    return {Real(1) - a2 / Real(8) + a4 / Real(384), r_rad[0] * k, r_rad[1] * k, r_rad[2] * k};
   }
+  const Real angle = std::sqrt(a2);
   const Real half = Real(0.5) * angle;
   const Real k = math::sin(half) / angle;
   return {math::cos(half), r_rad[0] * k, r_rad[1] * k, r_rad[2] * k};

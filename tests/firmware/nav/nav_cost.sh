@@ -11,8 +11,8 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 calls=200
 printf '| stage | host instructions per call |\n|---|---|\n'
-for stage in predict predict-h0 predict-gnss-due gnss mocap baro mag; do
+for stage in predict predict-h0 period-gnss period-mocap gnss mocap baro mag; do
   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$out/$stage.out" "$bin" "$stage" >/dev/null 2>&1
-  ir=$(grep -m1 '^summary:' "$out/$stage.out" | awk '{print $2}')
+  ir=$(grep -m1 '^totals:' "$out/$stage.out" | awk '{print $2}')
   printf '| %s | %d |\n' "$stage" $((ir / calls))
 done
