@@ -216,24 +216,24 @@ void Ekf::scalar_update(const Row& h, Real innovation, Real variance) noexcept {
     dx[i] = k[i] * innovation;
   }
   // Joseph form (I - K H) P (I - K H)^T + K R K^T as two rank-one corrections: with
-  // P1 = P - K (H P) = P - K ph^T (symmetric: K ph^T = ph ph^T / s) and w = P1 H^T,
-  // (I - K H) P (I - K H)^T = P1 - w K^T. Its symmetric part is written, upper triangle
-  // computed and mirrored: P1 - (w K^T + K w^T) / 2 + R K K^T.
-  for (Idx i = 0; i < u(kStates); ++i)
-    for (Idx j = i; j < u(kStates); ++j) {
-      const Real v = P_[i][j] - k[i] * ph[j];
-      P_[i][j] = v;
-      P_[j][i] = v;
-    }
-  StateVector w{};
+  // P1 = P - K (H P) = P - K ph^T and w = P1 H^T, (I - K H) P (I - K H)^T = P1 - w K^T.
+  // w needs P1 only in H's columns, formed here as P1 would be; the result's symmetric part
+  // P - K ph^T - (w K^T + K w^T) / 2 + R K K^T is then written in one pass over the upper
+  // triangle, mirrored.
+  StateVector g{};
+  StateVector c{};
   for (Idx i = 0; i < u(kStates); ++i) {
-    Real t = Real(0);
-    for (int a = 0; a < h.n; ++a) t += P_[i][u(h.idx[u(a)])] * h.val[u(a)];
-    w[i] = t;
+    Real w = Real(0);
+    for (int a = 0; a < h.n; ++a) {
+      const Idx col = u(h.idx[u(a)]);
+      w += (P_[i][col] - k[i] * ph[col]) * h.val[u(a)];
+    }
+    g[i] = ph[i] + Real(0.5) * w;
+    c[i] = variance * k[i] - Real(0.5) * w;
   }
   for (Idx i = 0; i < u(kStates); ++i)
     for (Idx j = i; j < u(kStates); ++j) {
-      const Real v = P_[i][j] - Real(0.5) * (w[i] * k[j] + k[i] * w[j]) + variance * k[i] * k[j];
+      const Real v = P_[i][j] - k[i] * g[j] + c[i] * k[j];
       P_[i][j] = v;
       P_[j][i] = v;
     }
