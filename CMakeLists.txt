@@ -84,6 +84,7 @@ add_subdirectory(firmware)  # with firmware/image: the images in firmware-only b
 if(WINDHOVER_FIRMWARE_ONLY)
   add_subdirectory(hal/board)  # board support: start-up, linker script, UART, semihosting
   add_subdirectory(tests/firmware/math/image)  # the elementary functions on the image
+  add_subdirectory(tests/firmware/nav/image)   # the EKF's stages counted on the image
   return()
 endif()
 add_subdirectory(sitl)
