@@ -96,21 +96,40 @@ bool Ekf::init(const EkfConfig& config, const EkfInit& in) noexcept {
   numerical_fault_ = false;
   variance_at_max_ = false;
   pending_reset_rad_ = Vec3{};
+  update_pending_ = false;
   initialised_ = true;
   update_output();
   return true;
 }
 
 bool Ekf::predict(const ImuDelta& imu) noexcept {
+  if (!predict_output(imu)) return false;
+  update();
+  return true;
+}
+
+bool Ekf::predict_output(const ImuDelta& imu) noexcept {
   const bool ok = initialised_ && finite(imu.dangle_rad) && finite(imu.dvel_mps) &&
                   imu.dt_s > Real(0) && imu.dt_s <= Real(0.1) && imu.time_us > now_us_;
   if (!ok) {
     ++counters_.bad_imu;
     return false;
   }
+  update();  // a previous interval's, if it was not run
   now_us_ = imu.time_us;
   last_imu_ = imu;
-  (void)imu_.push(imu);  // never full: one slot more than the longest horizon, popped below
+  (void)imu_.push(imu);  // never full: one slot more than the longest horizon, popped in update()
+  // The replay of the queue from the horizon ends where the previous output was, so one step
+  // brings it to the present: the same arithmetic as update()'s full replay, the same bits.
+  advance_nominal(out_x_, imu, cfg_.gravity_mps2);
+  write_output();
+  update_pending_ = true;
+  return true;
+}
+
+void Ekf::update() noexcept {
+  if (!update_pending_) return;
+  update_pending_ = false;
   while (imu_.size() > static_cast<std::size_t>(cfg_.horizon_periods)) {
     propagate(imu_.front());
     horizon_time_us_ = imu_.front().time_us;
@@ -119,7 +138,6 @@ bool Ekf::predict(const ImuDelta& imu) noexcept {
   if (cfg_.delay_compensation) fuse_due();
   hygiene();
   update_output();
-  return true;
 }
 
 void Ekf::propagate(const ImuDelta& imu) noexcept {
@@ -544,8 +562,13 @@ EkfHealth Ekf::health() const noexcept {
 void Ekf::update_output() noexcept {
   // The output predictor: the horizon's nominal state brought to the current time through the
   // IMU intervals still queued (nominal only; the covariance stays on the horizon).
-  Nominal o = x_;
-  for (std::size_t i = 0; i < imu_.size(); ++i) advance_nominal(o, imu_.at(i), cfg_.gravity_mps2);
+  out_x_ = x_;
+  for (std::size_t i = 0; i < imu_.size(); ++i) advance_nominal(out_x_, imu_.at(i), cfg_.gravity_mps2);
+  write_output();
+}
+
+void Ekf::write_output() noexcept {
+  const Nominal& o = out_x_;
   out_.time_us = now_us_;
   out_.pos_m = o.pos_m;
   out_.vel_mps = o.vel_mps;

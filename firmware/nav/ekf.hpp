@@ -191,10 +191,16 @@ class Ekf {
   /// configuration is unusable: non-positive noise, horizon outside [0, kMaxHorizonPeriods].
   bool init(const EkfConfig& config, const EkfInit& init) noexcept;
 
-  /// One IMU interval: queues it, advances the delayed horizon by the oldest queued interval
-  /// (covariance included), fuses the measurements valid at the new horizon time, and brings
-  /// the output forward. false when the delta is refused (counted in bad_imu).
+  /// One IMU interval: predict_output() then update(). false when the delta is refused
+  /// (counted in bad_imu; nothing changed).
   bool predict(const ImuDelta& imu) noexcept;
+  /// The part the command needs: queues the interval and brings the output one nominal step
+  /// forward (state() is then the present's). Runs a pending update() first.
+  bool predict_output(const ImuDelta& imu) noexcept;
+  /// The part that may run after the command: advances the delayed horizon by the oldest queued
+  /// interval (covariance included), fuses the measurements valid at the new horizon time and
+  /// replays the output from it. Does nothing unless predict_output() queued an interval.
+  void update() noexcept;
 
   /// Queue a measurement for fusion at its time of validity (or, without delay compensation,
   /// fuse it now). false when it is refused at once (counted; the state is unchanged).
@@ -239,7 +245,9 @@ class Ekf {
   /// Counts a sample's gate verdict; true when it passed.
   bool gate(Sensor s, Real worst_ratio) noexcept;
   void fuse_due() noexcept;
+  /// out_x_ <- the horizon's state replayed through the queued intervals; then write_output().
   void update_output() noexcept;
+  void write_output() noexcept;
   /// Refuses a sample at once: non-finite, from the future, or already behind the horizon.
   bool admit(Sensor s, std::uint64_t time_us, bool finite) noexcept;
 
@@ -264,7 +272,9 @@ class Ekf {
   FixedQueue<BaroSample, kMaxHorizonPeriods + 4> baro_{};
   FixedQueue<MagSample, kMaxHorizonPeriods + 4> mag_{};
 
+  Nominal out_x_{};  ///< the output predictor's nominal state (the present)
   NavState out_{};
+  bool update_pending_ = false;
   EkfCounters counters_{};
 };
 

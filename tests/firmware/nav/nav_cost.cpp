@@ -22,13 +22,15 @@ constexpr int kCalls = 200;
 
 bool is(const char* a, const char* b) { return std::strcmp(a, b) == 0; }
 
-// Stages: predict (delayed horizon, nothing due), predict-h0 (no horizon), period-gnss (predict
+// Stages: predict-output (predict_output() alone: the part before the command), predict (delayed
+// horizon, nothing due), predict-h0 (no horizon), period-gnss (predict
 // and the period's fusions of the gnss profile: mag every period, baro every 2nd, GNSS every
 // 20th, fused on the horizon), period-mocap (predict and a mocap pose every period), and one
 // fusion alone, fused at once (no horizon): gnss, mocap, baro, mag.
 int run(const char* stage) {
   const bool period = is(stage, "period-gnss") || is(stage, "period-mocap");
-  const bool horizon = period || is(stage, "predict");
+  const bool output_only = is(stage, "predict-output");
+  const bool horizon = period || is(stage, "predict") || output_only;
   const bool measure_predict = period || is(stage, "predict") || is(stage, "predict-h0");
   EkfConfig cfg = config_for(TruthNoise{}, horizon);
   Ekf ekf;
@@ -55,15 +57,17 @@ int run(const char* stage) {
     const BaroSample baro{t_us, truth.baro(kin)};
     const MocapSample mocap{t_us, to_vec3(truth.mocap_pos(kin)), to_quat(truth.mocap_att(kin))};
     const bool measured = phase == 2;
-    if (measured && measure_predict) CALLGRIND_START_INSTRUMENTATION;
-    (void)ekf.predict(d);
-    if (measured && !measure_predict) CALLGRIND_START_INSTRUMENTATION;
+    if (measured && (measure_predict || output_only)) CALLGRIND_START_INSTRUMENTATION;
+    (void)ekf.predict_output(d);
+    if (measured && output_only) CALLGRIND_STOP_INSTRUMENTATION;
+    ekf.update();
+    if (measured && !measure_predict && !output_only) CALLGRIND_START_INSTRUMENTATION;
     const bool gnss_profile = phase == 0 || (measured && is(stage, "period-gnss"));
     if (gnss_profile || (measured && is(stage, "mag"))) (void)ekf.fuse_mag(mag);
     if ((gnss_profile && k % 2 == 0) || (measured && is(stage, "baro"))) (void)ekf.fuse_baro(baro);
     if ((gnss_profile && k % 20 == 0) || (measured && is(stage, "gnss"))) (void)ekf.fuse_gnss(g);
     if (measured && (is(stage, "mocap") || is(stage, "period-mocap"))) (void)ekf.fuse_mocap(mocap);
-    if (measured) CALLGRIND_STOP_INSTRUMENTATION;
+    if (measured && !output_only) CALLGRIND_STOP_INSTRUMENTATION;
   };
   for (int i = 0; i < 2000; ++i) step(0);
   for (int i = 0; i < 2 * kMaxHorizonPeriods; ++i) step(1);
@@ -78,10 +82,10 @@ int run(const char* stage) {
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: windhover_nav_cost predict|predict-h0|period-gnss|period-mocap|gnss|mocap|baro|mag\n");
+    std::fprintf(stderr, "usage: windhover_nav_cost predict-output|predict|predict-h0|period-gnss|period-mocap|gnss|mocap|baro|mag\n");
     return 2;
   }
-  const char* stages[] = {"predict", "predict-h0", "period-gnss", "period-mocap", "gnss", "mocap", "baro", "mag"};
+  const char* stages[] = {"predict-output", "predict", "predict-h0", "period-gnss", "period-mocap", "gnss", "mocap", "baro", "mag"};
   for (const char* s : stages)
     if (std::strcmp(argv[1], s) == 0) return run(s);
   std::fprintf(stderr, "windhover_nav_cost: unknown stage '%s'\n", argv[1]);

@@ -11,7 +11,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 calls=200
 printf '| stage | host instructions per call |\n|---|---|\n'
-for stage in predict predict-h0 period-gnss period-mocap gnss mocap baro mag; do
+for stage in predict-output predict predict-h0 period-gnss period-mocap gnss mocap baro mag; do
   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$out/$stage.out" "$bin" "$stage" >/dev/null 2>&1
   ir=$(grep -m1 '^totals:' "$out/$stage.out" | awk '{print $2}')
   printf '| %s | %d |\n' "$stage" $((ir / calls))

@@ -44,6 +44,10 @@ struct SimSpec {
   bool fixed_biases = false;  ///< use the biases below instead of drawing turn-on biases
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
   bool record_nees = false;
+  /// predict_output() before the period's measurements and update() after them (the split
+  /// around the command); the output recorded is the one after predict_output(), what a
+  /// command would use.
+  bool split = false;
 };
 
 struct StepRecord {
@@ -128,7 +132,13 @@ inline SimResult simulate(const SimSpec& spec, const TruthNoise& noise = default
     const std::uint64_t t_us = static_cast<std::uint64_t>(k) * 10'000u;
     const Eigen::Vector3d bg = truth.gyro_bias(), ba = truth.accel_bias();
     const ImuIntegrals m = truth.imu(t0);
-    ekf.predict(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)});
+    const ImuDelta imu{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)};
+    if (spec.split) {
+      ekf.predict_output(imu);
+    } else {
+      ekf.predict(imu);
+    }
+    const NavState command_state = ekf.state();
     const Kinematics kin = kinematics(t);
     hist[static_cast<std::size_t>(k)] = {kin, bg, ba, truth.baro_bias()};
 
@@ -147,6 +157,8 @@ inline SimResult simulate(const SimSpec& spec, const TruthNoise& noise = default
       const Kinematics late = kinematics(t - kPeriod_s);
       ekf.fuse_mocap(MocapSample{t_us - 10'000u, to_vec3(truth.mocap_pos(late)), to_quat(truth.mocap_att(late))});
     }
+
+    if (spec.split) ekf.update();
 
     StepRecord r{};
     r.t_s = t;
@@ -171,7 +183,7 @@ inline SimResult simulate(const SimSpec& spec, const TruthNoise& noise = default
     r.accel_bias_sigma = p.diagonal().segment<3>(kAccelBias).cwiseSqrt();
     r.pos_sigma = p.diagonal().segment<3>(kPos).cwiseSqrt();
     r.nees = spec.record_nees ? e.dot(p.ldlt().solve(e)) : std::nan("");
-    const NavState& s = ekf.state();
+    const NavState& s = spec.split ? command_state : ekf.state();
     r.pos_err = kin.pos - to_eigen(s.pos_m);
     r.vel_err = kin.vel - to_eigen(s.vel_mps);
     r.att_err = attitude_error(s.att, kin.att);

@@ -298,6 +298,59 @@ TEST(NavEkf, FusingLateGnssWithoutDelayCompensationIsWorse) {
   EXPECT_GT(rms_off / rms_on, 1.25);
 }
 
+// The split around the command: predict_output() gives the present's state from one nominal
+// step, the same bits the full update() replays when nothing was fused in between; and a
+// flight that commands from predict_output()'s state and runs update() after the period's
+// measurements tracks as well as one that runs predict() first (within 5 % of its RMS).
+TEST(NavEkf, SplitAroundTheCommand) {
+  Ekf ekf;
+  EkfInit init;
+  const Kinematics k0 = kinematics(0);
+  init.att = to_quat(k0.att);
+  init.vel_mps = to_vec3(k0.vel);
+  init.pos_m = to_vec3(k0.pos);
+  ASSERT_TRUE(ekf.init(EkfConfig{}, init));
+  Truth truth(21, TruthNoise{});
+  int same = 0;
+  for (int k = 1; k <= 300; ++k) {
+    const ImuIntegrals m = truth.imu((k - 1) * kPeriod_s);
+    const auto t_us = static_cast<std::uint64_t>(k) * 10'000u;
+    ASSERT_TRUE(ekf.predict_output(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)}));
+    const NavState before = ekf.state();
+    const std::uint32_t fused_before = ekf.counters().sensor[3].fused;
+    ekf.update();
+    if (ekf.counters().sensor[3].fused == fused_before) {  // nothing fused in update()
+      EXPECT_EQ(before.pos_m, ekf.state().pos_m) << k;
+      EXPECT_EQ(before.vel_mps, ekf.state().vel_mps) << k;
+      EXPECT_EQ(before.att, ekf.state().att) << k;
+      ++same;
+    }
+    if (k <= 150) ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kinematics(k * kPeriod_s)))});
+  }
+  EXPECT_GE(same, 150);
+  double sq_split = 0, sq_whole = 0;
+  int n = 0;
+  for (int s = 0; s < 5; ++s) {
+    SimSpec spec;
+    spec.seed = 6000 + static_cast<std::uint64_t>(s);
+    spec.duration_s = 30;
+    const SimResult whole = simulate(spec);
+    spec.split = true;
+    const SimResult split = simulate(spec);
+    ASSERT_EQ(whole.steps.size(), split.steps.size());
+    for (std::size_t i = 0; i < whole.steps.size(); ++i) {
+      if (whole.steps[i].t_s < 10) continue;
+      sq_whole += whole.steps[i].pos_err.squaredNorm();
+      sq_split += split.steps[i].pos_err.squaredNorm();
+      ++n;
+    }
+  }
+  const double rms_whole = std::sqrt(sq_whole / n), rms_split = std::sqrt(sq_split / n);
+  std::printf("[ measured ] split around the command, 5 seeds x 30 s: output position RMS %.4f m "
+              "(predict first) vs %.4f m (command from predict_output)\n", rms_whole, rms_split);
+  EXPECT_LT(std::abs(rms_split - rms_whole), 0.05 * rms_whole);
+}
+
 Ekf converged_filter(std::uint64_t seed) {
   Ekf ekf;
   EkfInit init;

@@ -39,12 +39,13 @@ struct Truth {
   }
 };
 
-enum Stage { predict, predict_h0, period_gnss, period_mocap, gnss, mocap, baro, mag, kStagesN };
-const char* const kNames[kStagesN] = {"predict", "predict-h0", "period-gnss", "period-mocap",
+enum Stage { predict_output, predict, predict_h0, period_gnss, period_mocap, gnss, mocap, baro, mag, kStagesN };
+const char* const kNames[kStagesN] = {"predict-output", "predict", "predict-h0", "period-gnss", "period-mocap",
                                       "gnss", "mocap", "baro", "mag"};
 
 std::uint32_t run(Stage stage) {
-  const bool horizon = stage == predict || stage == period_gnss || stage == period_mocap;
+  const bool output_only = stage == predict_output;
+  const bool horizon = stage == predict || stage == period_gnss || stage == period_mocap || output_only;
   const bool measure_predict = horizon || stage == predict_h0;
   EkfConfig cfg;
   cfg.delay_compensation = horizon;
@@ -65,15 +66,16 @@ std::uint32_t run(Stage stage) {
     const BaroSample bs{d.time_us, kPos[2]};
     const MocapSample mo{d.time_us, kPos, truth.q};
     std::uint32_t t0 = wb::fpga_counter();
-    if (!(measured && measure_predict)) t0 = 0;
-    (void)g_ekf.predict(d);
+    (void)g_ekf.predict_output(d);
+    if (measured && output_only) ticks += wb::fpga_counter() - t0;
+    g_ekf.update();
     if (measured && !measure_predict) t0 = wb::fpga_counter();
     const bool gnss_profile = phase == 0 || (measured && stage == period_gnss);
     if (gnss_profile || (measured && stage == mag)) (void)g_ekf.fuse_mag(ms);
     if ((gnss_profile && k % 2 == 0) || (measured && stage == baro)) (void)g_ekf.fuse_baro(bs);
     if ((gnss_profile && k % 20 == 0) || (measured && stage == gnss)) (void)g_ekf.fuse_gnss(gs);
     if (measured && (stage == mocap || stage == period_mocap)) (void)g_ekf.fuse_mocap(mo);
-    if (measured) ticks += wb::fpga_counter() - t0;
+    if (measured && !output_only) ticks += wb::fpga_counter() - t0;
   }
   return ticks;
 }
