@@ -368,12 +368,11 @@ bool Ekf::fuse_gnss(const GnssSample& s) noexcept {
   if (!admit(Sensor::gnss, s.time_us, finite(s.pos_m) && finite(s.vel_mps))) return false;
   if (!cfg_.delay_compensation) {
     fuse_gnss_now(s);
-  } else {
-    if (!queue_sample(gnss_, s, counters_.sensor[0].rejected_input)) return false;
-    fuse_due();
+    finish_fusion();
+    return true;
   }
-  hygiene();
-  update_output();
+  if (!queue_sample(gnss_, s, counters_.sensor[0].rejected_input)) return false;
+  if (fuse_due()) finish_fusion();  // else it waits for the horizon: nothing changed yet
   return true;
 }
 
@@ -384,12 +383,11 @@ bool Ekf::fuse_mocap(const MocapSample& s) noexcept {
   if (!admit(Sensor::mocap, s.time_us, ok)) return false;
   if (!cfg_.delay_compensation) {
     fuse_mocap_now(s);
-  } else {
-    if (!queue_sample(mocap_, s, counters_.sensor[1].rejected_input)) return false;
-    fuse_due();
+    finish_fusion();
+    return true;
   }
-  hygiene();
-  update_output();
+  if (!queue_sample(mocap_, s, counters_.sensor[1].rejected_input)) return false;
+  if (fuse_due()) finish_fusion();  // else it waits for the horizon: nothing changed yet
   return true;
 }
 
@@ -397,12 +395,11 @@ bool Ekf::fuse_baro(const BaroSample& s) noexcept {
   if (!admit(Sensor::baro, s.time_us, finite(s.height_m))) return false;
   if (!cfg_.delay_compensation) {
     fuse_baro_now(s);
-  } else {
-    if (!queue_sample(baro_, s, counters_.sensor[2].rejected_input)) return false;
-    fuse_due();
+    finish_fusion();
+    return true;
   }
-  hygiene();
-  update_output();
+  if (!queue_sample(baro_, s, counters_.sensor[2].rejected_input)) return false;
+  if (fuse_due()) finish_fusion();  // else it waits for the horizon: nothing changed yet
   return true;
 }
 
@@ -410,17 +407,25 @@ bool Ekf::fuse_mag(const MagSample& s) noexcept {
   if (!admit(Sensor::mag, s.time_us, finite(s.field_body) && norm(s.field_body) > Real(0))) return false;
   if (!cfg_.delay_compensation) {
     fuse_mag_now(s);
-  } else {
-    if (!queue_sample(mag_, s, counters_.sensor[3].rejected_input)) return false;
-    fuse_due();
+    finish_fusion();
+    return true;
   }
-  hygiene();
-  update_output();
+  if (!queue_sample(mag_, s, counters_.sensor[3].rejected_input)) return false;
+  if (fuse_due()) finish_fusion();  // else it waits for the horizon: nothing changed yet
   return true;
 }
 
-void Ekf::fuse_due() noexcept {
+void Ekf::finish_fusion() noexcept {
+  hygiene();
+  update_output();
+}
+
+bool Ekf::fuse_due() noexcept {
   const std::uint64_t due = horizon_time_us_ + static_cast<std::uint64_t>(last_dt_s_ * Real(5e5));
+  const std::uint32_t before = counters_.sensor[0].fused + counters_.sensor[0].rejected_gate +
+                               counters_.sensor[1].fused + counters_.sensor[1].rejected_gate +
+                               counters_.sensor[2].fused + counters_.sensor[2].rejected_gate +
+                               counters_.sensor[3].fused + counters_.sensor[3].rejected_gate;
   while (!gnss_.empty() && gnss_.front().time_us <= due) {
     fuse_gnss_now(gnss_.front());
     gnss_.pop();
@@ -437,6 +442,11 @@ void Ekf::fuse_due() noexcept {
     fuse_mag_now(mag_.front());
     mag_.pop();
   }
+  const std::uint32_t after = counters_.sensor[0].fused + counters_.sensor[0].rejected_gate +
+                              counters_.sensor[1].fused + counters_.sensor[1].rejected_gate +
+                              counters_.sensor[2].fused + counters_.sensor[2].rejected_gate +
+                              counters_.sensor[3].fused + counters_.sensor[3].rejected_gate;
+  return after != before;
 }
 
 namespace {

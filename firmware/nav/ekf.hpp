@@ -244,7 +244,10 @@ class Ekf {
   void fuse_mag_now(const MagSample& s) noexcept;
   /// Counts a sample's gate verdict; true when it passed.
   bool gate(Sensor s, Real worst_ratio) noexcept;
-  void fuse_due() noexcept;
+  /// Fuses every queued sample the horizon has reached; true when any was processed.
+  bool fuse_due() noexcept;
+  /// After a fusion: hygiene() and the output's replay.
+  void finish_fusion() noexcept;
   /// out_x_ <- the horizon's state replayed through the queued intervals; then write_output().
   void update_output() noexcept;
   void write_output() noexcept;

@@ -4,7 +4,7 @@
 // The data are synthetic and self-consistent (a vehicle hovering while it turns at constant
 // body rates), so every sample passes its gate and every fusion does its full work; the
 // counts, not the estimates, are the point. Prints one line per stage:
-//   STAGE CALLS TICKS
+//   STAGE CALLS TICKS WORST_CALL_TICKS
 #include <cstdint>
 
 #include "firmware/nav/ekf.hpp"
@@ -43,7 +43,10 @@ enum Stage { predict_output, predict, predict_h0, period_gnss, period_mocap, gns
 const char* const kNames[kStagesN] = {"predict-output", "predict", "predict-h0", "period-gnss", "period-mocap",
                                       "gnss", "mocap", "baro", "mag"};
 
+std::uint32_t g_worst = 0;  // the costliest single call of the last run [ticks]
+
 std::uint32_t run(Stage stage) {
+  g_worst = 0;
   const bool output_only = stage == predict_output;
   const bool horizon = stage == predict || stage == period_gnss || stage == period_mocap || output_only;
   const bool measure_predict = horizon || stage == predict_h0;
@@ -67,7 +70,12 @@ std::uint32_t run(Stage stage) {
     const MocapSample mo{d.time_us, kPos, truth.q};
     std::uint32_t t0 = wb::fpga_counter();
     (void)g_ekf.predict_output(d);
-    if (measured && output_only) ticks += wb::fpga_counter() - t0;
+    const auto count = [&] {
+      const std::uint32_t t = wb::fpga_counter() - t0;
+      ticks += t;
+      if (t > g_worst) g_worst = t;
+    };
+    if (measured && output_only) count();
     g_ekf.update();
     if (measured && !measure_predict) t0 = wb::fpga_counter();
     const bool gnss_profile = phase == 0 || (measured && stage == period_gnss);
@@ -75,7 +83,7 @@ std::uint32_t run(Stage stage) {
     if ((gnss_profile && k % 2 == 0) || (measured && stage == baro)) (void)g_ekf.fuse_baro(bs);
     if ((gnss_profile && k % 20 == 0) || (measured && stage == gnss)) (void)g_ekf.fuse_gnss(gs);
     if (measured && (stage == mocap || stage == period_mocap)) (void)g_ekf.fuse_mocap(mo);
-    if (measured && !output_only) ticks += wb::fpga_counter() - t0;
+    if (measured && !output_only) count();
   }
   return ticks;
 }
@@ -90,6 +98,8 @@ extern "C" int app_main() {
     sh::write_u64(kCalls);
     sh::write(" ");
     sh::write_u64(ticks);
+    sh::write(" ");
+    sh::write_u64(g_worst);
     sh::write(" fused");
     for (const SensorCounters& c : g_ekf.counters().sensor) {
       sh::write(" ");
