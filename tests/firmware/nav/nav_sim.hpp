@@ -48,6 +48,11 @@ struct SimSpec {
   /// around the command); the output recorded is the one after predict_output(), what a
   /// command would use.
   bool split = false;
+  /// Sensor faults from fault_from_s on: a step in the barometric height, a constant field
+  /// added to the magnetometer's (magnetic interference).
+  double fault_from_s = -1;
+  double baro_step_m = 0;
+  Eigen::Vector3d mag_offset = Eigen::Vector3d::Zero();
 };
 
 struct StepRecord {
@@ -142,8 +147,9 @@ inline SimResult simulate(const SimSpec& spec, const TruthNoise& noise = default
     const Kinematics kin = kinematics(t);
     hist[static_cast<std::size_t>(k)] = {kin, bg, ba, truth.baro_bias()};
 
-    ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin))});
-    if (k % 2 == 0) ekf.fuse_baro(BaroSample{t_us, truth.baro(kin)});  // 50 Hz
+    const bool fault = spec.fault_from_s >= 0 && t >= spec.fault_from_s;
+    ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin) + (fault ? spec.mag_offset : Eigen::Vector3d::Zero()))});
+    if (k % 2 == 0) ekf.fuse_baro(BaroSample{t_us, truth.baro(kin) + (fault ? spec.baro_step_m : 0.0)});  // 50 Hz
     if (spec.profile == Profile::gnss) {
       const bool outage = t >= spec.outage_from_s && t < spec.outage_to_s;
       if (k % spec.gnss_every_periods == 0 && !outage)

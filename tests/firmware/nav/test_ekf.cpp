@@ -72,27 +72,30 @@ TEST(NavEkf, DeadReckonsExactImu) {
   EXPECT_EQ(ekf.horizon_time_us(), 10'000'000u - 120'000u);
 }
 
-// NEES of the 16 error states on the horizon, 20 seeds x 60 s, GNSS (5 Hz, 120 ms late) + baro
-// (50 Hz) + magnetometer (100 Hz). A consistent filter keeps the 20-seed mean NEES within the
-// two-sided 95 % bounds of chi2(20*16)/20 about 95 % of the time, and each run's NEES within
-// those of chi2(16) about 95 % of the time.
-TEST(NavEkf, NeesWithinChiSquareBoundsOver20Seeds) {
+// NEES of the 16 error states on the horizon, 20 seeds x 60 s. A consistent filter keeps the
+// 20-seed mean NEES within the two-sided 95 % bounds of chi2(20*16)/20 about 95 % of the time,
+// and each run's NEES within those of chi2(16) about 95 % of the time.
+struct NeesStats {
+  double mean = 0, f_mean = 0, f_single = 0, worst_seed = 0, above = 0, below = 0;
+};
+NeesStats nees_over_seeds(Profile profile, const char* name) {
   std::vector<SimResult> runs;
   for (int s = 0; s < kSeeds; ++s) {
     SimSpec spec;
     spec.seed = 1000 + static_cast<std::uint64_t>(s);
+    spec.profile = profile;
     spec.record_nees = true;
     runs.push_back(simulate(spec));
-    ASSERT_FALSE(runs.back().steps.empty());
+    EXPECT_FALSE(runs.back().steps.empty());
+    if (runs.back().steps.empty()) return {};
   }
   const double n = kStates;
   const double lo1 = chi2_quantile(n, -kZ975), hi1 = chi2_quantile(n, kZ975);
   const double loN = chi2_quantile(n * kSeeds, -kZ975) / kSeeds, hiN = chi2_quantile(n * kSeeds, kZ975) / kSeeds;
   const std::size_t steps = runs[0].steps.size();
-  std::size_t inside_mean = 0, inside_single = 0, single_total = 0;
-  double mean_of_mean = 0;
+  std::size_t inside_mean = 0, inside_single = 0, single_total = 0, above = 0, below = 0;
+  NeesStats r;
   std::vector<double> seed_fraction(kSeeds, 0);
-  std::size_t above = 0, below = 0;
   for (std::size_t i = 0; i < steps; ++i) {
     double m = 0;
     for (int s = 0; s < kSeeds; ++s) {
@@ -103,25 +106,40 @@ TEST(NavEkf, NeesWithinChiSquareBoundsOver20Seeds) {
       seed_fraction[static_cast<std::size_t>(s)] += in ? 1.0 / static_cast<double>(steps) : 0.0;
       ++single_total;
     }
-    mean_of_mean += m / static_cast<double>(steps);
+    r.mean += m / static_cast<double>(steps);
     if (m >= loN && m <= hiN) ++inside_mean;
     if (m > hiN) ++above;
     if (m < loN) ++below;
   }
-  const double f_mean = static_cast<double>(inside_mean) / static_cast<double>(steps);
-  const double f_single = static_cast<double>(inside_single) / static_cast<double>(single_total);
-  const double worst_seed = *std::min_element(seed_fraction.begin(), seed_fraction.end());
-  std::printf("[ measured ] NEES (16 states), %d seeds x 60 s, gnss profile: time-average of the seed-mean %.2f "
+  r.f_mean = static_cast<double>(inside_mean) / static_cast<double>(steps);
+  r.f_single = static_cast<double>(inside_single) / static_cast<double>(single_total);
+  r.worst_seed = *std::min_element(seed_fraction.begin(), seed_fraction.end());
+  r.above = static_cast<double>(above) / static_cast<double>(steps);
+  r.below = static_cast<double>(below) / static_cast<double>(steps);
+  std::printf("[ measured ] NEES (16 states), %d seeds x 60 s, %s profile: time-average of the seed-mean %.2f "
               "(ideal 16); seed-mean inside [%.2f, %.2f] at %.1f %% of %zu steps (above %.1f %%, below %.1f %%); "
               "single-run NEES inside [%.2f, %.2f] at %.1f %% of seed-steps; worst seed %.1f %%\n",
-              kSeeds, mean_of_mean, loN, hiN, 100 * f_mean, steps,
-              100.0 * static_cast<double>(above) / static_cast<double>(steps),
-              100.0 * static_cast<double>(below) / static_cast<double>(steps), lo1, hi1, 100 * f_single,
-              100 * worst_seed);
-  EXPECT_GT(f_single, 0.90);
-  EXPECT_GT(f_mean, 0.80);
-  EXPECT_GT(mean_of_mean, 0.75 * n);
-  EXPECT_LT(mean_of_mean, 1.25 * n);
+              kSeeds, name, r.mean, loN, hiN, 100 * r.f_mean, steps, 100 * r.above, 100 * r.below, lo1, hi1,
+              100 * r.f_single, 100 * r.worst_seed);
+  return r;
+}
+
+// GNSS (5 Hz, 120 ms late) + baro (50 Hz) + magnetometer (100 Hz).
+TEST(NavEkf, NeesWithinChiSquareBoundsOver20Seeds) {
+  const NeesStats r = nees_over_seeds(Profile::gnss, "gnss");
+  EXPECT_GT(r.f_single, 0.90);
+  EXPECT_GT(r.f_mean, 0.80);
+  EXPECT_GT(r.mean, 0.75 * kStates);
+  EXPECT_LT(r.mean, 1.25 * kStates);
+}
+
+// Motion capture (100 Hz pose, 10 ms late) + baro + magnetometer: the same bounds.
+TEST(NavEkf, NeesWithinChiSquareBoundsOver20SeedsWithMocap) {
+  const NeesStats r = nees_over_seeds(Profile::mocap, "mocap");
+  EXPECT_GT(r.f_single, 0.90);
+  EXPECT_GT(r.f_mean, 0.80);
+  EXPECT_GT(r.mean, 0.75 * kStates);
+  EXPECT_LT(r.mean, 1.25 * kStates);
 }
 
 // 30 deg initial attitude error about a skew axis (the filter told sigma = 30 deg), gnss
@@ -349,6 +367,60 @@ TEST(NavEkf, SplitAroundTheCommand) {
   std::printf("[ measured ] split around the command, 5 seeds x 30 s: output position RMS %.4f m "
               "(predict first) vs %.4f m (command from predict_output)\n", rms_whole, rms_split);
   EXPECT_LT(std::abs(rms_split - rms_whole), 0.05 * rms_whole);
+}
+
+// Faults of the new sensors from 30 s: a 5 m baro step, 0.3 gauss of magnetic interference
+// (about 35 deg of heading if it were believed). The gates refuse the faulty sensor, its
+// rejecting flag rises within 0.5 s, and the fault never enters the estimate: the vertical error
+// stays under 1 m, the attitude error under 2 deg. Losing the sensor's information costs what it
+// costs (the RMS ratios against the clean run are printed, not bounded).
+TEST(NavEkf, SensorFaultsAreGatedAndFlagged) {
+  struct Case {
+    const char* name;
+    double baro_step_m;
+    Eigen::Vector3d mag_offset;
+    std::uint32_t flag;
+  };
+  const Case cases[] = {{"baro step 5 m", 5.0, Eigen::Vector3d::Zero(), kRejectingBaro},
+                        {"magnetic interference 0.3 gauss", 0.0, Eigen::Vector3d(0.3, 0.0, 0.0), kRejectingMag}};
+  for (const Case& c : cases) {
+    SimSpec spec;
+    spec.seed = 7000;
+    const SimResult clean = simulate(spec);
+    spec.fault_from_s = 30;
+    spec.baro_step_m = c.baro_step_m;
+    spec.mag_offset = c.mag_offset;
+    const SimResult faulty = simulate(spec);
+    ASSERT_EQ(clean.steps.size(), faulty.steps.size());
+    double first_flag = -1, sq_pos_clean = 0, sq_pos_fault = 0, sq_att_clean = 0, sq_att_fault = 0;
+    double max_z = 0, max_att = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < faulty.steps.size(); ++i) {
+      const StepRecord& f = faulty.steps[i];
+      if (f.t_s < 30) {
+        EXPECT_EQ(f.health & c.flag, 0u) << c.name << " at " << f.t_s;
+        continue;
+      }
+      if (first_flag < 0 && (f.health & c.flag) != 0) first_flag = f.t_s;
+      max_z = std::max(max_z, std::abs(f.pos_err.z()));
+      max_att = std::max(max_att, f.att_err.norm());
+      sq_pos_clean += clean.steps[i].pos_err.squaredNorm();
+      sq_pos_fault += f.pos_err.squaredNorm();
+      sq_att_clean += clean.steps[i].att_err.squaredNorm();
+      sq_att_fault += f.att_err.squaredNorm();
+      ++n;
+    }
+    const double pos_ratio = std::sqrt(sq_pos_fault / sq_pos_clean), att_ratio = std::sqrt(sq_att_fault / sq_att_clean);
+    std::printf("[ measured ] %s from 30 s: flag after %.2f s; 30-60 s max vertical error %.3f m, max attitude "
+                "error %.3f deg; RMS against the clean run: position x%.3f, attitude x%.3f; rejections %u baro, "
+                "%u mag\n", c.name, first_flag - 30, max_z, max_att / kDeg, pos_ratio, att_ratio,
+                faulty.counters.sensor[2].rejected_gate, faulty.counters.sensor[3].rejected_gate);
+    EXPECT_GE(first_flag, 30.0) << c.name;
+    EXPECT_LT(first_flag, 30.5) << c.name;
+    EXPECT_LT(max_z, 1.0) << c.name;
+    EXPECT_LT(max_att, 2 * kDeg) << c.name;
+    EXPECT_NE(faulty.steps.back().health & c.flag, 0u) << c.name;
+  }
 }
 
 Ekf converged_filter(std::uint64_t seed) {
