@@ -84,8 +84,8 @@ struct EkfConfig {
   Real mag_field = Real(0.01);
   Vec3 earth_field{Real(0.21), Real(0), Real(-0.43)};  ///< world frame [gauss]
 
-  // Innovation gates [sigma of the innovation]: a sample whose any component exceeds it is
-  // rejected whole (EKF2's gates are 5 sigma for GNSS, 3 sigma for the rest by default).
+  // Innovation gates [sigma of the innovation]: a sample any of whose components exceeds its
+  // gate is rejected whole (5 sigma: the default of EKF2's GNSS gates).
   Real gnss_gate_sigma = Real(5);
   Real mocap_gate_sigma = Real(5);
   Real baro_gate_sigma = Real(5);
