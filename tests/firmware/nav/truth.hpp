@@ -30,6 +30,11 @@ struct TruthNoise {
   double accel_turn_on = 0.196;
   double baro_turn_on = 1.0;
   double gnss_xy = 0.3, gnss_z = 0.5, gnss_vel = 0.1;
+  /// A first-order Gauss-Markov bias on the GNSS position (stationary sigma, correlation time;
+  /// PX4's Gazebo GPS correlates its bias over 60 s), stepped once per GNSS sample of 0.2 s.
+  /// Off (0) unless a test turns it on; then the filter, which models white GNSS noise, is
+  /// told less than the truth.
+  double gnss_bias_xy = 0, gnss_bias_z = 0, gnss_bias_tau_s = 60, gnss_sample_s = 0.2;
   double mocap_pos = 0.002, mocap_att = 0.005;
   double baro = 0.1, mag = 0.01;
   Eigen::Vector3d earth_field{0.21, 0.0, -0.43};
@@ -107,7 +112,13 @@ class Truth {
     return m;
   }
   Eigen::Vector3d gnss_pos(const Kinematics& k) {
-    return k.pos + Eigen::Vector3d(n_.gnss_xy * gauss(), n_.gnss_xy * gauss(), n_.gnss_z * gauss());
+    if (n_.gnss_bias_xy > 0 || n_.gnss_bias_z > 0) {  // no draws otherwise: white-only runs unchanged
+      const double a = std::exp(-n_.gnss_sample_s / n_.gnss_bias_tau_s), b = std::sqrt(1 - a * a);
+      const Eigen::Vector3d sigma(n_.gnss_bias_xy, n_.gnss_bias_xy, n_.gnss_bias_z);
+      for (int i = 0; i < 3; ++i) gnss_bias_[i] = a * gnss_bias_[i] + b * sigma[i] * gauss();
+    }
+    return k.pos + gnss_bias_ +
+           Eigen::Vector3d(n_.gnss_xy * gauss(), n_.gnss_xy * gauss(), n_.gnss_z * gauss());
   }
   Eigen::Vector3d gnss_vel(const Kinematics& k) {
     return k.vel + n_.gnss_vel * Eigen::Vector3d(gauss(), gauss(), gauss());
@@ -154,6 +165,7 @@ class Truth {
   std::mt19937_64 rng_;
   TruthNoise n_;
   Eigen::Vector3d gyro_bias_, accel_bias_;
+  Eigen::Vector3d gnss_bias_ = Eigen::Vector3d::Zero();
   double baro_bias_ = 0;
   bool has_spare_ = false;
   double spare_ = 0;
