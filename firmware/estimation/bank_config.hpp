@@ -6,6 +6,7 @@
 
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/parameter_models.hpp"
+#include "firmware/estimation/schedule.hpp"
 #include "firmware/estimation/work_costs.hpp"
 #include "firmware/math/real.hpp"
 #include "firmware/nn/lm_config.hpp"
@@ -31,14 +32,14 @@ struct BankConfig {
   Real dist_max_mps2 = Real(40.0);    ///< |dist| bound
   Real dist_step_mps2 = Real(10.0);   ///< rate limit per tick
   int collect_ticks = 200;
-  int batch_units_per_tick = 4;
-  /// How the offline training's work is cut (nn::BatchSchedule; the default: 50-row units,
-  /// one unit for the whole solve) and how many online mu trials one tick may make in all
-  /// (mass, then X, then Y; each network at least one; 0: no shared bound, each network up to
-  /// lm.max_trials). docs/timing.md measures what they do to the worst tick.
-  nn::BatchSchedule batch_schedule{};
+  int batch_units_per_tick = kDefaultSchedule.units_per_tick;
+  /// How the offline training's work is cut (nn::BatchSchedule) and how many online mu trials
+  /// one tick may make in all (mass, then X, then Y; each network at least one; 0: no shared
+  /// bound, each network up to lm.max_trials). The default: the period schedule
+  /// (schedule.hpp); docs/timing.md measures what each schedule does to the worst tick.
+  nn::BatchSchedule batch_schedule = kDefaultSchedule.batch;
   WorkCosts work_costs{};  ///< packing: what the scheduler weighs the units and trials in
-  int online_trials_per_tick = 0;
+  int online_trials_per_tick = kDefaultSchedule.online_trials_per_tick;
   nn::LmConfig lm{};
   std::uint64_t seed = 1;
 
@@ -47,6 +48,14 @@ struct BankConfig {
   [[nodiscard]] Real mass_max_kg() const noexcept { return mass_max_factor * vehicle.mass_kg; }
   [[nodiscard]] Real mass_step_kg() const noexcept { return mass_step_factor * vehicle.mass_kg; }
 };
+
+/// Sets the schedule's cut, units per tick and trial bound (schedule.hpp).
+constexpr void apply_schedule(BankConfig& b, Schedule s) noexcept {
+  const ScheduleInfo& i = schedule_info(s);
+  b.batch_schedule = i.batch;
+  b.batch_units_per_tick = i.units_per_tick;
+  b.online_trials_per_tick = i.online_trials_per_tick;
+}
 
 /// The parameter models' limits for a bank configuration (the bank and the baselines use them;
 /// defined with the bank, estimator_bank.cpp).

@@ -59,6 +59,32 @@ ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) 
     cfg.vehicle.reversible_rotors = value == "1";
     return ConfigStatus::kOk;
   }
+  if (key == "mass_handover") {
+    if (value != "0" && value != "1") return ConfigStatus::kBadValue;
+    cfg.mass_handover = value == "1";
+    return ConfigStatus::kOk;
+  }
+  if (key == "schedule") {
+    const auto s = estimation::schedule_from_name(value);
+    if (!s) return ConfigStatus::kBadValue;
+    estimation::apply_schedule(cfg.estimators, *s);
+    return ConfigStatus::kOk;
+  }
+  for (const ScheduleField& f : kScheduleFields) {
+    if (key != f.key) continue;
+    std::uint64_t v = 0;
+    if (!parse_decimal(value, v) || v > f.max) return ConfigStatus::kBadValue;
+    estimation::BankConfig& b = cfg.estimators;
+    switch (f.field) {
+      case ScheduleField::kUnits: b.batch_units_per_tick = static_cast<int>(v); break;
+      case ScheduleField::kRows: b.batch_schedule.accumulate_rows = static_cast<int>(v); break;
+      case ScheduleField::kTrialRows: b.batch_schedule.trial_rows = static_cast<int>(v); break;
+      case ScheduleField::kFactorMacs: b.batch_schedule.factor_macs = static_cast<int>(v); break;
+      case ScheduleField::kTickBudget: b.batch_schedule.tick_budget = static_cast<long>(v); break;
+      case ScheduleField::kOnlineTrials: b.online_trials_per_tick = static_cast<int>(v); break;
+    }
+    return ConfigStatus::kOk;
+  }
   for (const VehicleField& f : kVehicleFields) {
     if (key != f.key) continue;
     double v = 0.0;

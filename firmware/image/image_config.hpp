@@ -2,7 +2,10 @@
 // (start-up only): space-separated key=value tokens after the program name.
 //
 //   trajectory=<name>   estimator=<nominal|neuro|dob|rls|oracle>   seed=<decimal>
-//   reversible=<0|1>
+//   reversible=<0|1>   mass_handover=<0|1>
+//   schedule=<period|coarse>                    the learning's schedule (estimation/schedule.hpp)
+//   batch_units= batch_rows= batch_trial_rows= batch_factor_macs= batch_tick_budget=
+//   online_trials=     decimal: the schedule's fields one by one (after schedule=, they override it)
 //   mass= arm= drag= thrust= ixx= iyy= izz= omega_max=   16 hex digits: the IEEE-754 bits of
 //                                                        the double (exact, no float parsing)
 //
@@ -26,6 +29,22 @@ ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) 
 /// offending token and the function returns its status (earlier tokens stay applied).
 ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg,
                                 std::string_view& bad_token) noexcept;
+
+/// The learning schedule's fields in decimal form: key, field, largest value.
+struct ScheduleField {
+  enum Field : std::uint8_t { kUnits, kRows, kTrialRows, kFactorMacs, kTickBudget, kOnlineTrials };
+  std::string_view key;
+  Field field;
+  std::uint64_t max;
+};
+inline constexpr ScheduleField kScheduleFields[] = {
+    {"batch_units", ScheduleField::kUnits, 1000},
+    {"batch_rows", ScheduleField::kRows, 50},
+    {"batch_trial_rows", ScheduleField::kTrialRows, 50},
+    {"batch_factor_macs", ScheduleField::kFactorMacs, 10'000'000},
+    {"batch_tick_budget", ScheduleField::kTickBudget, 100'000'000},
+    {"online_trials", ScheduleField::kOnlineTrials, 100},
+};
 
 /// The vehicle fields in hex-bits form: key and member.
 struct VehicleField {

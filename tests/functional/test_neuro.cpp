@@ -120,8 +120,9 @@ void expect_neuro_columns_two_sided(const std::vector<CampaignRow>& rows) {
   }
 }
 
-// Payload step under the paper's (coarse) schedule, the SITL default: the bounds above, and
-// every cell of the neuro columns two-sided (above), on one set of flights.
+// Payload step under the default schedule (period: the one that fits the Cortex-M7's period,
+// estimation/schedule.hpp): the bounds above, and every cell of the neuro columns two-sided
+// (above), on one set of flights.
 TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
   const Experiment e = *tools::experiment_from_name("payload-step");
   CampaignConfig cfg;
@@ -132,14 +133,12 @@ TEST(NeuroPayloadStep, CloseToTheOracleAndToThePaper) {
   expect_neuro_columns_two_sided(rows);
 }
 
-// The same bounds under the schedule that fits the Cortex-M7's period (docs/timing.md, "Learning
-// after the command"): the offline training in fine units packed into 2 300 000 counted
-// instructions per period, at most 9 online mu trials per tick. Its mass network is ready at
-// 2.8 s, before the step at 4 s; the coarse default's at 2.5 s.
-TEST(NeuroPayloadStep, PeriodScheduleStaysCloseToTheOracleAndToThePaper) {
+// The same bounds under the coarse schedule (4 whole-batch units per period, the default before
+// the period schedule; docs/timing.md), which stays selectable.
+TEST(NeuroPayloadStep, CoarseScheduleStaysCloseToTheOracleAndToThePaper) {
   const Experiment e =
-      tools::load_experiment(std::string(WINDHOVER_SOURCE_DIR) + "/tools/scenarios/timing/payload-step-period.toml");
-  ASSERT_EQ(e.base.estimator_settings.batch_tick_budget.value_or(0), 2300000L);
+      tools::load_experiment(std::string(WINDHOVER_SOURCE_DIR) + "/tools/scenarios/timing/payload-step-coarse.toml");
+  ASSERT_EQ(e.base.estimator_settings.schedule, estimation::Schedule::kCoarse);
   CampaignConfig cfg;
   cfg.estimators = {estimation::Mode::kNeuro, estimation::Mode::kOracle};
   cfg.seeds = seeds(3);

@@ -74,7 +74,7 @@ echo "changed command: exit 1, first divergence at tick 77"
 # 5. The plant side for canplayer: the fc's frames out, the header kept; alone it has nothing
 # to compare (exit 2).
 "$replay" --plant-side "$work/side.log" "$golden" 2> /dev/null || bad "--plant-side: exit $?"
-head -n1 "$work/side.log" | grep -q '^# windhover-trace v1 ' || bad "--plant-side: header not first"
+head -n1 "$work/side.log" | grep -q '^# windhover-trace v[0-9][0-9]* ' || bad "--plant-side: header not first"
 grep -q ' 0804060A#\| 1801550A#' "$work/side.log" && bad "--plant-side: fc frames left"
 [ "$(($(wc -l < "$golden") - $(wc -l < "$work/side.log")))" -eq 303 ] || bad "--plant-side: not 303 lines removed"
 "$replay" "$work/side.log" > /dev/null 2>&1; [ $? -eq 2 ] || bad "plant side alone: not exit 2"

@@ -367,9 +367,24 @@ TEST(TraceHeader, RoundTripsAndRefusesBadValues) {
   EXPECT_EQ(back.seed, 42u);
   EXPECT_EQ(back.duration_s, 2.5);
   EXPECT_FALSE(back.vehicle.reversible_rotors);
+  EXPECT_EQ(back.estimator_settings.schedule, estimation::Schedule::kPeriod);
+  EXPECT_FALSE(back.estimator_settings.mass_handover);
   EXPECT_LT(trace_header(sc).size(), 390u) << "canplayer's comment buffer";
-  for (const char* bad : {"windhover-trace v2 seed=1", "windhover-trace v1 seed=x", "windhover-trace v1 colour=red",
-                          "windhover-trace v1 estimator=magic", "windhover-trace v1 seed"}) {
+  // The schedule and the hand-over travel; a v1 header means what it was recorded under.
+  sc.estimator_settings.schedule = estimation::Schedule::kCoarse;
+  sc.estimator_settings.mass_handover = true;
+  ScenarioFlags c;
+  ASSERT_TRUE(read_trace_header({trace_header(sc)}, c, found, error)) << error;
+  EXPECT_EQ(to_scenario(c).estimator_settings.schedule, estimation::Schedule::kCoarse);
+  EXPECT_TRUE(to_scenario(c).estimator_settings.mass_handover);
+  ScenarioFlags v1;
+  ASSERT_TRUE(read_trace_header({"windhover-trace v1 estimator=neuro seed=3"}, v1, found, error)) << error;
+  EXPECT_EQ(to_scenario(v1).estimator_settings.schedule, estimation::Schedule::kCoarse);
+  EXPECT_FALSE(to_scenario(v1).estimator_settings.mass_handover);
+  for (const char* bad : {"windhover-trace v3 seed=1", "windhover-trace v2 seed=x", "windhover-trace v2 colour=red",
+                          "windhover-trace v2 estimator=magic", "windhover-trace v2 seed",
+                          "windhover-trace v2 schedule=fast", "windhover-trace v2 mass-handover=yes",
+                          "windhover-trace v1 schedule=period"}) {
     ScenarioFlags g;
     EXPECT_FALSE(read_trace_header({bad}, g, found, error)) << bad;
     EXPECT_FALSE(error.empty());

@@ -65,7 +65,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"malformed-duplicate.toml", "3:", "malformed TOML"},
                       BadFile{"malformed-value.toml", "2:", "malformed TOML"},
                       BadFile{"plant-scale-and-absolute.toml", "4:14: plant.mass_scale", "not both"},
-                      BadFile{"packing-without-units.toml", "4:21: estimator.batch_tick_budget", "needs batch_rows"},
+                      BadFile{"packing-without-units.toml", "5:21: estimator.batch_tick_budget", "needs batch_rows"},
                       BadFile{"bad-fault-spec.toml", "2:28: faults[1]", "probability '1.5' is not a number in [0, 1]"},
                       BadFile{"wrong-type-fault.toml", "3:26: faults[1]", "expected a fault SPEC string, got an integer"}),
     [](const auto& param_info) {
@@ -109,8 +109,8 @@ mass_handover = true
   EXPECT_TRUE(tools::flight_config(differs).mass_handover);
 }
 
-// The offline training's cut and packing (docs/timing.md) reach the bank; unset, the paper's
-// coarse cut stays.
+// The offline training's cut and packing (docs/timing.md) reach the bank; unset, the default
+// schedule (period) is flown.
 TEST(ScenarioFile, TimingFilesSetTheTrainingSchedule) {
   const tools::ScenarioFile f = tools::load_scenario_file(kScenarios + "timing/payload-step-packed.toml");
   const estimation::BankConfig b = tools::flight_config(f.scenario).estimators;
@@ -122,11 +122,19 @@ TEST(ScenarioFile, TimingFilesSetTheTrainingSchedule) {
   const tools::ScenarioFile fine = tools::load_scenario_file(kScenarios + "timing/payload-step-fine.toml");
   EXPECT_EQ(tools::flight_config(fine.scenario).estimators.batch_units_per_tick, 1);
   EXPECT_EQ(tools::flight_config(fine.scenario).estimators.batch_schedule.tick_budget, 0);
+  // The paper's files fly the default, the period schedule; the coarse one is a key away.
   const tools::ScenarioFile paper = tools::load_scenario_file(kScenarios + "paper/2-payload-step.toml");
   const estimation::BankConfig d = tools::flight_config(paper.scenario).estimators;
-  EXPECT_FALSE(d.batch_schedule.fine());
-  EXPECT_EQ(d.batch_units_per_tick, 4);
-  EXPECT_EQ(d.online_trials_per_tick, 0);
+  EXPECT_EQ(d.batch_schedule.accumulate_rows, 4);
+  EXPECT_EQ(d.batch_schedule.trial_rows, 10);
+  EXPECT_EQ(d.batch_schedule.factor_macs, 10000);
+  EXPECT_EQ(d.batch_schedule.tick_budget, 2300000);
+  EXPECT_EQ(d.online_trials_per_tick, 9);
+  const tools::ScenarioFile coarse = tools::load_scenario_file(kScenarios + "timing/payload-step-coarse.toml");
+  const estimation::BankConfig c = tools::flight_config(coarse.scenario).estimators;
+  EXPECT_FALSE(c.batch_schedule.fine());
+  EXPECT_EQ(c.batch_units_per_tick, 4);
+  EXPECT_EQ(c.online_trials_per_tick, 0);
 }
 
 TEST(ScenarioFile, MissingFileIsAnError) {

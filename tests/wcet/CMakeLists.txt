@@ -18,7 +18,7 @@ add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;12650" "oracle;12650" "dob;13750" "rls;13950" "neuro;6300000")
+foreach(cfg IN ITEMS "nominal;12650" "oracle;12650" "dob;13750" "rls;13950")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}
@@ -26,13 +26,27 @@ foreach(cfg IN ITEMS "nominal;12650" "oracle;12650" "dob;13750" "rls;13950" "neu
   set_tests_properties(wcet.budget_${est} PROPERTIES LABELS "wcet;image" TIMEOUT 600
     FIXTURES_REQUIRED wcet_image)
 endforeach()
+# The default (no schedule flag: the period schedule, estimation/schedule.hpp), as a user runs
+# it: `windhover-wcet --target cortex-m7 --json`. Its worst period (the tick, its online learning
+# and the training units) within half of Ts at 480 MHz, 2 400 000 instructions, every command
+# within 48 000 (100 us), and the networks trained in the stream (so the bound is not idle's).
+add_test(NAME wcet.default_fits_the_period
+  COMMAND ${WCET_CHECK} default $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} 2400000 48000)
+set_tests_properties(wcet.default_fits_the_period PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)
+# The coarse schedule (4 whole-batch units per tick, the factorisation in one), still
+# selectable: far above the period (docs/timing.md says why).
+add_test(NAME wcet.budget_neuro_coarse
+  COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 6300000 --schedule coarse)
+set_tests_properties(wcet.budget_neuro_coarse PROPERTIES LABELS "wcet;image" TIMEOUT 600
+  FIXTURES_REQUIRED wcet_image)
 # The fine cut (docs/timing.md): the offline training in 4-row accumulate units, 10-row trial
 # units, 20 000 multiply-adds of LDL' per unit, one unit per tick, at most 9 online mu trials per
 # tick. Its networks are ready only after 20-55 s, so the stream is two 60 s episodes (plain,
 # stuck); the budget is the 480 000-instruction target (measured worst 470 652).
 add_test(NAME wcet.budget_neuro_fine
   COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 480000
-          --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 20000 --batch-units 1
+          --schedule coarse --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 20000 --batch-units 1
           --online-trials 9 --duration 60 --ticks 12000 --episodes plain,stuck)
 set_tests_properties(wcet.budget_neuro_fine PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
@@ -54,18 +68,6 @@ set_tests_properties(wcet.budget_neuro_packed PROPERTIES LABELS "wcet;image" TIM
 add_test(NAME wcet.latency_neuro
   COMMAND ${WCET_CHECK} latency $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 24600)
 set_tests_properties(wcet.latency_neuro PROPERTIES LABELS "wcet;image" TIMEOUT 600
-  FIXTURES_REQUIRED wcet_image)
-# The period schedule: the packed fine cut with 2 300 000 counted instructions per period (the
-# period's whole work: the tick, its online learning and the training units), which keeps the
-# payload-step table within the neuro bounds (tests/functional/test_neuro.cpp). Every tick must
-# stay within the counted budget on the image (measured worst 2 184 395), and every command within
-# the latency budget.
-add_test(NAME wcet.budget_neuro_period
-  COMMAND ${WCET_CHECK} budget $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 2300000
-          --latency-budget 24600
-          --batch-rows 4 --batch-trial-rows 10 --batch-factor-macs 10000 --batch-tick-budget 2300000
-          --online-trials 9 --duration 30 --ticks 6000 --episodes plain,stuck)
-set_tests_properties(wcet.budget_neuro_period PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
 # The floating-point contract (docs/floating-point.md): every rotor command of the image's 4 500
 # ticks equal to the host recording's, bit for bit.

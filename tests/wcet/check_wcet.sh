@@ -51,6 +51,24 @@ PY
   latency)
     image="$3"; estimator="$4"; budget="$5"; shift 5
     "$wcet" --target cortex-m7 --image "$image" --estimator "$estimator" --latency-budget "$budget" "$@" ;;
+  default)
+    # windhover-wcet --target cortex-m7 --json with no schedule flag: the worst period and the
+    # worst command latency within the bounds, the training stages run in the stream.
+    image="$3"; period_max="$4"; latency_max="$5"
+    out="$("$wcet" --target cortex-m7 --image "$image" --json)"
+    python3 - "$out" "$period_max" "$latency_max" <<'PY'
+import json, sys
+j = json.loads(sys.argv[1])
+period_max, latency_max = float(sys.argv[2]), float(sys.argv[3])
+worst, latency = j["max_instructions"], j["command_latency"]["max_instructions"]
+print(f"worst period {worst:.0f} instructions (tick {j['worst_tick']}: {j['worst_phase']}), "
+      f"worst command latency {latency:.0f}, over {j['ticks']} ticks")
+for stage in ("train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
+    assert j["stages"][stage]["ticks"] > 0, f"{stage} never ran: the bound would be an idle one"
+assert worst <= period_max, f"worst period {worst:.0f} > {period_max:.0f}"
+assert latency <= latency_max, f"worst command latency {latency:.0f} > {latency_max:.0f}"
+PY
+    ;;
   commands)
     image="$3"
     out="$("$wcet" --target cortex-m7 --image "$image")"

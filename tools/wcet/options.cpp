@@ -37,7 +37,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   flags.estimator = "neuro";
   flags.wind = "step";
   std::string episodes = "plain,stuck,reset";
-  WorkSchedule& sched = o.sched;
+  WorkSchedule sched;  // the flags' values; only the flags given override the scenario's schedule
 
   add_scenario_flags(app, flags);
   app.add_option("--target", o.target, "host (monotonic clock) or cortex-m7 (the image in QEMU -icount)")
@@ -70,7 +70,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
       ->transform(whole_number(0, 10'000'000));
   for (const char* flag : {"--histogram", "--stream-out"}) app.get_option(flag)->check(file_name());
   app.add_option("--batch-units", sched.batch_units_per_tick,
-                 "offline training units per tick (0: the bank's default, 4)")
+                 "offline training units per tick, without packing (0: the bank's default, 4); overrides --schedule's")
       ->transform(int_range(0, 1000));
   app.add_option("--batch-rows", sched.batch.accumulate_rows,
                  "rows per accumulate unit, 1..50, row by row (0: 50 rows, one blocked update)")
@@ -92,12 +92,25 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   CliParse p = parse_cli(app, argc, argv);
   if (!p.run) return p;
 
-  if (sched.batch.tick_budget > 0 && (sched.batch.accumulate_rows == 0 || sched.batch.trial_rows == 0 ||
-                                      sched.batch.factor_macs == 0)) {
-    return cli_error(2, "windhover-wcet: --batch-tick-budget needs --batch-rows, --batch-trial-rows and "
-                        "--batch-factor-macs (the units it packs)");
-  }
   o.scenario = to_scenario(flags);
+  // The scenario's schedule (--schedule, a scenario file's keys; default: period), then each
+  // --batch-* / --online-trials flag given.
+  const estimation::BankConfig bank = flight_config(o.scenario).estimators;
+  o.sched.batch_units_per_tick = bank.batch_units_per_tick;
+  o.sched.batch = bank.batch_schedule;
+  o.sched.online_trials_per_tick = bank.online_trials_per_tick;
+  const auto given = [&app](const char* flag) { return app.get_option(flag)->count() > 0; };
+  if (given("--batch-units")) o.sched.batch_units_per_tick = sched.batch_units_per_tick;
+  if (given("--batch-rows")) o.sched.batch.accumulate_rows = sched.batch.accumulate_rows;
+  if (given("--batch-trial-rows")) o.sched.batch.trial_rows = sched.batch.trial_rows;
+  if (given("--batch-factor-macs")) o.sched.batch.factor_macs = sched.batch.factor_macs;
+  if (given("--batch-tick-budget")) o.sched.batch.tick_budget = sched.batch.tick_budget;
+  if (given("--online-trials")) o.sched.online_trials_per_tick = sched.online_trials_per_tick;
+  const nn::BatchSchedule& b = o.sched.batch;
+  if (b.tick_budget > 0 && (b.accumulate_rows == 0 || b.trial_rows == 0 || b.factor_macs == 0)) {
+    return cli_error(2, "windhover-wcet: --batch-tick-budget needs --batch-rows, --batch-trial-rows and "
+                        "--batch-factor-macs (the units it packs; --schedule coarse has none)");
+  }
   o.scenario_path = flags.scenario_file;
   o.cycle.clear();
   std::size_t pos = 0;

@@ -22,6 +22,28 @@ TEST(ImageConfig, AppliesEveryKey) {
   EXPECT_EQ(cfg.vehicle.mass_kg, windhover::Real(1.5));
 }
 
+// The learning's schedule: by name (the default is period), then field by field.
+TEST(ImageConfig, CarriesTheLearningSchedule) {
+  namespace est = windhover::estimation;
+  FlightConfig cfg;
+  EXPECT_EQ(cfg.estimators.batch_schedule.tick_budget, est::kPeriodTickBudget);
+  std::string_view bad;
+  ASSERT_EQ(wb::apply_command_line("fw schedule=coarse mass_handover=1", cfg, bad), wb::ConfigStatus::kOk);
+  EXPECT_FALSE(cfg.estimators.batch_schedule.fine());
+  EXPECT_EQ(cfg.estimators.online_trials_per_tick, 0);
+  EXPECT_TRUE(cfg.mass_handover);
+  ASSERT_EQ(wb::apply_command_line("fw batch_units=2 batch_rows=5 batch_trial_rows=7 batch_factor_macs=9000 "
+                                   "batch_tick_budget=1200000 online_trials=3",
+                                   cfg, bad),
+            wb::ConfigStatus::kOk);
+  EXPECT_EQ(cfg.estimators.batch_units_per_tick, 2);
+  EXPECT_EQ(cfg.estimators.batch_schedule.accumulate_rows, 5);
+  EXPECT_EQ(cfg.estimators.batch_schedule.trial_rows, 7);
+  EXPECT_EQ(cfg.estimators.batch_schedule.factor_macs, 9000);
+  EXPECT_EQ(cfg.estimators.batch_schedule.tick_budget, 1200000);
+  EXPECT_EQ(cfg.estimators.online_trials_per_tick, 3);
+}
+
 TEST(ImageConfig, CarriesDoublesBitExactly) {
   const double v = 3.13e-5;
   std::uint64_t bits = 0;
@@ -36,7 +58,8 @@ TEST(ImageConfig, CarriesDoublesBitExactly) {
 TEST(ImageConfig, RefusesBadTokensAndNamesThem) {
   const char* lines[] = {"fw estimator=psychic", "fw seed=-1", "fw seed=12x", "fw mass=1.5",
                          "fw mass=3FF800000000000", "fw reversible=2", "fw colour=blue",
-                         "fw trajectory"};
+                         "fw trajectory", "fw schedule=fast", "fw batch_rows=51", "fw mass_handover=yes",
+                         "fw online_trials=x"};
   for (const char* line : lines) {
     FlightConfig cfg;
     const FlightConfig before = cfg;

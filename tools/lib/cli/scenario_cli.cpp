@@ -61,9 +61,18 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                  "not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  std::string schedules;
+  for (const estimation::ScheduleInfo& s : estimation::kSchedules) {
+    schedules += (schedules.empty() ? "" : "; ") + std::string(s.name) + ": " + std::string(s.summary);
+  }
+  app.add_option("--schedule", f.schedule,
+                 "how the neural estimators' learning is cut into each period's work: " + schedules +
+                     "; docs/timing.md")
+      ->check(CLI::IsMember(names_of(estimation::kScheduleNames)))
+      ->capture_default_str();
   add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
-                           "--mass-handover", "--fault"}) {
+                           "--mass-handover", "--schedule", "--fault"}) {
     f.options[flag] = app.get_option(flag);
   }
   add_plant_flags(app, f.plant_scale);
@@ -105,6 +114,7 @@ Scenario to_scenario(const ScenarioFlags& f) {
   if (given("--seed")) sc.seed = f.seed;
   if (given("--duration")) sc.duration_s = f.duration_s;
   if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
+  if (given("--schedule")) sc.estimator_settings.schedule = estimation::schedule_from_name(f.schedule);
   if (given("--fault")) {
     sc.faults = to_fault_specs(f.faults);
   }

@@ -25,6 +25,7 @@ struct ScenarioFlags {
   std::uint64_t seed = 1;
   double duration_s = 15.0;
   std::string mass_handover = "off";
+  std::string schedule{estimation::kDefaultSchedule.name};
   std::string scenario_file;            ///< --scenario FILE (docs/scenario-format.md)
   std::optional<Scenario> from_file{};  ///< the file's flight, read while parsing the flags
   /// To tell given flags from defaults: options of the CLI::App given to add_scenario_flags,
@@ -38,7 +39,8 @@ struct ScenarioFlags {
 /// --plant-arm-scale: factors on the true plant's airframe (default 1: the believed vehicle's).
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
 
-/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration --fault and
+/// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration
+/// --mass-handover --schedule --fault and
 /// the plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
 /// exits non-zero). A bad scenario file is reported the same way, naming the file, line and key.
 void add_scenario_flags(CLI::App& app, ScenarioFlags& flags);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "firmware/estimation/mode.hpp"
+#include "firmware/estimation/schedule.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/wind_profile.hpp"
@@ -24,6 +25,10 @@ std::string trace_header(const Scenario& sc) {
   s += std::string(" esc=") + (sc.vehicle.reversible_rotors ? "reversible" : "forward-only");
   s += " seed=" + std::to_string(sc.seed);
   s += std::string(" duration=") + duration;
+  s += std::string(" mass-handover=") + (sc.estimator_settings.mass_handover ? "on" : "off");
+  // The schedule's name; a scenario file's own cut keys are not recorded (docs/replay.md).
+  s += " schedule=" +
+       std::string(estimation::name(sc.estimator_settings.schedule.value_or(estimation::kDefaultSchedule.schedule)));
   return s;
 }
 
@@ -37,11 +42,16 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
     if (tag != kTraceHeaderTag) continue;
     found = true;
     words >> version;
-    if (version != kTraceHeaderVersion) {
-      error = "trace header version '" + version + "' is not " + std::string(kTraceHeaderVersion);
+    if (version != kTraceHeaderVersion && version != kTraceHeaderVersion1) {
+      error = "trace header version '" + version + "' is not " + std::string(kTraceHeaderVersion) + " (or " +
+              std::string(kTraceHeaderVersion1) + ")";
       return false;
     }
     ScenarioFlags f = flags;
+    if (version == kTraceHeaderVersion1) {  // what a v1 trace was recorded under
+      f.schedule = estimation::name(estimation::Schedule::kCoarse);
+      f.mass_handover = "off";
+    }
     std::string kv;
     while (words >> kv) {
       const auto eq = kv.find('=');
@@ -78,6 +88,12 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
         } catch (...) {
           ok = false;
         }
+      } else if (key == "mass-handover" && version != kTraceHeaderVersion1) {
+        ok = value == "on" || value == "off";
+        f.mass_handover = value;
+      } else if (key == "schedule" && version != kTraceHeaderVersion1) {
+        ok = estimation::schedule_from_name(value).has_value();
+        f.schedule = value;
       } else {
         error = "trace header key '" + key + "' is unknown";
         return false;

@@ -1,10 +1,13 @@
 // The scenario header of a windhover trace: one comment line that `windhover-sim --trace`
 // writes first, so a trace says which firmware configuration produced its commands.
 //
-//   # windhover-trace v1 trajectory=helical-lemniscate payload=step wind=none estimator=nominal esc=reversible seed=1 duration=15
+//   # windhover-trace v2 trajectory=helical-lemniscate payload=step wind=none estimator=nominal esc=reversible seed=1 duration=15 mass-handover=off schedule=period
+//
+// v1 headers (before the learning's schedule and the mass hand-over were recorded) are read as
+// what they were written under: schedule=coarse, mass-handover=off.
 //
 // canplayer skips it (every line not starting with '(' is a comment to canplayer, if shorter
-// than its 400-byte buffer; this one is about 130). python-can 4.1's reader does not skip
+// than its 400-byte buffer; this one is about 170). python-can 4.1's reader does not skip
 // comments: strip them first (`grep -v '^#'`).
 #pragma once
 
@@ -18,7 +21,8 @@
 namespace windhover::tools {
 
 inline constexpr std::string_view kTraceHeaderTag = "windhover-trace";
-inline constexpr std::string_view kTraceHeaderVersion = "v1";
+inline constexpr std::string_view kTraceHeaderVersion = "v2";
+inline constexpr std::string_view kTraceHeaderVersion1 = "v1";
 
 /// The header text (without "# "), for CandumpWriter::write_comment.
 std::string trace_header(const Scenario& scenario);

@@ -47,6 +47,21 @@ std::vector<std::string> image_args(const app::FlightConfig& cfg) {
   for (const board::VehicleField& f : board::kVehicleFields) {
     a.push_back(std::string(f.key) + "=" + hex_bits(static_cast<double>(cfg.vehicle.*f.member)));
   }
+  a.push_back(std::string("mass_handover=") + (cfg.mass_handover ? "1" : "0"));
+  // The learning's schedule field by field, so any scenario's cut reaches the image exactly.
+  const estimation::BankConfig& b = cfg.estimators;
+  for (const board::ScheduleField& f : board::kScheduleFields) {
+    long v = 0;
+    switch (f.field) {
+      case board::ScheduleField::kUnits: v = b.batch_units_per_tick; break;
+      case board::ScheduleField::kRows: v = b.batch_schedule.accumulate_rows; break;
+      case board::ScheduleField::kTrialRows: v = b.batch_schedule.trial_rows; break;
+      case board::ScheduleField::kFactorMacs: v = b.batch_schedule.factor_macs; break;
+      case board::ScheduleField::kTickBudget: v = b.batch_schedule.tick_budget; break;
+      case board::ScheduleField::kOnlineTrials: v = b.online_trials_per_tick; break;
+    }
+    a.push_back(std::string(f.key) + "=" + std::to_string(v));
+  }
   return a;
 }
 

@@ -25,6 +25,7 @@ app::FlightConfig flight_config(const Scenario& sc) {
   b.dist_step_mps2 = es.dist_step_mps2.value_or(b.dist_step_mps2);
   fcfg.mass_handover = es.mass_handover;
   b.collect_ticks = es.collect_ticks.value_or(b.collect_ticks);
+  if (es.schedule) estimation::apply_schedule(b, *es.schedule);
   b.batch_units_per_tick = es.batch_units_per_tick.value_or(b.batch_units_per_tick);
   b.batch_schedule.accumulate_rows = es.batch_rows.value_or(b.batch_schedule.accumulate_rows);
   b.batch_schedule.trial_rows = es.batch_trial_rows.value_or(b.batch_schedule.trial_rows);

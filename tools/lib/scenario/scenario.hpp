@@ -12,6 +12,7 @@
 #include "firmware/app/flight_config.hpp"
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/mode.hpp"
+#include "firmware/estimation/schedule.hpp"
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/airframe.hpp"
 #include "sitl/fault_spec.hpp"
@@ -27,9 +28,10 @@ struct EstimatorSettings {
   std::optional<double> mass_min_kg, mass_max_kg, mass_step_kg;
   std::optional<double> dist_max_mps2, dist_step_mps2;
   std::optional<int> collect_ticks, batch_units_per_tick;
-  /// The offline training's cut and packing, and the shared online trial bound
-  /// (nn::BatchSchedule, BankConfig::online_trials_per_tick; docs/timing.md). Unset: the paper's
-  /// coarse cut.
+  /// The learning's schedule (estimation/schedule.hpp; unset: the default, period), then the
+  /// offline training's cut and packing and the shared online trial bound, each overriding the
+  /// schedule's own (nn::BatchSchedule, BankConfig::online_trials_per_tick; docs/timing.md).
+  std::optional<estimation::Schedule> schedule;
   std::optional<int> batch_rows, batch_trial_rows, batch_factor_macs, online_trials_per_tick;
   std::optional<long> batch_tick_budget;
   bool mass_handover = false;  ///< app::FlightConfig::mass_handover

@@ -406,8 +406,15 @@ void read_estimator(Reader& r, Scenario& sc) {
   if (auto v = r.integer("batch_tick_budget", 1, 100000000)) e.batch_tick_budget = static_cast<long>(*v);
   if (auto v = r.integer("online_trials_per_tick", 1, 100)) e.online_trials_per_tick = static_cast<int>(*v);
   if (auto v = r.boolean("mass_handover")) e.mass_handover = *v;
-  if (e.batch_tick_budget && !(e.batch_rows && e.batch_trial_rows && e.batch_factor_macs)) {
-    r.fail("batch_tick_budget", "needs batch_rows, batch_trial_rows and batch_factor_macs (the units it packs)");
+  if (auto s = r.choice("schedule", names_of(estimation::kScheduleNames))) {
+    e.schedule = *estimation::schedule_from_name(*s);
+  }
+  // Packing needs the fine cut's units: the schedule's own, or the file's.
+  const nn::BatchSchedule base = estimation::schedule_info(e.schedule.value_or(estimation::kDefaultSchedule.schedule)).batch;
+  const bool units = e.batch_rows.value_or(base.accumulate_rows) > 0 && e.batch_trial_rows.value_or(base.trial_rows) > 0 &&
+                     e.batch_factor_macs.value_or(base.factor_macs) > 0;
+  if (e.batch_tick_budget && !units) {
+    r.fail("batch_tick_budget", "needs batch_rows, batch_trial_rows and batch_factor_macs (the units it packs; the coarse schedule has none)");
   }
   if (e.mass_min_kg && e.mass_max_kg && *e.mass_min_kg > *e.mass_max_kg) {
     r.fail("mass_min_kg", "must not exceed mass_max_kg");

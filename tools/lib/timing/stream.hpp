@@ -31,11 +31,12 @@ enum class Episode : std::uint8_t { kPlain, kStuck, kReset };
 std::string_view name(Episode e) noexcept;
 
 /// The estimators' work schedule (estimation::BankConfig), given to every flight task of the
-/// stream on the host and in the image. 0 keeps the bank's default.
+/// stream on the host and in the image. Default: the default schedule (estimation/schedule.hpp);
+/// batch_units_per_tick 0 keeps the bank's default.
 struct WorkSchedule {
   int batch_units_per_tick = 0;
-  nn::BatchSchedule batch{};
-  int online_trials_per_tick = 0;
+  nn::BatchSchedule batch = estimation::kDefaultSchedule.batch;
+  int online_trials_per_tick = estimation::kDefaultSchedule.online_trials_per_tick;
   void apply(estimation::BankConfig& b) const noexcept {
     if (batch_units_per_tick > 0) b.batch_units_per_tick = batch_units_per_tick;
     b.batch_schedule = batch;
