@@ -64,7 +64,8 @@ expect 2 "need --estimator neuro" "$sim" --estimator oracle --save-weights "$dir
 expect 2 "network is not trained at the end of the flight" \
   "$sim" --estimator neuro --duration 1 --save-weights "$dir/s.json"
 [ -e "$dir/s.json" ] && fail "--save-weights wrote untrained networks"
-"$sim" --estimator neuro --duration 4 --save-weights "$dir/s.json" >/dev/null || fail "--save-weights failed"
+# (the period schedule trains the three networks by 4.6 s, docs/timing.md "Readiness")
+"$sim" --estimator neuro --duration 6 --save-weights "$dir/s.json" >/dev/null || fail "--save-weights failed"
 grep -qF '"tool": "windhover-sim"' "$dir/s.json" || fail "--save-weights file lacks its provenance"
 "$sim" --estimator neuro --duration 1 --weights "$dir/s.json" >/dev/null || fail "--weights of a --save-weights file failed"
 
