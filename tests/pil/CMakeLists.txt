@@ -6,7 +6,7 @@ add_test(NAME pil.default_scenario_matches_sitl
           --estimator nominal --duration 15)
 set_tests_properties(pil.default_scenario_matches_sitl PROPERTIES LABELS "pil" TIMEOUT 300)
 
-# windhover-replay --target cortex-m7: a golden trace (3 s) replayed open loop through the
+# windhover-replay --target cortex-m7: a golden trace (3 s, neuro 5 s) replayed open loop through the
 # Cortex-M7 image in QEMU; every RawCommand as recorded and as the host replay sends it. And
 # one recorded command changed by one LSB: found at its tick, the image still equal to the host.
 # About 7 s (nominal), 14 s (neuro) and 3 s of QEMU.

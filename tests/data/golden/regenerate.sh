@@ -17,10 +17,11 @@ fly() {
   "$sim" "$@" --trace "$here/$name.log" --json > /dev/null
   echo "$name.log: $(head -n1 "$here/$name.log")"
 }
-# The three estimators, undisturbed (3 s: the neural networks train at 2 s, then learn online).
+# The three estimators, undisturbed (3 s; neuro 5 s: the networks collect for 2 s, and the
+# default period schedule trains them by 4.6 s, then they learn online).
 fly nominal --payload none --estimator nominal --duration 3
-fly neuro --payload none --estimator neuro --duration 3
+fly neuro --payload none --estimator neuro --duration 5
 fly oracle --payload none --estimator oracle --duration 3
 # The payload tripled at 4 s (34) and the wind step at 4 s, with the neural estimators.
-fly payload-step --payload step --estimator neuro --duration 4.5
-fly wind-step --payload none --wind step --estimator neuro --duration 4.5
+fly payload-step --payload step --estimator neuro --duration 6
+fly wind-step --payload none --wind step --estimator neuro --duration 6
