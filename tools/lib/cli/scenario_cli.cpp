@@ -65,10 +65,19 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                  "not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
+  std::string schedules;
+  for (const estimation::ScheduleInfo& s : estimation::kSchedules) {
+    schedules += (schedules.empty() ? "" : "; ") + std::string(s.name) + ": " + std::string(s.summary);
+  }
+  app.add_option("--schedule", f.schedule,
+                 "how the neural estimators' learning is cut into each period's work: " + schedules +
+                     "; docs/timing.md")
+      ->check(CLI::IsMember(names_of(estimation::kScheduleNames)))
+      ->capture_default_str();
   add_sensors_flag(app, f.sensors);
   add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
-                           "--mass-handover", "--sensors", "--fault"}) {
+                           "--mass-handover", "--schedule", "--sensors", "--fault"}) {
     f.options[flag] = app.get_option(flag);
   }
   add_plant_flags(app, f.plant_scale);
@@ -130,6 +139,7 @@ Scenario to_scenario(const ScenarioFlags& f) {
     const sitl::SensorProfile p = sitl::sensor_profile_from_name(f.sensors).value_or(sc.sensors.profile);
     if (!f.from_file || p != sc.sensors.profile) sc.sensors = sitl::sensor_profile_params(p);
   }
+  if (given("--schedule")) sc.estimator_settings.schedule = estimation::schedule_from_name(f.schedule);
   if (given("--fault")) {
     sc.faults = to_fault_specs(f.faults);
   }
