@@ -60,6 +60,10 @@ std::uint32_t network_resets(const estimation::EstimatorSlot& slot) noexcept {
 FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
     : cfg_(config),
       port_(port),
+      // A lost frame costs its own signals for one period, not the snapshot (the hold rule:
+      // docs/can-protocol.md, "Frames lost from a snapshot").
+      sensors_(2, can::FrameSetReceiver::kDefaultMaxSetSpan_us,
+               can::SignalHold{static_cast<double>(control::kTs_s)}),
       estimator_(config.estimator, bank_config(config), dob_config(config)),
       guard_(config.failsafe, static_cast<double>(control::kTs_s)),
       pid_x_(config.gains.x, control::kTs_s),
@@ -131,7 +135,8 @@ void FlightTask::step() noexcept {
   // The command is out: now the estimators learn the period (online LM, offline training
   // units). Nothing the command depended on changes, so the command's latency is the tick up
   // to here (docs/timing.md, "Learning after the command").
-  estimator_.learn();
+  // Above nominal the failsafe has stopped the learning: no offline units on held ticks either.
+  estimator_.learn(plan.level == safety::Level::kNominal);
   ++tick_;
   if (probe_ != nullptr) probe_->end_tick();
 }

@@ -151,18 +151,18 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   const bool closes_set = slot + 1 == count_;
   if (frame.len != kE2eFrameLen) {
     ++counters_.bad_dlc;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kBadDlc;
   }
   if (e2e_crc(kFrameSpecs[idx].id, frame.data) != frame.data[0]) {
     ++counters_.bad_crc;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kBadCrc;
   }
   const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0Fu);
   if (counter >= AliveCounter::kModulus || (frame.data[1] & kReservedMask) != 0) {
     ++counters_.malformed;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kMalformed;
   }
   start_cycle_if_new(slot, counter, rx_us, timed);
@@ -175,7 +175,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
     default: break;
   }
   if (!accepted(r.status)) {
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return r.status;
   }
   ++counters_.ok;
@@ -190,8 +190,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   }
   set_mask_ = static_cast<std::uint16_t>(set_mask_ | (1u << slot));
   if (closes_set) {
-    const auto full = static_cast<std::uint16_t>((1u << count_) - 1u);
-    if (set_mask_ == full) {
+    if (full_set(set_mask_)) {
       if (has_pending_) ++counters_.overwritten;
       Snapshot snap;
       for (std::size_t i = 0; i < count_; ++i) {
@@ -201,9 +200,12 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
                                                        slot_flag_bits(slots_[i].flags, i));
       }
       snap.counter = counter;
+      snap.fresh_mask = set_mask_;
       pending_ = snap;
       has_pending_ = true;
       ++counters_.snapshots;
+    } else if (partial_) {
+      deliver_partial_set();
     } else {
       ++counters_.incomplete_snapshot;
     }
@@ -212,22 +214,62 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   return r.status;
 }
 
+void FrameSetReceiver::deliver_partial_set() noexcept {
+  if (set_mask_ == 0) return;
+  ++counters_.incomplete_snapshot;  // it did not complete, whatever the hold makes of it
+  // A set of the cycle delivered last (its remaining frames, after take() closed it early)
+  // is nothing new.
+  if (!(have_taken_ && set_counter_ == taken_counter_)) {
+    if (has_pending_) ++counters_.overwritten;
+    Snapshot snap;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if ((set_mask_ & (1u << i)) == 0) continue;
+      snap.raw_a[i] = slots_[i].raw_a;
+      snap.raw_b[i] = slots_[i].raw_b;
+      snap.clipped_mask = static_cast<std::uint16_t>(snap.clipped_mask |
+                                                     slot_flag_bits(slots_[i].flags, i));
+    }
+    snap.counter = set_counter_;
+    snap.fresh_mask = set_mask_;
+    pending_ = snap;
+    has_pending_ = true;
+  }
+  set_mask_ = 0;
+}
+
+void FrameSetReceiver::close_without_frame() noexcept {
+  // The closing frame came but was refused: with partial delivery the set is what it has (the
+  // refused frame counts as lost), else it cannot complete.
+  if (partial_) {
+    deliver_partial_set();
+  } else {
+    abandon_partial_set();
+  }
+}
+
 void FrameSetReceiver::abandon_partial_set() noexcept {
   if (set_mask_ != 0) ++counters_.incomplete_snapshot;
   set_mask_ = 0;
 }
 
 bool FrameSetReceiver::take_snapshot(Snapshot& out) noexcept {
+  // Partial delivery: a set still open now (its closing frame lost) is what this cycle gave.
+  if (partial_ && !has_pending_) deliver_partial_set();
   if (!has_pending_) return false;
   out = pending_;
   has_pending_ = false;
+  have_taken_ = true;
+  taken_counter_ = out.counter;
   return true;
 }
 
 // ---- SensorReceiver / TruthReceiver -------------------------------------------------------------
 
-SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us) noexcept
-    : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us) {}
+SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us,
+                               SignalHold hold) noexcept
+    : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us), hold_(hold) {
+  set_partial_delivery(hold_.ts_s > 0.0);
+}
 
 bool SensorReceiver::take(SensorSample& out) noexcept {
   std::uint16_t ignored = 0;
@@ -235,6 +277,7 @@ bool SensorReceiver::take(SensorSample& out) noexcept {
 }
 
 bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexcept {
+  ++takes_since_delivery_;
   Snapshot snap;
   if (!take_snapshot(snap)) return false;
   const auto a = [&](std::size_t i) { return decode_signed24(snap.raw_a[i], kFrameSpecs[i].a.scale); };
@@ -246,8 +289,67 @@ bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexce
   s.att_rad = {a(5), b(5), b(4)};
   s.rate_radps = {a(6), b(6), a(7)};
   s.tick = snap.raw_b[7] & kMask24;
+  if (!full_set(snap.fresh_mask) && !hold_missing(snap, s)) {
+    ++mutable_counters().held_too_old;
+    return false;
+  }
+  if (full_set(snap.fresh_mask)) {
+    age_ = {};
+  } else {
+    ++mutable_counters().partial_snapshots;
+  }
+  s.fresh_frames = static_cast<std::uint8_t>(snap.fresh_mask & kAllSensorFrames);
+  last_ = s;
+  last_counter_ = snap.counter;
+  have_last_ = true;
+  takes_since_delivery_ = 0;
   out = s;
   clipped_mask = snap.clipped_mask;
+  return true;
+}
+
+bool SensorReceiver::hold_missing(const Snapshot& snap, SensorSample& s) noexcept {
+  // A held value must be of the cycle right before this one, delivered by the previous take().
+  if (!have_last_ || takes_since_delivery_ != 1) return false;
+  const std::uint32_t cycles =
+      (static_cast<std::uint32_t>(snap.counter) + AliveCounter::kModulus - last_counter_) %
+      AliveCounter::kModulus;
+  if (cycles == 0) return false;
+  std::array<std::uint32_t, kSensorFrameCount> age{};
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    if ((snap.fresh_mask & (1u << i)) != 0) continue;
+    age[i] = age_[i] + cycles;
+    if (age[i] > SignalHold::kMaxAgeCycles) return false;
+  }
+  const auto missing = [&](std::size_t frame) { return (snap.fresh_mask & (1u << frame)) == 0; };
+  const double ts = hold_.ts_s;
+  const SensorSample& p = last_;
+  // Accelerations and rates: held (the sensor's mean over a period changes slowly against the
+  // one period it is carried).
+  if (missing(3)) { s.acc_mps2[0] = p.acc_mps2[0]; s.acc_mps2[1] = p.acc_mps2[1]; }
+  if (missing(4)) s.acc_mps2[2] = p.acc_mps2[2];
+  if (missing(6)) { s.rate_radps[0] = p.rate_radps[0]; s.rate_radps[1] = p.rate_radps[1]; }
+  if (missing(7)) s.rate_radps[2] = p.rate_radps[2];
+  // Velocities: integrated over the period with this period's (measured or held) acceleration.
+  if (missing(2)) {
+    s.vel_mps[0] = p.vel_mps[0] + s.acc_mps2[0] * ts;
+    s.vel_mps[1] = p.vel_mps[1] + s.acc_mps2[1] * ts;
+  }
+  if (missing(1)) s.vel_mps[2] = p.vel_mps[2] + s.acc_mps2[2] * ts;
+  // Positions and angles: the trapezoid of the last and this period's velocity (rate).
+  const auto trapezoid = [ts](double x, double d0, double d1) { return x + 0.5 * (d0 + d1) * ts; };
+  if (missing(0)) {
+    s.pos_m[0] = trapezoid(p.pos_m[0], p.vel_mps[0], s.vel_mps[0]);
+    s.pos_m[1] = trapezoid(p.pos_m[1], p.vel_mps[1], s.vel_mps[1]);
+  }
+  if (missing(1)) s.pos_m[2] = trapezoid(p.pos_m[2], p.vel_mps[2], s.vel_mps[2]);
+  if (missing(5)) {
+    s.att_rad[0] = trapezoid(p.att_rad[0], p.rate_radps[0], s.rate_radps[0]);
+    s.att_rad[1] = trapezoid(p.att_rad[1], p.rate_radps[1], s.rate_radps[1]);
+  }
+  if (missing(4)) s.att_rad[2] = trapezoid(p.att_rad[2], p.rate_radps[2], s.rate_radps[2]);
+  if (missing(7)) s.tick = (p.tick + cycles) % kTickModulus;
+  age_ = age;
   return true;
 }
 

@@ -28,6 +28,9 @@
 
 namespace windhover::can {
 
+/// Every frame of 0x100..0x107.
+inline constexpr std::uint8_t kAllSensorFrames = 0xFFu;
+
 struct SensorSample {
   std::array<double, 3> pos_m{};       ///< x, y, z [m]
   std::array<double, 3> vel_mps{};     ///< x, y, z [m/s]
@@ -35,6 +38,10 @@ struct SensorSample {
   std::array<double, 3> att_rad{};     ///< roll, pitch, yaw [rad]
   std::array<double, 3> rate_radps{};  ///< p, q, r [rad/s]
   std::uint32_t tick = 0;              ///< sample index; only its low 24 bits travel
+  /// Bit i: frame 0x100 + i arrived in this snapshot's cycle (its two signals are measured);
+  /// clear: its signals are last values carried one period by the receiver's hold rule
+  /// (SignalHold). Not on the wire; the encoders ignore it.
+  std::uint8_t fresh_frames = kAllSensorFrames;
 };
 
 struct TruthSample {
@@ -84,6 +91,12 @@ struct RxCounters {
   /// was partial.
   std::uint32_t incomplete_snapshot = 0;
   std::uint32_t snapshots = 0;            ///< complete sets [sets]
+  /// Sets delivered with some frames missing, their signals carried by the hold rule (only a
+  /// SensorReceiver with a SignalHold) [sets]; each also counts one incomplete_snapshot.
+  std::uint32_t partial_snapshots = 0;
+  /// Sets with frames missing that could not be delivered: a missing frame's last value older
+  /// than the hold bound, or no earlier set to hold from [sets].
+  std::uint32_t held_too_old = 0;
   std::uint32_t overwritten = 0;          ///< complete sets replaced before take() [sets]
   std::uint32_t sender_clipped = 0;       ///< clipped flags set in accepted frames [fields]
 };
@@ -126,12 +139,25 @@ class FrameSetReceiver {
     std::array<std::uint32_t, kMaxFrames> raw_b{};
     std::uint16_t clipped_mask = 0;  ///< bit 2*i: slot i signal A, bit 2*i+1: signal B
     std::uint8_t counter = 0;
+    std::uint16_t fresh_mask = 0;    ///< slots accepted in this set (all of them when complete)
   };
   bool take_snapshot(Snapshot& out) noexcept;
+  /// Partial delivery (SensorReceiver with a SignalHold): a set that closes with frames missing,
+  /// or is still open when take() comes, is delivered with the slots it has (fresh_mask) instead
+  /// of being dropped; a set of the counter value delivered last is never delivered again.
+  void set_partial_delivery(bool on) noexcept { partial_ = on; }
+  [[nodiscard]] bool full_set(std::uint16_t mask) const noexcept {
+    return mask == static_cast<std::uint16_t>((1u << count_) - 1u);
+  }
+  RxCounters& mutable_counters() noexcept { return counters_; }
 
  private:
   RxStatus on_frame(const hal::CanFrame& frame, std::uint64_t rx_us, bool timed) noexcept;
   void abandon_partial_set() noexcept;
+  /// The closing frame was refused (bad DLC, CRC, malformed, sequence).
+  void close_without_frame() noexcept;
+  /// Partial delivery: the open set becomes the pending one, with the slots it holds.
+  void deliver_partial_set() noexcept;
   /// Abandons the partial set when the frame for `slot` (counter, rx_us) cannot be of its cycle.
   void start_cycle_if_new(std::size_t slot, std::uint8_t counter, std::uint64_t rx_us,
                           bool timed) noexcept;
@@ -145,17 +171,50 @@ class FrameSetReceiver {
   std::uint16_t set_mask_ = 0;  ///< slots accepted with set_counter_ since the last close
   Snapshot pending_{};
   bool has_pending_ = false;
+  bool partial_ = false;
+  bool have_taken_ = false;
+  std::uint8_t taken_counter_ = 0;  ///< counter value of the last set take_snapshot() gave
   RxCounters counters_{};
+};
+
+/// The hold rule of a SensorReceiver (docs/can-protocol.md, "Frames lost from a snapshot"): a
+/// snapshot with frames missing is still delivered when every missing frame arrived in the
+/// previous cycle (its last value is one period old, the bound); its signals are then
+/// - accelerations (0x103, acc_z of 0x104) and rates (0x106, rate_r of 0x107): held;
+/// - velocities (0x102, vel_z of 0x101): the last value plus the acceleration times Ts;
+/// - positions (0x100, pos_z of 0x101) and angles (0x105, yaw of 0x104): the last value plus
+///   the mean of the last and the current velocity (rate) times Ts;
+/// - tick (0x107): the last tick plus one.
+/// Older than that, the snapshot is not delivered and the tick guard decides (predicted tick,
+/// failsafe). ts_s = 0: no hold, a snapshot with a frame missing is dropped whole.
+struct SignalHold {
+  double ts_s = 0.0;  ///< the sender's period (one cycle) [s]
+  static constexpr std::uint32_t kMaxAgeCycles = 1;  ///< a held value is at most one cycle old
 };
 
 class SensorReceiver : public FrameSetReceiver {
  public:
   explicit SensorReceiver(std::uint8_t max_delta = 2,
-                          std::uint64_t max_set_span_us = kDefaultMaxSetSpan_us) noexcept;
-  /// Yields the latest complete snapshot once; false when there is none new.
+                          std::uint64_t max_set_span_us = kDefaultMaxSetSpan_us,
+                          SignalHold hold = SignalHold{}) noexcept;
+  /// Yields the latest complete snapshot once; false when there is none new. With a hold
+  /// (SignalHold::ts_s > 0) also a snapshot with frames missing, completed by the hold rule
+  /// (out.fresh_frames says which frames came). Called once per control period: a held value
+  /// must come from the snapshot the previous call gave.
   /// clipped_mask: bit 2*i / 2*i+1 = signal A / B of frame 0x100 + i flagged by the sender.
   bool take(SensorSample& out) noexcept;
   bool take(SensorSample& out, std::uint16_t& clipped_mask) noexcept;
+
+ private:
+  /// Completes a partial snapshot from last_ by the hold rule; false if it cannot.
+  bool hold_missing(const Snapshot& snap, SensorSample& s) noexcept;
+
+  SignalHold hold_;
+  bool have_last_ = false;
+  SensorSample last_{};         ///< the last snapshot delivered
+  std::uint8_t last_counter_ = 0;
+  std::array<std::uint32_t, kSensorFrameCount> age_{};  ///< cycles since each frame last came
+  std::uint32_t takes_since_delivery_ = 0;  ///< take() calls since the last snapshot it gave
 };
 
 class TruthReceiver : public FrameSetReceiver {

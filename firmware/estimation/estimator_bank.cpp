@@ -97,6 +97,7 @@ bool EstimatorBank::load_weights(const EstimatorNet::Params& m, const EstimatorN
 BankEstimates EstimatorBank::hold() noexcept {
   learn();
   ++cnt_.held_ticks;
+  held_ = true;
   return last_;
 }
 
@@ -123,13 +124,25 @@ BankEstimates EstimatorBank::estimate(const PeriodData& p) noexcept {
   e.dist_y_ready = dist_y_.ready();
   pending_ = p;
   have_pending_ = true;
+  have_period_ = true;
   last_ = e;
   return e;
 }
 
-void EstimatorBank::learn() noexcept {
-  if (!have_pending_) return;
+void EstimatorBank::learn(bool offline_on_hold) noexcept {
+  if (!have_pending_) {
+    // A tick without a learning sample still advances an offline training under way: its data
+    // set is complete, and a training that waited for sample ticks would stall for as long as
+    // samples are scarce (frame loss), with the networks untrained.
+    if (held_ && offline_on_hold) schedule_batch(0);
+    // The networks' clock is control ticks from the first period on, with or without a sample:
+    // the collection lasts collect_ticks of flight (2 s), however many samples frame loss leaves.
+    if (held_ && have_period_) ++tick_;
+    held_ = false;
+    return;
+  }
   have_pending_ = false;
+  held_ = false;
   const PeriodData& p = pending_;
   // ... then teach the element of the period that just ended (Pseudocode 1).
   // With a shared trial budget, each network gets what the earlier ones left (at least one).

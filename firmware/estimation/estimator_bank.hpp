@@ -90,8 +90,9 @@ class EstimatorBank {
   /// so the split changes no result. An estimate() with a period still unlearnt learns it first.
   BankEstimates estimate(const PeriodData& period) noexcept;
   /// The second half of step(): the online LM iterations and the offline training units of
-  /// the period estimate() kept; nothing when none is kept.
-  void learn() noexcept;
+  /// the period estimate() kept. After hold() (no period) the offline training under way still
+  /// gets its units for the tick, unless offline_on_hold is false (the failsafe sheds learning).
+  void learn(bool offline_on_hold = true) noexcept;
   /// A tick without period data (a missed snapshot): the estimates are held.
   BankEstimates hold() noexcept;
 
@@ -125,6 +126,8 @@ class EstimatorBank {
   InputTaps taps_{};
   PeriodData pending_{};        ///< the period estimate() kept for learn()
   bool have_pending_ = false;
+  bool held_ = false;           ///< hold() this tick: learn() runs only offline units
+  bool have_period_ = false;    ///< a period has been given (tick_ counts every tick from then)
   std::uint32_t tick_ = 0;
   BankEstimates last_{};
   BankCounters cnt_{};

@@ -83,8 +83,10 @@ class EstimatorSlot {
     return {truth_.mass_kg, truth_.dist_x_mps2, truth_.dist_y_mps2};
   }
 
-  void learn() noexcept {
-    if (mode_ == Mode::kNeuro) bank_.learn();
+  /// offline_on_hold: a tick without period data still advances an offline training under
+  /// way (false: it does not, e.g. while the failsafe has stopped the learning).
+  void learn(bool offline_on_hold = true) noexcept {
+    if (mode_ == Mode::kNeuro) bank_.learn(offline_on_hold);
   }
 
   [[nodiscard]] Mode mode() const noexcept { return mode_; }

@@ -15,6 +15,17 @@ std::uint32_t tick_advance(std::uint32_t from, std::uint32_t to) noexcept {
   return (to - from) % can::kTickModulus;
 }
 
+/// The frames a period's learning sample measures at its end (mean acceleration over it, the
+/// attitude), and at its start (the attitude), as fresh_frames bits of 0x100 + i.
+constexpr std::uint8_t kFrameAccXy = 1u << 3;
+constexpr std::uint8_t kFrameAccZYaw = 1u << 4;
+constexpr std::uint8_t kFrameAttRp = 1u << 5;
+constexpr std::uint8_t kPeriodEndFrames = kFrameAccXy | kFrameAccZYaw | kFrameAttRp;
+
+bool measured(const can::SensorSample& s, std::uint8_t frames) noexcept {
+  return (s.fresh_frames & frames) == frames;
+}
+
 }  // namespace
 
 Reason TickGuard::classify(const can::RxCounters& rx) const noexcept {
@@ -26,6 +37,7 @@ Reason TickGuard::classify(const can::RxCounters& rx) const noexcept {
 
 void TickGuard::predict(can::SensorSample& s, std::uint32_t ticks) const noexcept {
   const double dt = ts_s_;
+  if (ticks > 0) s.fresh_frames = 0;  // nothing of a predicted state is measured
   for (std::uint32_t n = 0; n < ticks; ++n) {
     for (std::size_t i = 0; i < 3; ++i) {
       const double a = accel_cmd_[i] + accel_offset_[i];
@@ -78,10 +90,16 @@ TickPlan TickGuard::plan(std::uint64_t tick, const can::SensorSample* snapshot,
   if (usable) {
     const bool consecutive = have_observed_ && tick == observed_at_ + 1 &&
                              tick_advance(observed_.tick, snapshot->tick) == 1;
-    p.learn = late_by == 0 && consecutive && last_tick_fresh_ && last_tick_sent_;
+    // A learning sample is the period [t-1, t]: the command applied over it (sent at t-1), the
+    // attitude measured at t-1 (start) and the acceleration and attitude measured at t (end).
+    // Whether the command came from measured or held values does not matter to the sample; a
+    // value the receiver held or the guard predicted never enters it.
+    p.learn = late_by == 0 && consecutive && last_att_measured_ && last_tick_sent_ &&
+              measured(*snapshot, kPeriodEndFrames);
     p.rebase = !(late_by == 0 && consecutive && last_tick_fresh_);
     // The disturbance the observed period showed, if it was commanded from observed data.
-    if (consecutive && last_tick_fresh_ && last_tick_sent_) {
+    if (consecutive && last_tick_fresh_ && last_tick_sent_ &&
+        measured(*snapshot, kFrameAccXy | kFrameAccZYaw)) {
       for (std::size_t i = 0; i < 3; ++i) accel_offset_[i] = snapshot->acc_mps2[i] - accel_cmd_[i];
     }
     observed_ = *snapshot;
@@ -105,6 +123,7 @@ TickPlan TickGuard::plan(std::uint64_t tick, const can::SensorSample* snapshot,
     case Source::kNone: break;
   }
   last_tick_fresh_ = p.source == Source::kFresh;
+  last_att_measured_ = last_tick_fresh_ && measured(p.sample, kFrameAttRp);
   last_tick_sent_ = false;
   return p;
 }

@@ -1,8 +1,10 @@
 // What a control tick works from, decided before the control laws run (docs/failsafe.md):
 //
 // - fresh: the snapshot of this tick arrived (its sample tick advanced as far as the task's
-//   ticks did) and its values changed: used as is; the estimators may learn from the period
-//   that just ended if the previous tick was fresh too and commanded from it.
+//   ticks did) and its values changed: used as is (signals of frames lost from it carried one
+//   period by the receiver's hold rule); the estimators may learn from the period that just
+//   ended if its acceleration and attitude frames came now, the previous tick's attitude frame
+//   came then, and the previous tick's command was sent.
 // - late: a snapshot arrived but describes an earlier tick (it advanced less than the task's
 //   ticks did): its state is predicted forward by the ticks it is late.
 // - predicted: no usable snapshot (missing, stale, out of sequence, bad CRC, or frozen values):
@@ -31,7 +33,7 @@ enum class Source : std::uint8_t {
 struct TickPlan {
   Source source = Source::kNone;
   can::SensorSample sample{};  ///< the state to control from (fresh, or predicted)
-  bool learn = false;          ///< the period that just ended was observed and commanded
+  bool learn = false;          ///< the period that just ended was measured at both ends and commanded
   bool integrate = false;      ///< PID integrators may integrate this tick
   /// The sample does not directly follow the previous tick's observed one: the PIDs' derivative
   /// memory is to be rebuilt from the sample's rates.
@@ -84,6 +86,7 @@ class TickGuard {
   std::uint64_t observed_at_ = 0;    ///< task tick it was used at
   bool last_tick_fresh_ = false;     ///< the previous tick controlled from a fresh snapshot ...
   bool last_tick_sent_ = false;      ///< ... and its command reached the port
+  bool last_att_measured_ = false;   ///< the previous tick's attitude came in its own frame (0x105)
   bool last_finite_ = true;
   std::array<double, 3> accel_cmd_{};    ///< last rX, rY, rZ
   std::array<double, 3> ang_acc_cmd_{};  ///< last attitude acceleration commands
