@@ -222,6 +222,9 @@ BankCounters EstimatorBank::snapshot_counters() const noexcept {
   c.mass = mass_.counters();
   c.dist_x = dist_x_.counters();
   c.dist_y = dist_y_.counters();
+  c.mass_training = mass_.training_status();
+  c.dist_x_training = dist_x_.training_status();
+  c.dist_y_training = dist_y_.training_status();
   return c;
 }
 

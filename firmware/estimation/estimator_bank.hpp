@@ -37,6 +37,10 @@ struct BankCounters {
   EstimatorCounters dist_y{};
   std::uint32_t batch_units = 0;  ///< offline work units done
   std::uint32_t held_ticks = 0;   ///< ticks without period data (estimates held)
+  /// Where each network's training stands (snapshot_counters() fills them).
+  TrainingStatus mass_training{};
+  TrainingStatus dist_x_training{};
+  TrainingStatus dist_y_training{};
 };
 
 /// The tapped delay lines that make the three networks' inputs (physical units; the layout in

@@ -61,6 +61,16 @@ struct EstimatorCounters {
 
 enum class EstimatorPhase : std::uint8_t { kCollect, kAwaitBatch, kBatch, kOnline };
 
+/// Where an estimator's training stands (what a report says when a network never trained).
+struct TrainingStatus {
+  EstimatorPhase phase = EstimatorPhase::kCollect;
+  bool from_weights = false;   ///< started from loaded weights (no offline training needed)
+  int data_samples = 0;        ///< valid samples in the current offline data set
+  int min_samples = 0;         ///< the data set needs at least this many ...
+  int collected_ticks = 0;     ///< ... and collection has lasted this many ticks ...
+  int collect_ticks = 0;       ///< ... of this many
+};
+
 template <int In, int Hidden, int Window, int Dataset>
 class NeuralEstimator {
  public:
@@ -85,6 +95,7 @@ class NeuralEstimator {
     if (!w.allFinite()) return false;
     net_.params() = w;
     phase_ = EstimatorPhase::kOnline;
+    from_weights_ = true;
     return true;
   }
 
@@ -179,6 +190,18 @@ class NeuralEstimator {
   }
 
   [[nodiscard]] EstimatorPhase phase() const noexcept { return phase_; }
+  [[nodiscard]] TrainingStatus training_status() const noexcept {
+    TrainingStatus t;
+    t.phase = phase_;
+    t.from_weights = from_weights_;
+    t.data_samples = n_data_;
+    t.min_samples = cfg_.min_samples;
+    t.collected_ticks = phase_ == EstimatorPhase::kCollect && n_data_ > 0
+                            ? static_cast<int>(tick_ - collect_start_) + 1
+                            : 0;
+    t.collect_ticks = cfg_.collect_ticks;
+    return t;
+  }
   [[nodiscard]] bool ready() const noexcept { return phase_ == EstimatorPhase::kOnline; }
   [[nodiscard]] const EstimatorCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] const Net& net() const noexcept { return net_; }
@@ -219,6 +242,7 @@ class NeuralEstimator {
   std::uint32_t collect_start_ = 0;
   std::uint32_t resets_ = 0;
   EstimatorPhase phase_ = EstimatorPhase::kCollect;
+  bool from_weights_ = false;
   Real last_ = 0.0;
   EstimatorCounters cnt_{};
 };

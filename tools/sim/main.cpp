@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(r.fc.pitch_guarded),
                 static_cast<unsigned long long>(r.fc.saturated_rotors),
                 static_cast<unsigned long long>(r.esc_timeouts));
+    wt::print_estimator_training(stdout, sc, r);
   }
   if (!wt::stdout_ok("windhover-sim")) return 2;
   // The files appear under their names only now, each complete (output_file.hpp); if one of

@@ -6,6 +6,7 @@ windhover_test(windhover_can_tests
     test_esc_scaling.cpp
     test_e2e.cpp
     test_sensor_frames.cpp
+    test_signal_hold.cpp
     test_status_frame.cpp
     test_dbc.cpp
   LIBS windhover_can windhover_safety

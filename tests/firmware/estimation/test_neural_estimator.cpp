@@ -200,3 +200,48 @@ TEST(EstimatorBank, HoldsItsEstimatesWithoutPeriodData) {
 }
 
 }  // namespace
+
+// Frame loss: a sample every fourth tick only. The collection still lasts 2 s of flight and the
+// offline training goes on during the ticks without a sample, so all three networks train.
+TEST(EstimatorBank, TrainsWhenSamplesAreScarce) {
+  const auto fly = [](bool offline_on_hold, std::uint32_t& mass_ready_tick) {
+    EstimatorBank bank;
+    BankEstimates e;
+    mass_ready_tick = 0;
+    for (std::uint32_t k = 0; k < 800; ++k) {
+      if (k % 4 == 1) {
+        PeriodData p = hover(k < 400 ? 0.52 : 1.56, 0.01 * k);
+        p.mass_est_kg = e.mass_kg > 0 ? e.mass_kg : 0.52;
+        e = bank.estimate(p);
+        bank.learn();
+      } else {
+        e = bank.hold();
+        bank.learn(offline_on_hold);
+      }
+      if (e.mass_ready && mass_ready_tick == 0) mass_ready_tick = k;
+      if (k == 150) {
+        const TrainingStatus t = bank.snapshot_counters().mass_training;
+        EXPECT_EQ(t.phase, EstimatorPhase::kCollect);
+        EXPECT_EQ(t.data_samples, 38);  // ticks 1, 5, ..., 149
+        EXPECT_EQ(t.collected_ticks, 149);  // ticks 1..149: the first sample starts the clock
+        EXPECT_EQ(t.collect_ticks, 200);
+      }
+    }
+    return bank.snapshot_counters();
+  };
+  std::uint32_t ready = 0;
+  const BankCounters c = fly(true, ready);
+  EXPECT_EQ(c.mass.samples, 200u);
+  EXPECT_EQ(c.mass.offline_trainings, 1u);
+  EXPECT_EQ(c.dist_x.offline_trainings, 1u);
+  EXPECT_EQ(c.dist_y.offline_trainings, 1u);
+  EXPECT_GT(ready, 200u);  // the collection ended at 2 s of flight, with 50 samples
+  EXPECT_LT(ready, 300u);
+  EXPECT_EQ(c.dist_y_training.phase, EstimatorPhase::kOnline);
+  // Without offline units on held ticks (the failsafe's shed learning) the training crawls:
+  // it gets only the sample ticks' units.
+  std::uint32_t ready_shed = 0;
+  const BankCounters s = fly(false, ready_shed);
+  EXPECT_GT(ready_shed, ready + 100u);
+  EXPECT_LT(s.batch_units, c.batch_units);
+}

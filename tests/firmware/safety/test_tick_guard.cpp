@@ -28,8 +28,10 @@ struct Harness {
   can::RxCounters rx{};
   std::uint64_t tick = 0;
 
-  safety::TickPlan fresh(std::uint32_t sample_tick, bool sent = true) {
-    const can::SensorSample s = sample(sample_tick);
+  safety::TickPlan fresh(std::uint32_t sample_tick, bool sent = true,
+                         std::uint8_t fresh_frames = can::kAllSensorFrames) {
+    can::SensorSample s = sample(sample_tick);
+    s.fresh_frames = fresh_frames;
     const safety::TickPlan p = guard.plan(tick++, &s, rx, {});
     guard.commanded({0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, sent, true);
     return p;
@@ -63,7 +65,7 @@ TEST(TickGuardTest, LearnsOnlyFromConsecutiveObservedCommandedPeriods) {
   EXPECT_FALSE(p2.learn);
   EXPECT_FALSE(p2.integrate);
   EXPECT_TRUE(p2.rebase);
-  // The first observed tick after it: the period [2, 3] was commanded from a prediction.
+  // The first observed tick after it: the period [2, 3] starts at a predicted attitude.
   const safety::TickPlan p3 = h.fresh(3);
   EXPECT_EQ(p3.source, Source::kFresh);
   EXPECT_FALSE(p3.learn);
@@ -73,6 +75,32 @@ TEST(TickGuardTest, LearnsOnlyFromConsecutiveObservedCommandedPeriods) {
   h.fresh(5, /*sent=*/false);
   EXPECT_FALSE(h.fresh(6).learn);
   EXPECT_TRUE(h.fresh(7).learn);
+}
+
+TEST(TickGuardTest, LearnsFromAPeriodMeasuredAtBothEndsWhateverTheReceiverHeld) {
+  // fresh_frames bit i: frame 0x100 + i came. A sample needs the acceleration (0x103, 0x104)
+  // and the attitude (0x105) at its end and the attitude at its start; positions, velocities,
+  // rates and the tick may be held.
+  constexpr auto all_but = [](unsigned frame) {
+    return static_cast<std::uint8_t>(can::kAllSensorFrames & ~(1u << frame));
+  };
+  Harness h;
+  h.fresh(0);
+  for (unsigned frame : {0u, 1u, 2u, 6u, 7u}) {
+    const safety::TickPlan p = h.fresh(1 + frame, true, all_but(frame));
+    EXPECT_EQ(p.source, Source::kFresh);
+    EXPECT_TRUE(p.learn) << frame;
+  }
+  EXPECT_FALSE(h.fresh(9, true, all_but(3)).learn);  // X, Y acceleration held at the end
+  EXPECT_TRUE(h.fresh(10).learn);                     // the start needs only the attitude
+  EXPECT_FALSE(h.fresh(11, true, all_but(4)).learn);  // Z acceleration held
+  EXPECT_TRUE(h.fresh(12).learn);
+  EXPECT_FALSE(h.fresh(13, true, all_but(5)).learn);  // attitude held at the end ...
+  EXPECT_FALSE(h.fresh(14).learn);                    // ... so the next period's start too
+  EXPECT_TRUE(h.fresh(15).learn);
+  // A command computed from held values is still the command applied: learnt from.
+  h.fresh(16, true, all_but(0));
+  EXPECT_TRUE(h.fresh(17).learn);
 }
 
 TEST(TickGuardTest, PredictsWithTheCommandedAccelerations) {

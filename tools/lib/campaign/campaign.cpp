@@ -9,6 +9,7 @@
 #include <span>
 #include <sstream>
 
+#include "tools/lib/runner/summary.hpp"
 #include "tools/lib/scenario/scenario_file.hpp"
 
 #ifndef WINDHOVER_SOURCE_DIR
@@ -215,6 +216,16 @@ CaseResult run_case(const CampaignCase& c) {
   out.cells = cells(r.metrics);
   out.non_finite_commands = watch.non_finite;
   out.estimator_resets = r.estimator_resets;
+  if (c.scenario.estimator == estimation::Mode::kNeuro) {
+    const estimation::BankCounters& b = r.estimators;
+    const std::string why[3] = {untrained_reason(b.mass, b.mass_training),
+                                untrained_reason(b.dist_x, b.dist_x_training),
+                                untrained_reason(b.dist_y, b.dist_y_training)};
+    const char* names[3] = {"mass", "dist_x", "dist_y"};
+    for (int i = 0; i < 3; ++i) {
+      if (!why[i].empty()) out.untrained.push_back(std::string(names[i]) + ": " + why[i]);
+    }
+  }
   out.sim_s = static_cast<double>(r.ticks > 0 ? r.ticks - 1 : 0) * control::kTs_s;
   return out;
 }
@@ -237,14 +248,17 @@ std::vector<CampaignRow> campaign_rows(const Experiment& e, const std::vector<Ca
     per_seed[c.row].push_back(results[i].cells);
     row.stats.non_finite_commands += results[i].non_finite_commands;
     row.stats.estimator_resets += results[i].estimator_resets;
+    row.stats.untrained_networks += results[i].untrained.size();
   }
   for (std::size_t r = 0; r < rows.size(); ++r) {
     CampaignRow& row = rows[r];
     const std::uint64_t non_finite = row.stats.non_finite_commands;
     const std::uint64_t resets = row.stats.estimator_resets;
+    const std::uint64_t untrained = row.stats.untrained_networks;
     row.stats = cell_stats(per_seed[r]);
     row.stats.non_finite_commands = non_finite;
     row.stats.estimator_resets = resets;
+    row.stats.untrained_networks = untrained;
   }
   return rows;
 }

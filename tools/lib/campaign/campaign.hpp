@@ -61,6 +61,7 @@ struct CellStats {
   std::uint64_t runs = 0;
   std::uint64_t non_finite_commands = 0;  ///< over all runs (must be 0)
   std::uint64_t estimator_resets = 0;
+  std::uint64_t untrained_networks = 0;  ///< neural networks that never trained, over all runs
 };
 
 struct CampaignRow {
@@ -108,6 +109,8 @@ struct CaseResult {
   Cells cells{};
   std::uint64_t non_finite_commands = 0;
   std::uint64_t estimator_resets = 0;
+  /// Neuro: "mass: too few samples (12 of 20)" for each network that never trained.
+  std::vector<std::string> untrained;
   double sim_s = 0.0;
 };
 

@@ -46,6 +46,7 @@ std::optional<CaseResult> load_case(const std::string& dir, const CampaignCase& 
     for (std::size_t i = 0; i < kMetricKeys.size(); ++i) r.cells[i] = j.at("metrics").at(kMetricKeys[i]).get<double>();
     r.non_finite_commands = j.at("non_finite_commands").get<std::uint64_t>();
     r.estimator_resets = j.at("estimator_resets").get<std::uint64_t>();
+    r.untrained = j.at("untrained_networks").get<std::vector<std::string>>();
     r.sim_s = j.at("sim_s").get<double>();
     return r;
   } catch (const nlohmann::json::exception&) {
@@ -65,6 +66,7 @@ bool store_case(const std::string& dir, const CampaignCase& c, const Experiment&
   for (std::size_t i = 0; i < kMetricKeys.size(); ++i) j["metrics"][kMetricKeys[i]] = r.cells[i];
   j["non_finite_commands"] = r.non_finite_commands;
   j["estimator_resets"] = r.estimator_resets;
+  j["untrained_networks"] = r.untrained;  // neuro: each network that never trained, and why
   j["sim_s"] = r.sim_s;
   const std::string path = case_path(dir, c);
   const std::string tmp = path + ".tmp";

@@ -99,6 +99,7 @@ nlohmann::json summary_json(const Summary& s) {
       row["runs"] = r.stats.runs;
       row["non_finite_commands"] = r.stats.non_finite_commands;
       row["estimator_resets"] = r.stats.estimator_resets;
+      row["untrained_networks"] = r.stats.untrained_networks;  // summed over the row's runs
       for (std::size_t i = 0; i < kMetricKeys.size(); ++i) {
         row["mean"][kMetricKeys[i]] = r.stats.mean[i];
         row["sd"][kMetricKeys[i]] = r.stats.sd[i];

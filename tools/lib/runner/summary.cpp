@@ -52,9 +52,29 @@ nlohmann::json metrics_json(const Metrics& m) {
   return j;
 }
 
+std::string untrained_reason(const estimation::EstimatorCounters& c,
+                             const estimation::TrainingStatus& t) {
+  if (c.offline_trainings > 0 || t.from_weights) return {};
+  using estimation::EstimatorPhase;
+  switch (t.phase) {
+    case EstimatorPhase::kCollect:
+      if (t.data_samples < t.min_samples) {
+        return "too few samples (" + std::to_string(t.data_samples) + " of " +
+               std::to_string(t.min_samples) + ")";
+      }
+      return "collection not finished (" + std::to_string(t.collected_ticks) + " of " +
+             std::to_string(t.collect_ticks) + " ticks)";
+    case EstimatorPhase::kAwaitBatch: return "offline training waiting for the shared trainer";
+    case EstimatorPhase::kBatch: return "offline training not finished";
+    case EstimatorPhase::kOnline: break;
+  }
+  return "not trained";
+}
+
 nlohmann::json estimators_json(const estimation::BankCounters& b) {
-  auto one = [](const estimation::EstimatorCounters& c) {
-    return nlohmann::json{{"samples", c.samples},
+  auto one = [](const estimation::EstimatorCounters& c, const estimation::TrainingStatus& t) {
+    const std::string why = untrained_reason(c, t);
+    nlohmann::json j{{"samples", c.samples},
                           {"dropped_singular", c.singular},
                           {"dropped_implausible", c.implausible},
                           {"dropped_non_finite", c.non_finite_targets},
@@ -67,10 +87,16 @@ nlohmann::json estimators_json(const estimation::BankCounters& b) {
                           {"resets_non_finite", c.resets_non_finite},
                           {"resets_divergence", c.resets_divergence},
                           {"resets_mu_limit", c.resets_mu_limit}};
+    // Trained: an offline training finished (or the flight started from weights); reason says
+    // why not otherwise; ready: the network gave the estimates at the flight's end.
+    j["trained"] = why.empty();
+    j["reason"] = why.empty() ? nlohmann::json(nullptr) : nlohmann::json(why);
+    j["ready"] = t.phase == estimation::EstimatorPhase::kOnline;
+    return j;
   };
-  return nlohmann::json{{"mass", one(b.mass)},
-                        {"dist_x", one(b.dist_x)},
-                        {"dist_y", one(b.dist_y)},
+  return nlohmann::json{{"mass", one(b.mass, b.mass_training)},
+                        {"dist_x", one(b.dist_x, b.dist_x_training)},
+                        {"dist_y", one(b.dist_y, b.dist_y_training)},
                         {"batch_units", b.batch_units},
                         {"held_ticks", b.held_ticks}};
 }
@@ -115,6 +141,25 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
                         {"non_finite_outputs", r.audit.non_finite_outputs}};
   if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
   return j;
+}
+
+void print_estimator_training(std::FILE* out, const Scenario& sc, const RunResult& r) {
+  if (sc.estimator != estimation::Mode::kNeuro) return;
+  const estimation::BankCounters& b = r.estimators;
+  const struct {
+    const char* name;
+    const estimation::EstimatorCounters& c;
+    const estimation::TrainingStatus& t;
+  } nets[] = {{"mass", b.mass, b.mass_training},
+              {"dist_x", b.dist_x, b.dist_x_training},
+              {"dist_y", b.dist_y, b.dist_y_training}};
+  std::string line = "  networks:";
+  for (const auto& n : nets) {
+    const std::string why = untrained_reason(n.c, n.t);
+    line += std::string(n.name == nets[0].name ? " " : ", ") + n.name +
+            (why.empty() ? " trained" : " never trained: " + why);
+  }
+  std::fprintf(out, "%s\n", line.c_str());
 }
 
 void print_metrics_table(std::FILE* out, const char* program, const Scenario& sc,

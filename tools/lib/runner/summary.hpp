@@ -5,6 +5,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdio>
+#include <string>
 
 #include "tools/lib/runner/failsafe_summary.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
@@ -17,8 +18,15 @@ nlohmann::json plant_json(const Scenario& scenario);
 nlohmann::json scenario_json(const Scenario& scenario);
 /// samples, mse_x .. mse_t, max_x .. max_t (the paper's names).
 nlohmann::json metrics_json(const Metrics& metrics);
-/// The neural estimators' counters (samples, drops, online steps, protection events).
+/// Why a neural estimator never trained ("too few samples (12 of 20)", ...); empty when an
+/// offline training finished or it started from weights.
+std::string untrained_reason(const estimation::EstimatorCounters& counters,
+                             const estimation::TrainingStatus& training);
+/// The neural estimators' counters (samples, drops, online steps, protection events) and, per
+/// network, trained / reason / ready.
 nlohmann::json estimators_json(const estimation::BankCounters& counters);
+/// Neuro only: one line saying which networks trained, and why not the others.
+void print_estimator_training(std::FILE* out, const Scenario& scenario, const RunResult& result);
 nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
 /// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
