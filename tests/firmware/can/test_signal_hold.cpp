@@ -220,7 +220,9 @@ TEST(SignalHold, ACorruptedFrameIsStillRefusedAndCountedAndOnlyItsSignalsHeld) {
     f[bad].data[4] ^= 0x10u;  // one bit of signal A: the CRC no longer matches
     for (const CanFrame& frame : f) {
       const RxStatus st = rx.on_frame(frame);
-      if (&frame == &f[bad]) EXPECT_EQ(st, RxStatus::kBadCrc);
+      if (&frame == &f[bad]) {
+        EXPECT_EQ(st, RxStatus::kBadCrc);
+      }
     }
     EXPECT_EQ(rx.counters().bad_crc, 1u);
     ASSERT_TRUE(rx.take(s));

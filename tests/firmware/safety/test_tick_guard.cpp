@@ -86,11 +86,16 @@ TEST(TickGuardTest, LearnsFromAPeriodMeasuredAtBothEndsWhateverTheReceiverHeld) 
   };
   Harness h;
   h.fresh(0);
+  std::uint32_t k = 1;
   for (unsigned frame : {0u, 1u, 2u, 6u, 7u}) {
-    const safety::TickPlan p = h.fresh(1 + frame, true, all_but(frame));
+    const safety::TickPlan p = h.fresh(k++, true, all_but(frame));
     EXPECT_EQ(p.source, Source::kFresh);
     EXPECT_TRUE(p.learn) << frame;
   }
+  h.fresh(k++);
+  h.fresh(k++);
+  h.fresh(k++);
+  ASSERT_EQ(k, 9u);
   EXPECT_FALSE(h.fresh(9, true, all_but(3)).learn);  // X, Y acceleration held at the end
   EXPECT_TRUE(h.fresh(10).learn);                     // the start needs only the attitude
   EXPECT_FALSE(h.fresh(11, true, all_but(4)).learn);  // Z acceleration held
