@@ -2,7 +2,7 @@
 # (windhover-train), the lockstep flight behind windhover-sim --weights, and the plots.
 windhover_test(windhover_tools_tests
   SOURCES test_weights_file.cpp test_recorded_flight.cpp test_training_set.cpp test_metrics.cpp
-          test_scenario_cli.cpp test_output_file.cpp test_input_file.cpp
+          test_scenario_cli.cpp test_output_file.cpp test_input_file.cpp test_estimator_training.cpp
   LIBS windhover_train windhover_csv_log windhover_campaign windhover_cli windhover_candump
   LABELS tools unit)
 # The programs' own command-line parsers (tools/*/options.cpp).
