@@ -25,7 +25,12 @@ class FlightTaskOnBus : public ::testing::Test {
 
   std::array<hal::CanFrame, can::kSensorFrameCount> frames(std::uint8_t counter) const {
     std::array<hal::CanFrame, can::kSensorFrameCount> f;
-    can::encode_sensor_frames(hovering(), can::AliveCounter(counter), f);
+    // One sample per counter value: the tick advances and the height moves a millimetre, so
+    // consecutive snapshots are neither late nor frozen.
+    can::SensorSample s = hovering();
+    s.tick = counter;
+    s.pos_m[2] += 1e-3 * counter;
+    can::encode_sensor_frames(s, can::AliveCounter(counter), f);
     return f;
   }
 
@@ -67,9 +72,12 @@ TEST_F(FlightTaskOnBus, FirstSnapshotPrimesWithZeroCommandThenFlies) {
   EXPECT_EQ(fc_.counters().snapshots, 2u);
 }
 
-// A tick whose snapshot is refused still commands the rotors, from the predicted state
-// (docs/failsafe.md); it does not learn and does not integrate.
-TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsSnapshotNotItsCommand) {
+// A corrupted frame is refused and counted, and costs its own two signals for one period
+// (the receiver's hold rule, docs/can-protocol.md): the tick flies from the snapshot, but does
+// not learn (the period's end acceleration was not measured). The same frame corrupted again
+// the next tick would be two periods old: no snapshot, the tick commands the rotors from the
+// predicted state (docs/failsafe.md), without learning or integrating.
+TEST_F(FlightTaskOnBus, CorruptedFrameCostsItsSignalsThenTheTickNotItsCommand) {
   send(frames(0));
   fc_.step();
   commands_seen();
@@ -78,15 +86,33 @@ TEST_F(FlightTaskOnBus, CorruptedFrameCostsTheTickItsSnapshotNotItsCommand) {
   send(bad);
   fc_.step();
   EXPECT_EQ(commands_seen(), 1);
-  EXPECT_EQ(fc_.telemetry().source, safety::Source::kPredicted);
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kFresh);
   EXPECT_FALSE(fc_.telemetry().learned);
   EXPECT_EQ(fc_.counters().rejected_frames, 1u);
-  EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
-  // The next good snapshot (counter jumped by 2: "some lost") flies again.
-  send(frames(2));
+  EXPECT_EQ(fc_.counters().missed_snapshots, 0u);
+  EXPECT_EQ(fc_.sensor_receiver().counters().partial_snapshots, 1u);
+  auto bad2 = frames(2);
+  bad2[3].data[5] ^= 0x10;
+  send(bad2);
   fc_.step();
   EXPECT_EQ(commands_seen(), 1);
-  EXPECT_EQ(fc_.counters().snapshots, 2u);
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kPredicted);
+  EXPECT_FALSE(fc_.telemetry().learned);
+  EXPECT_EQ(fc_.counters().rejected_frames, 2u);
+  EXPECT_EQ(fc_.counters().missed_snapshots, 1u);
+  EXPECT_EQ(fc_.sensor_receiver().counters().held_too_old, 1u);
+  // 0x103's counter now jumps by 3, beyond max_delta: E2E refuses it as out of sequence (and
+  // resynchronises), so this tick is predicted too; the one after flies again.
+  send(frames(3));
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kPredicted);
+  EXPECT_EQ(fc_.sensor_receiver().counters().wrong_sequence, 1u);
+  send(frames(4));
+  fc_.step();
+  EXPECT_EQ(commands_seen(), 1);
+  EXPECT_EQ(fc_.telemetry().source, safety::Source::kFresh);
+  EXPECT_EQ(fc_.counters().snapshots, 3u);
 }
 
 TEST_F(FlightTaskOnBus, RepeatedSnapshotIsRejectedAsStale) {
