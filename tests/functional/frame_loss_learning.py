@@ -33,12 +33,12 @@ for traj in trajectories:
     if lossy["fault_counters"]["dropped"] == 0:
         failures.append("%s: the fault dropped no frame" % traj)
     nets = lossy["estimators"]
-    trained = [n for n in ("mass", "dist_x", "dist_y") if nets[n]["trained"] and nets[n]["offline_trainings"] >= 1]
+    trained = [n for n in ("mass", "dist_x", "dist_y") if nets[n].get("trained") and nets[n]["offline_trainings"] >= 1]
     ratio = lossy["mse_t"] / free["mse_t"]
     print("| %s | %.4f | %.4f | %.3f | %s |" % (traj, free["mse_t"], lossy["mse_t"], ratio, ", ".join(trained)))
     for n in ("mass", "dist_x", "dist_y"):
         if n not in trained:
-            failures.append("%s: the %s network never trained (%s)" % (traj, n, nets[n]["reason"]))
+            failures.append("%s: the %s network never trained (%s)" % (traj, n, nets[n].get("reason", "no trained key")))
     if ratio > 2.0:
         failures.append("%s: MSE_T %.4f under loss, more than twice %.4f" % (traj, lossy["mse_t"], free["mse_t"]))
 if len(trajectories) < 6:
