@@ -269,6 +269,7 @@ SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_spa
                                SignalHold hold) noexcept
     : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us), hold_(hold) {
   set_partial_delivery(hold_.ts_s > 0.0);
+  age_.fill(kNeverCycles);
 }
 
 bool SensorReceiver::take(SensorSample& out) noexcept {
@@ -277,7 +278,7 @@ bool SensorReceiver::take(SensorSample& out) noexcept {
 }
 
 bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexcept {
-  ++takes_since_delivery_;
+  ++takes_since_set_;
   Snapshot snap;
   if (!take_snapshot(snap)) return false;
   const auto a = [&](std::size_t i) { return decode_signed24(snap.raw_a[i], kFrameSpecs[i].a.scale); };
@@ -289,41 +290,62 @@ bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexce
   s.att_rad = {a(5), b(5), b(4)};
   s.rate_radps = {a(6), b(6), a(7)};
   s.tick = snap.raw_b[7] & kMask24;
-  if (!full_set(snap.fresh_mask) && !hold_missing(snap, s)) {
-    ++mutable_counters().held_too_old;
-    return false;
-  }
+  s.fresh_frames = static_cast<std::uint8_t>(snap.fresh_mask & kAllSensorFrames);
   if (full_set(snap.fresh_mask)) {
     age_ = {};
+    last_ = s;
+    last_counter_ = snap.counter;
+    have_set_ = true;
+    takes_since_set_ = 0;
+  } else if (!hold_missing(snap, s)) {
+    ++mutable_counters().held_too_old;
+    return false;
   } else {
     ++mutable_counters().partial_snapshots;
   }
-  s.fresh_frames = static_cast<std::uint8_t>(snap.fresh_mask & kAllSensorFrames);
-  last_ = s;
-  last_counter_ = snap.counter;
-  have_last_ = true;
-  takes_since_delivery_ = 0;
   out = s;
   clipped_mask = snap.clipped_mask;
   return true;
 }
 
 bool SensorReceiver::hold_missing(const Snapshot& snap, SensorSample& s) noexcept {
-  // A held value must be of the cycle right before this one, delivered by the previous take().
-  if (!have_last_ || takes_since_delivery_ != 1) return false;
-  const std::uint32_t cycles =
-      (static_cast<std::uint32_t>(snap.counter) + AliveCounter::kModulus - last_counter_) %
-      AliveCounter::kModulus;
-  if (cycles == 0) return false;
-  std::array<std::uint32_t, kSensorFrameCount> age{};
-  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
-    if ((snap.fresh_mask & (1u << i)) != 0) continue;
-    age[i] = age_[i] + cycles;
-    if (age[i] > SignalHold::kMaxAgeCycles) return false;
-  }
   const auto missing = [&](std::size_t frame) { return (snap.fresh_mask & (1u << frame)) == 0; };
+  // Cycles since the set the previous take() gave (delivered or not); "many" when that take()
+  // gave none or there was no set before.
+  const bool follows = have_set_ && takes_since_set_ == 1;
+  const std::uint32_t cycles =
+      follows ? (static_cast<std::uint32_t>(snap.counter) + AliveCounter::kModulus - last_counter_) %
+                    AliveCounter::kModulus
+              : kNeverCycles;
+  // The age of each frame's last value now, and whether the last value of a frame was within
+  // the bound in the previous cycle (a helper for the trapezoid below).
+  std::array<std::uint32_t, kSensorFrameCount> age{};
+  std::array<bool, kSensorFrameCount> prev_ok{};
+  bool deliverable = cycles != 0;
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    prev_ok[i] = cycles == 1 && age_[i] <= SignalHold::kMaxAgeCycles;
+    if (!missing(i)) continue;
+    age[i] = age_[i] > kNeverCycles - cycles ? kNeverCycles : age_[i] + cycles;
+    if (age[i] > SignalHold::kMaxAgeCycles) deliverable = false;
+  }
+  SensorSample& p = last_;
+  if (!deliverable) {
+    // Not delivered; still, the frames that came are the last values the next cycle holds from.
+    if (!missing(0)) { p.pos_m[0] = s.pos_m[0]; p.pos_m[1] = s.pos_m[1]; }
+    if (!missing(1)) { p.pos_m[2] = s.pos_m[2]; p.vel_mps[2] = s.vel_mps[2]; }
+    if (!missing(2)) { p.vel_mps[0] = s.vel_mps[0]; p.vel_mps[1] = s.vel_mps[1]; }
+    if (!missing(3)) { p.acc_mps2[0] = s.acc_mps2[0]; p.acc_mps2[1] = s.acc_mps2[1]; }
+    if (!missing(4)) { p.acc_mps2[2] = s.acc_mps2[2]; p.att_rad[2] = s.att_rad[2]; }
+    if (!missing(5)) { p.att_rad[0] = s.att_rad[0]; p.att_rad[1] = s.att_rad[1]; }
+    if (!missing(6)) { p.rate_radps[0] = s.rate_radps[0]; p.rate_radps[1] = s.rate_radps[1]; }
+    if (!missing(7)) { p.rate_radps[2] = s.rate_radps[2]; p.tick = s.tick; }
+    age_ = age;
+    last_counter_ = snap.counter;
+    have_set_ = true;
+    takes_since_set_ = 0;
+    return false;
+  }
   const double ts = hold_.ts_s;
-  const SensorSample& p = last_;
   // Accelerations and rates: held (the sensor's mean over a period changes slowly against the
   // one period it is carried).
   if (missing(3)) { s.acc_mps2[0] = p.acc_mps2[0]; s.acc_mps2[1] = p.acc_mps2[1]; }
@@ -336,20 +358,28 @@ bool SensorReceiver::hold_missing(const Snapshot& snap, SensorSample& s) noexcep
     s.vel_mps[1] = p.vel_mps[1] + s.acc_mps2[1] * ts;
   }
   if (missing(1)) s.vel_mps[2] = p.vel_mps[2] + s.acc_mps2[2] * ts;
-  // Positions and angles: the trapezoid of the last and this period's velocity (rate).
-  const auto trapezoid = [ts](double x, double d0, double d1) { return x + 0.5 * (d0 + d1) * ts; };
+  // Positions and angles: the trapezoid of the last and this period's velocity (rate); when
+  // the last velocity (rate) was itself beyond the bound, this one alone (for a position with
+  // this acceleration: exact for a constant one).
+  const auto integrate = [ts](double x, bool last_ok, double d0, double d1, double dd) {
+    return last_ok ? x + 0.5 * (d0 + d1) * ts : x + d1 * ts - 0.5 * dd * ts * ts;
+  };
   if (missing(0)) {
-    s.pos_m[0] = trapezoid(p.pos_m[0], p.vel_mps[0], s.vel_mps[0]);
-    s.pos_m[1] = trapezoid(p.pos_m[1], p.vel_mps[1], s.vel_mps[1]);
+    s.pos_m[0] = integrate(p.pos_m[0], prev_ok[2], p.vel_mps[0], s.vel_mps[0], s.acc_mps2[0]);
+    s.pos_m[1] = integrate(p.pos_m[1], prev_ok[2], p.vel_mps[1], s.vel_mps[1], s.acc_mps2[1]);
   }
-  if (missing(1)) s.pos_m[2] = trapezoid(p.pos_m[2], p.vel_mps[2], s.vel_mps[2]);
+  if (missing(1)) s.pos_m[2] = integrate(p.pos_m[2], true, p.vel_mps[2], s.vel_mps[2], 0.0);
   if (missing(5)) {
-    s.att_rad[0] = trapezoid(p.att_rad[0], p.rate_radps[0], s.rate_radps[0]);
-    s.att_rad[1] = trapezoid(p.att_rad[1], p.rate_radps[1], s.rate_radps[1]);
+    s.att_rad[0] = integrate(p.att_rad[0], prev_ok[6], p.rate_radps[0], s.rate_radps[0], 0.0);
+    s.att_rad[1] = integrate(p.att_rad[1], prev_ok[6], p.rate_radps[1], s.rate_radps[1], 0.0);
   }
-  if (missing(4)) s.att_rad[2] = trapezoid(p.att_rad[2], p.rate_radps[2], s.rate_radps[2]);
+  if (missing(4)) s.att_rad[2] = integrate(p.att_rad[2], prev_ok[7], p.rate_radps[2], s.rate_radps[2], 0.0);
   if (missing(7)) s.tick = (p.tick + cycles) % kTickModulus;
   age_ = age;
+  last_ = s;
+  last_counter_ = snap.counter;
+  have_set_ = true;
+  takes_since_set_ = 0;
   return true;
 }
 

@@ -179,11 +179,13 @@ class FrameSetReceiver {
 
 /// The hold rule of a SensorReceiver (docs/can-protocol.md, "Frames lost from a snapshot"): a
 /// snapshot with frames missing is still delivered when every missing frame arrived in the
-/// previous cycle (its last value is one period old, the bound); its signals are then
+/// previous cycle (its last value is one period old, the bound; that cycle's snapshot need not
+/// have been delivered itself); its signals are then
 /// - accelerations (0x103, acc_z of 0x104) and rates (0x106, rate_r of 0x107): held;
 /// - velocities (0x102, vel_z of 0x101): the last value plus the acceleration times Ts;
 /// - positions (0x100, pos_z of 0x101) and angles (0x105, yaw of 0x104): the last value plus
-///   the mean of the last and the current velocity (rate) times Ts;
+///   the mean of the last and the current velocity (rate) times Ts (the current one alone, and
+///   for positions the acceleration's term, when the last velocity or rate is beyond the bound);
 /// - tick (0x107): the last tick plus one.
 /// Older than that, the snapshot is not delivered and the tick guard decides (predicted tick,
 /// failsafe). ts_s = 0: no hold, a snapshot with a frame missing is dropped whole.
@@ -200,21 +202,25 @@ class SensorReceiver : public FrameSetReceiver {
   /// Yields the latest complete snapshot once; false when there is none new. With a hold
   /// (SignalHold::ts_s > 0) also a snapshot with frames missing, completed by the hold rule
   /// (out.fresh_frames says which frames came). Called once per control period: a held value
-  /// must come from the snapshot the previous call gave.
+  /// must come from the set the previous call took.
   /// clipped_mask: bit 2*i / 2*i+1 = signal A / B of frame 0x100 + i flagged by the sender.
   bool take(SensorSample& out) noexcept;
   bool take(SensorSample& out, std::uint16_t& clipped_mask) noexcept;
 
  private:
-  /// Completes a partial snapshot from last_ by the hold rule; false if it cannot.
+  /// Completes a partial snapshot from last_ by the hold rule; false if it cannot (then the
+  /// frames it has still become the last values).
   bool hold_missing(const Snapshot& snap, SensorSample& s) noexcept;
 
+  static constexpr std::uint32_t kNeverCycles = 0xFFFFu;  ///< "no value within reach"
   SignalHold hold_;
-  bool have_last_ = false;
-  SensorSample last_{};         ///< the last snapshot delivered
-  std::uint8_t last_counter_ = 0;
+  bool have_set_ = false;       ///< a set has been taken (delivered or not)
+  /// Each signal's last value: of the last set taken, or carried from before for the frames
+  /// that set missed (age_ says how old).
+  SensorSample last_{};
+  std::uint8_t last_counter_ = 0;  ///< counter value of the last set taken
   std::array<std::uint32_t, kSensorFrameCount> age_{};  ///< cycles since each frame last came
-  std::uint32_t takes_since_delivery_ = 0;  ///< take() calls since the last snapshot it gave
+  std::uint32_t takes_since_set_ = 0;  ///< take() calls since the last one that had a set
 };
 
 class TruthReceiver : public FrameSetReceiver {

@@ -1,6 +1,7 @@
 // The sensor receiver's hold rule (SignalHold, docs/can-protocol.md "Frames lost from a
 // snapshot"): a lost frame costs its own two signals for one period, not the snapshot; older
-// than that, or with nothing to hold from, the snapshot is not delivered. E2E refusals stay.
+// than that, or with nothing to hold from, the snapshot is not delivered (its frames are still
+// the last values of the next cycle). E2E refusals stay.
 #include "firmware/can/sensor_frames.hpp"
 
 #include <gtest/gtest.h>
@@ -161,14 +162,56 @@ TEST(SignalHold, AFrameLostTwiceInARowIsTooOldAndTheSnapshotIsNotDelivered) {
   feed(rx, 2, 1u << 5);  // 0x105's last value would be two periods old
   EXPECT_FALSE(rx.take(s));
   EXPECT_EQ(rx.counters().held_too_old, 1u);
-  feed(rx, 3, 1u << 2);  // 0x105 again, 0x102 lost: its value of sample 2 was never delivered
+  // 0x105 comes again, but its counter jumped by 3, beyond max_delta 2: E2E refuses it (as it
+  // always did), so it is missing a third time.
+  feed(rx, 3);
   EXPECT_FALSE(rx.take(s));
+  EXPECT_EQ(rx.counters().wrong_sequence, 1u);
   EXPECT_EQ(rx.counters().held_too_old, 2u);
   feed(rx, 4);  // a complete snapshot starts over
   ASSERT_TRUE(rx.take(s));
   EXPECT_EQ(s.tick, state(4).tick);
+  EXPECT_EQ(s.fresh_frames, kAllSensorFrames);
   feed(rx, 5, 1u << 0);
   EXPECT_TRUE(rx.take(s));
+}
+
+// With a receiver whose E2E check tolerates the jump (max_delta 4), the hold alone decides.
+TEST(SignalHold, TheFramesOfASetNotDeliveredAreStillTheLastValues) {
+  SensorReceiver rx(4, FrameSetReceiver::kDefaultMaxSetSpan_us, SignalHold{kTs});
+  feed(rx, 0);
+  SensorSample s;
+  ASSERT_TRUE(rx.take(s));
+  feed(rx, 1, 1u << 5);
+  ASSERT_TRUE(rx.take(s));
+  feed(rx, 2, 1u << 5);
+  EXPECT_FALSE(rx.take(s));  // 0x105 too old; 0x102 of sample 2 came, though
+  feed(rx, 3, 1u << 2);
+  ASSERT_TRUE(rx.take(s));
+  const SensorSample m2 = decoded(2);
+  const SensorSample m3 = decoded(3);
+  EXPECT_DOUBLE_EQ(s.vel_mps[0], m2.vel_mps[0] + m3.acc_mps2[0] * kTs);
+  EXPECT_DOUBLE_EQ(s.vel_mps[1], m2.vel_mps[1] + m3.acc_mps2[1] * kTs);
+  EXPECT_EQ(s.att_rad, m3.att_rad);
+  EXPECT_EQ(s.fresh_frames, static_cast<std::uint8_t>(kAllSensorFrames & ~(1u << 2)));
+}
+
+TEST(SignalHold, APositionWhoseLastVelocityIsTooOldIntegratesThisVelocityAlone) {
+  SensorReceiver rx(4, FrameSetReceiver::kDefaultMaxSetSpan_us, SignalHold{kTs});
+  feed(rx, 0);
+  SensorSample s;
+  ASSERT_TRUE(rx.take(s));
+  feed(rx, 1, 1u << 2);
+  ASSERT_TRUE(rx.take(s));
+  feed(rx, 2, 1u << 2);  // 0x102 two periods old: not delivered, its value stays of sample 0
+  EXPECT_FALSE(rx.take(s));
+  feed(rx, 3, 1u << 0);  // 0x100 lost; 0x100 of sample 2 came, 0x102 is back
+  ASSERT_TRUE(rx.take(s));
+  const SensorSample m2 = decoded(2);
+  const SensorSample m3 = decoded(3);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(s.pos_m[i], m2.pos_m[i] + m3.vel_mps[i] * kTs - 0.5 * m3.acc_mps2[i] * kTs * kTs);
+  }
 }
 
 TEST(SignalHold, DifferentFramesLostInConsecutiveCyclesAreEachHeldOnce) {
