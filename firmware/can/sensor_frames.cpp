@@ -151,18 +151,18 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   const bool closes_set = slot + 1 == count_;
   if (frame.len != kE2eFrameLen) {
     ++counters_.bad_dlc;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kBadDlc;
   }
   if (e2e_crc(kFrameSpecs[idx].id, frame.data) != frame.data[0]) {
     ++counters_.bad_crc;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kBadCrc;
   }
   const auto counter = static_cast<std::uint8_t>(frame.data[1] & 0x0Fu);
   if (counter >= AliveCounter::kModulus || (frame.data[1] & kReservedMask) != 0) {
     ++counters_.malformed;
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return RxStatus::kMalformed;
   }
   start_cycle_if_new(slot, counter, rx_us, timed);
@@ -175,7 +175,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
     default: break;
   }
   if (!accepted(r.status)) {
-    if (closes_set) abandon_partial_set();
+    if (closes_set) close_without_frame();
     return r.status;
   }
   ++counters_.ok;
@@ -190,8 +190,7 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   }
   set_mask_ = static_cast<std::uint16_t>(set_mask_ | (1u << slot));
   if (closes_set) {
-    const auto full = static_cast<std::uint16_t>((1u << count_) - 1u);
-    if (set_mask_ == full) {
+    if (full_set(set_mask_)) {
       if (has_pending_) ++counters_.overwritten;
       Snapshot snap;
       for (std::size_t i = 0; i < count_; ++i) {
@@ -201,9 +200,12 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
                                                        slot_flag_bits(slots_[i].flags, i));
       }
       snap.counter = counter;
+      snap.fresh_mask = set_mask_;
       pending_ = snap;
       has_pending_ = true;
       ++counters_.snapshots;
+    } else if (partial_) {
+      deliver_partial_set();
     } else {
       ++counters_.incomplete_snapshot;
     }
@@ -212,22 +214,63 @@ RxStatus FrameSetReceiver::on_frame(const hal::CanFrame& frame, std::uint64_t rx
   return r.status;
 }
 
+void FrameSetReceiver::deliver_partial_set() noexcept {
+  if (set_mask_ == 0) return;
+  ++counters_.incomplete_snapshot;  // it did not complete, whatever the hold makes of it
+  // A set of the cycle delivered last (its remaining frames, after take() closed it early)
+  // is nothing new.
+  if (!(have_taken_ && set_counter_ == taken_counter_)) {
+    if (has_pending_) ++counters_.overwritten;
+    Snapshot snap;
+    for (std::size_t i = 0; i < count_; ++i) {
+      if ((set_mask_ & (1u << i)) == 0) continue;
+      snap.raw_a[i] = slots_[i].raw_a;
+      snap.raw_b[i] = slots_[i].raw_b;
+      snap.clipped_mask = static_cast<std::uint16_t>(snap.clipped_mask |
+                                                     slot_flag_bits(slots_[i].flags, i));
+    }
+    snap.counter = set_counter_;
+    snap.fresh_mask = set_mask_;
+    pending_ = snap;
+    has_pending_ = true;
+  }
+  set_mask_ = 0;
+}
+
+void FrameSetReceiver::close_without_frame() noexcept {
+  // The closing frame came but was refused: with partial delivery the set is what it has (the
+  // refused frame counts as lost), else it cannot complete.
+  if (partial_) {
+    deliver_partial_set();
+  } else {
+    abandon_partial_set();
+  }
+}
+
 void FrameSetReceiver::abandon_partial_set() noexcept {
   if (set_mask_ != 0) ++counters_.incomplete_snapshot;
   set_mask_ = 0;
 }
 
 bool FrameSetReceiver::take_snapshot(Snapshot& out) noexcept {
+  // Partial delivery: a set still open now (its closing frame lost) is what this cycle gave.
+  if (partial_ && !has_pending_) deliver_partial_set();
   if (!has_pending_) return false;
   out = pending_;
   has_pending_ = false;
+  have_taken_ = true;
+  taken_counter_ = out.counter;
   return true;
 }
 
 // ---- SensorReceiver / TruthReceiver -------------------------------------------------------------
 
-SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us) noexcept
-    : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us) {}
+SensorReceiver::SensorReceiver(std::uint8_t max_delta, std::uint64_t max_set_span_us,
+                               SignalHold hold) noexcept
+    : FrameSetReceiver(0, kSensorFrameCount, max_delta, max_set_span_us), hold_(hold) {
+  set_partial_delivery(hold_.ts_s > 0.0);
+  age_.fill(kNeverCycles);
+}
 
 bool SensorReceiver::take(SensorSample& out) noexcept {
   std::uint16_t ignored = 0;
@@ -235,6 +278,7 @@ bool SensorReceiver::take(SensorSample& out) noexcept {
 }
 
 bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexcept {
+  ++takes_since_set_;
   Snapshot snap;
   if (!take_snapshot(snap)) return false;
   const auto a = [&](std::size_t i) { return decode_signed24(snap.raw_a[i], kFrameSpecs[i].a.scale); };
@@ -246,8 +290,96 @@ bool SensorReceiver::take(SensorSample& out, std::uint16_t& clipped_mask) noexce
   s.att_rad = {a(5), b(5), b(4)};
   s.rate_radps = {a(6), b(6), a(7)};
   s.tick = snap.raw_b[7] & kMask24;
+  s.fresh_frames = static_cast<std::uint8_t>(snap.fresh_mask & kAllSensorFrames);
+  if (full_set(snap.fresh_mask)) {
+    age_ = {};
+    last_ = s;
+    last_counter_ = snap.counter;
+    have_set_ = true;
+    takes_since_set_ = 0;
+  } else if (!hold_missing(snap, s)) {
+    ++mutable_counters().held_too_old;
+    return false;
+  } else {
+    ++mutable_counters().partial_snapshots;
+  }
   out = s;
   clipped_mask = snap.clipped_mask;
+  return true;
+}
+
+bool SensorReceiver::hold_missing(const Snapshot& snap, SensorSample& s) noexcept {
+  const auto missing = [&](std::size_t frame) { return (snap.fresh_mask & (1u << frame)) == 0; };
+  // Cycles since the set the previous take() gave (delivered or not); "many" when that take()
+  // gave none or there was no set before.
+  const bool follows = have_set_ && takes_since_set_ == 1;
+  const std::uint32_t cycles =
+      follows ? (static_cast<std::uint32_t>(snap.counter) + AliveCounter::kModulus - last_counter_) %
+                    AliveCounter::kModulus
+              : kNeverCycles;
+  // The age of each frame's last value now, and whether the last value of a frame was within
+  // the bound in the previous cycle (a helper for the trapezoid below).
+  std::array<std::uint32_t, kSensorFrameCount> age{};
+  std::array<bool, kSensorFrameCount> prev_ok{};
+  bool deliverable = cycles != 0;
+  for (std::size_t i = 0; i < kSensorFrameCount; ++i) {
+    prev_ok[i] = cycles == 1 && age_[i] <= SignalHold::kMaxAgeCycles;
+    if (!missing(i)) continue;
+    age[i] = age_[i] > kNeverCycles - cycles ? kNeverCycles : age_[i] + cycles;
+    if (age[i] > SignalHold::kMaxAgeCycles) deliverable = false;
+  }
+  SensorSample& p = last_;
+  if (!deliverable) {
+    // Not delivered; still, the frames that came are the last values the next cycle holds from.
+    if (!missing(0)) { p.pos_m[0] = s.pos_m[0]; p.pos_m[1] = s.pos_m[1]; }
+    if (!missing(1)) { p.pos_m[2] = s.pos_m[2]; p.vel_mps[2] = s.vel_mps[2]; }
+    if (!missing(2)) { p.vel_mps[0] = s.vel_mps[0]; p.vel_mps[1] = s.vel_mps[1]; }
+    if (!missing(3)) { p.acc_mps2[0] = s.acc_mps2[0]; p.acc_mps2[1] = s.acc_mps2[1]; }
+    if (!missing(4)) { p.acc_mps2[2] = s.acc_mps2[2]; p.att_rad[2] = s.att_rad[2]; }
+    if (!missing(5)) { p.att_rad[0] = s.att_rad[0]; p.att_rad[1] = s.att_rad[1]; }
+    if (!missing(6)) { p.rate_radps[0] = s.rate_radps[0]; p.rate_radps[1] = s.rate_radps[1]; }
+    if (!missing(7)) { p.rate_radps[2] = s.rate_radps[2]; p.tick = s.tick; }
+    age_ = age;
+    last_counter_ = snap.counter;
+    have_set_ = true;
+    takes_since_set_ = 0;
+    return false;
+  }
+  const double ts = hold_.ts_s;
+  // Accelerations and rates: held (the sensor's mean over a period changes slowly against the
+  // one period it is carried).
+  if (missing(3)) { s.acc_mps2[0] = p.acc_mps2[0]; s.acc_mps2[1] = p.acc_mps2[1]; }
+  if (missing(4)) s.acc_mps2[2] = p.acc_mps2[2];
+  if (missing(6)) { s.rate_radps[0] = p.rate_radps[0]; s.rate_radps[1] = p.rate_radps[1]; }
+  if (missing(7)) s.rate_radps[2] = p.rate_radps[2];
+  // Velocities: integrated over the period with this period's (measured or held) acceleration.
+  if (missing(2)) {
+    s.vel_mps[0] = p.vel_mps[0] + s.acc_mps2[0] * ts;
+    s.vel_mps[1] = p.vel_mps[1] + s.acc_mps2[1] * ts;
+  }
+  if (missing(1)) s.vel_mps[2] = p.vel_mps[2] + s.acc_mps2[2] * ts;
+  // Positions and angles: the trapezoid of the last and this period's velocity (rate); when
+  // the last velocity (rate) was itself beyond the bound, this one alone (for a position with
+  // this acceleration: exact for a constant one).
+  const auto integrate = [ts](double x, bool last_ok, double d0, double d1, double dd) {
+    return last_ok ? x + 0.5 * (d0 + d1) * ts : x + d1 * ts - 0.5 * dd * ts * ts;
+  };
+  if (missing(0)) {
+    s.pos_m[0] = integrate(p.pos_m[0], prev_ok[2], p.vel_mps[0], s.vel_mps[0], s.acc_mps2[0]);
+    s.pos_m[1] = integrate(p.pos_m[1], prev_ok[2], p.vel_mps[1], s.vel_mps[1], s.acc_mps2[1]);
+  }
+  if (missing(1)) s.pos_m[2] = integrate(p.pos_m[2], true, p.vel_mps[2], s.vel_mps[2], 0.0);
+  if (missing(5)) {
+    s.att_rad[0] = integrate(p.att_rad[0], prev_ok[6], p.rate_radps[0], s.rate_radps[0], 0.0);
+    s.att_rad[1] = integrate(p.att_rad[1], prev_ok[6], p.rate_radps[1], s.rate_radps[1], 0.0);
+  }
+  if (missing(4)) s.att_rad[2] = integrate(p.att_rad[2], prev_ok[7], p.rate_radps[2], s.rate_radps[2], 0.0);
+  if (missing(7)) s.tick = (p.tick + cycles) % kTickModulus;
+  age_ = age;
+  last_ = s;
+  last_counter_ = snap.counter;
+  have_set_ = true;
+  takes_since_set_ = 0;
   return true;
 }
 
