@@ -1,6 +1,6 @@
 # The plant: dynamics, payload and wind models, sensor model, ESCs, and the node that speaks CAN.
 add_library(windhover_sitl STATIC rotor_map.cpp rigid_body.cpp payload.cpp wind_profile.cpp plant.cpp esc.cpp
-  plant_node.cpp)
+  plant_node.cpp ground.cpp)
 target_include_directories(windhover_sitl PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_sitl PUBLIC windhover_can windhover_hal_api windhover_faults
   PRIVATE windhover_warnings)

@@ -1,9 +1,22 @@
 #include "sitl/plant.hpp"
 
+#include <algorithm>
+
 namespace windhover::sitl {
 
+namespace {
+GroundParams ground_of(const PlantConfig& c) noexcept {
+  GroundParams g = c.ground;
+  g.rim_radius_m = c.airframe.arm_m;
+  return g;
+}
+}  // namespace
+
 Plant::Plant(const PlantConfig& config, WindModel& wind) noexcept
-    : cfg_(config), wind_(wind), x_(config.initial), sensor_rng_(config.sensor_noise.seed) {
+    : cfg_(config), wind_(wind), x_(config.initial), ground_(ground_of(config)),
+      sensor_rng_(config.sensor_noise.seed) {
+  const State start = x_;
+  ground_.apply(start, 0.0, 0.0, x_);  // a start on (or under) the ground settles on it
   draw_sensor_error();
 }
 
@@ -44,7 +57,9 @@ void Plant::step_period() noexcept {
       sum.ang_acc_radps2[i] = (k1.ang_acc_radps2[i] + 2.0 * (k2.ang_acc_radps2[i] + k3.ang_acc_radps2[i]) +
                                k4.ang_acc_radps2[i]) / 6.0;
     }
+    const State before = x_;
     x_ = advance(x_, sum, h);
+    ground_.apply(before, t, h, x_);
   }
   for (std::size_t i = 0; i < 3; ++i) mean_acc_mps2_[i] = (x_.vel_mps[i] - v0[i]) / cfg_.period_s;
   have_mean_acc_ = true;
@@ -61,6 +76,8 @@ SensorReading Plant::sense() const noexcept {
   // Before the first period there is no mean yet: report the instantaneous acceleration.
   s.acc_mps2 = have_mean_acc_ ? mean_acc_mps2_
                               : derivative(x_, forces_at(time_s(), x_), cfg_.airframe).acc_mps2;
+  // ... on the ground, less what the ground holds up (it gives no downward acceleration).
+  if (!have_mean_acc_ && ground_.contact().contact) s.acc_mps2[2] = std::max(s.acc_mps2[2], 0.0);
   if (cfg_.sensor_noise.any()) {
     for (std::size_t k = 0; k < 3; ++k) {
       s.pos_m[k] += sensor_error_[k];

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "sitl/airframe.hpp"
+#include "sitl/ground.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/rigid_body.hpp"
 #include "sitl/rotor_map.hpp"
@@ -35,6 +36,7 @@ struct PlantConfig {
   unsigned substeps = 10;  ///< RK4 steps per period: 10 -> 1 kHz
   State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
   SensorNoise sensor_noise{};
+  GroundParams ground{};  ///< the ground at z = 0 (its rim radius is the airframe's arm)
 };
 
 /// What the flight controller's sensors report (noise-free): the state and the inertial
@@ -72,6 +74,8 @@ class Plant {
   [[nodiscard]] SensorReading sense() const noexcept;
   [[nodiscard]] PlantTruth truth() const noexcept;
   [[nodiscard]] const PlantConfig& config() const noexcept { return cfg_; }
+  /// Contact with the ground so far (sitl/ground.hpp).
+  [[nodiscard]] const GroundContact& ground() const noexcept { return ground_.contact(); }
 
  private:
   Forces forces_at(double t_s, const State& x) const noexcept;
@@ -84,6 +88,7 @@ class Plant {
   std::array<double, 3> mean_acc_mps2_{};
   bool have_mean_acc_ = false;
   std::uint64_t tick_ = 0;
+  Ground ground_;
   GaussianNoise sensor_rng_;
   std::array<double, 15> sensor_error_{};  ///< this period's draw: pos, vel, acc, att, rate
   void draw_sensor_error() noexcept;

@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
                    {"foreign_frames", pc.foreign_frames},
                    {"send_failures", pc.send_failures},
                    {"queue_overflows", driver.port().overflows()}};
+  j["ground"] = wt::ground_json(rig.plant().ground());
   j["esc"] = flight.esc_json(realtime ? "monotonic" : "simulated");
   j["fc_heartbeat"] = driver.heartbeat_json();
   j["port"] = wt::port_json(port.stats());

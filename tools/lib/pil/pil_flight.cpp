@@ -121,6 +121,7 @@ PilResult run_pil(const Scenario& sc, const QemuOptions& qemu_in, double tick_ti
   r.bus_frames = bus.frames_sent();
   r.rx_overflows = plant_port->rx_overflows() + link_port->rx_overflows() + get("slcan_rx_overflows");
   r.ticks = last + 1;
+  r.ground = plant.ground();
   res.ok = true;
   return res;
 }

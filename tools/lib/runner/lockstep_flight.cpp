@@ -91,6 +91,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
   result_.bus_frames = bus_.frames_sent();
   result_.rx_overflows = plant_port_->rx_overflows() + fc_port_->rx_overflows();
   result_.ticks = last + 1;
+  result_.ground = plant.ground();
   result_.estimators = fc_.estimator().bank().snapshot_counters();
   for (const estimation::EstimatorCounters* c :
        {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {

@@ -62,6 +62,7 @@ struct RunResult {
   safety::GuardCounters guard{};          ///< fresh / late / predicted ticks
   sitl::FaultCounters faults{};
   CommandAudit audit{};                   ///< what the flight task put on the bus
+  sitl::GroundContact ground{};           ///< the plant's contact with the ground
 };
 
 /// The flight task's port, audited: every frame it sends is checked before anything (faults,

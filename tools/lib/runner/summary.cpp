@@ -92,6 +92,15 @@ nlohmann::json baseline_json(const estimation::BaselineCounters& b) {
                         {"held_ticks", b.held_ticks}};
 }
 
+nlohmann::json ground_json(const sitl::GroundContact& g) {
+  nlohmann::json j;
+  j["contact"] = g.contact;
+  j["landed"] = g.landed;
+  j["first_contact_s"] = g.touched ? nlohmann::json(g.first_contact_s) : nlohmann::json(nullptr);
+  j["impact_speed_mps"] = g.touched ? nlohmann::json(g.impact_speed_mps) : nlohmann::json(nullptr);
+  return j;
+}
+
 nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
   nlohmann::json j = scenario_json(sc);
   j.update(metrics_json(r.metrics));
@@ -114,6 +123,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
                         {"status_frames", r.audit.status_frames},
                         {"non_finite_outputs", r.audit.non_finite_outputs}};
   if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
+  j["ground"] = ground_json(r.ground);
   return j;
 }
 

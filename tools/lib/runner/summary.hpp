@@ -20,7 +20,11 @@ nlohmann::json metrics_json(const Metrics& metrics);
 /// The neural estimators' counters (samples, drops, online steps, protection events).
 nlohmann::json estimators_json(const estimation::BankCounters& counters);
 nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
-/// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
+/// contact, first_contact_s (null when never touched), impact_speed_mps (null likewise),
+/// landed: the plant's contact with the ground at z = 0 (sitl/ground.hpp).
+nlohmann::json ground_json(const sitl::GroundContact& ground);
+/// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro)
+/// + "ground".
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
 
 /// The human-readable table (title line, MSE and MAX rows).
