@@ -161,7 +161,7 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
   control::AttitudeState att;
   att.att_rad = s.att_rad;
   att.rate_radps = s.rate_radps;
-  if (plan.rebase && primed_) rebase_derivatives(s.pos_m, s.vel_mps, s.acc_mps2, att);
+  if (plan.rebase && primed_) rebase_derivatives();
 
   hal::enter_stage(probe_, hal::Stage::kPositionLaw);
   control::PositionLawInput in;
@@ -172,9 +172,19 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
     in.ry_mps2 = h.ry_mps2;
     in.rz_mps2 = h.rz_mps2;
   } else {
-    in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0], plan.integrate);
-    in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1], plan.integrate);
-    in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2], plan.integrate);
+    // D terms (control/pid.hpp): the reference's rate over the last period against the
+    // measured velocity brought to the middle of that period, v - a Ts / 2, which is
+    // (p_k - p_{k-1}) / Ts exactly for a constant acceleration (a is the accelerometer's mean
+    // over the period), without differencing the noisy positions.
+    const std::array<Real, 3> ref_rate = reference_rate_mps(static_cast<double>(tel_.t_s), ref);
+    // The first sample has no period behind it: no D term (no kick from the initial error).
+    std::array<Real, 3> e_rate{};
+    for (std::size_t i = 0; i < 3 && primed_; ++i) {
+      e_rate[i] = ref_rate[i] - (s.vel_mps[i] - Real(0.5) * control::kTs_s * s.acc_mps2[i]);
+    }
+    in.rx_mps2 = pid_x_.update(ref[0] - s.pos_m[0], e_rate[0], plan.integrate);
+    in.ry_mps2 = pid_y_.update(ref[1] - s.pos_m[1], e_rate[1], plan.integrate);
+    in.rz_mps2 = pid_z_.update(ref[2] - s.pos_m[2], e_rate[2], plan.integrate);
   }
   in.rz_mps2 = hand_over_mass(in.rz_mps2, est, cfg_.mass_handover && !hold && primed_);
   in.mass_est_kg = est.mass_kg;
@@ -224,22 +234,24 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
                    tel_.commanded, ok);
 }
 
-void FlightTask::rebase_derivatives(const std::array<Real, 3>& pos_m,
-                                    const std::array<Real, 3>& vel_mps,
-                                    const std::array<Real, 3>& acc_mps2,
-                                    const control::AttitudeState& att) noexcept {
-  // The derivative memory of the PIDs would hold an error of a tick this task did not observe
-  // (or predicted): rebuild it from this sample's own rates, so a prediction error or a gap
-  // does not enter the D terms as a kick (docs/failsafe.md).
-  const Real ts = control::kTs_s;
-  const std::array<Real, 3> ref_prev =
-      to_real(trajectory::reference_m(cfg_.trajectory, static_cast<double>(tel_.t_s - ts)));
-  control::Pid* pids[3] = {&pid_x_, &pid_y_, &pid_z_};
-  for (std::size_t i = 0; i < 3; ++i) {
-    pids[i]->set_previous_error(ref_prev[i] - control::previous_position_m(pos_m[i], vel_mps[i],
-                                                                          acc_mps2[i], ts));
-  }
-  attitude_.rebase(att);
+void FlightTask::rebase_derivatives() noexcept {
+  // After a tick this task did not observe (or predicted), nothing measured is differenced:
+  // the position D terms take this sample's velocity and acceleration against the
+  // trajectory's rate, none of which has memory. What is left is in the attitude loop: a
+  // setpoint that jumped across the gap is not differenced against the last one, and the
+  // rates are not averaged with those of before the gap (docs/failsafe.md, "Derivative memory").
+  attitude_.rebase();
+}
+
+std::array<Real, 3> FlightTask::reference_rate_mps(double t_s,
+                                                   const std::array<Real, 3>& ref_m) const noexcept {
+  // The trajectory's mean velocity over the last period, (r(t) - r(t - Ts)) / Ts: noise-free
+  // (the reference is a function of time) and without memory, so a gap cannot kick it.
+  const double ts = static_cast<double>(control::kTs_s);
+  const std::array<Real, 3> before = to_real(trajectory::reference_m(cfg_.trajectory, t_s - ts));
+  std::array<Real, 3> v{};
+  for (std::size_t i = 0; i < 3; ++i) v[i] = (ref_m[i] - before[i]) / control::kTs_s;
+  return v;
 }
 
 Real FlightTask::hand_over_mass(Real rz_mps2, const estimation::Estimates& est, bool enabled) noexcept {

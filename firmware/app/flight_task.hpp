@@ -90,11 +90,13 @@ class FlightTask {
  private:
   void drain_port() noexcept;
   void control(const safety::TickPlan& plan) noexcept;
-  /// After a tick without (or with predicted) data: the PIDs' and the attitude loop's
-  /// derivative memory rebuilt from this sample (control/bumpless.hpp).
-  void rebase_derivatives(const std::array<Real, 3>& pos_m, const std::array<Real, 3>& vel_mps,
-                          const std::array<Real, 3>& acc_mps2,
-                          const control::AttitudeState& att) noexcept;
+  /// After a tick without (or with predicted) data: the attitude setpoints' derivative is
+  /// primed again (control/bumpless.hpp); the measured rates in the D terms need no memory.
+  void rebase_derivatives() noexcept;
+  /// The trajectory's rate over the period ending at t_s [m/s] (ref_m: the reference at t_s),
+  /// the reference part of the position D terms.
+  [[nodiscard]] std::array<Real, 3> reference_rate_mps(double t_s,
+                                                       const std::array<Real, 3>& ref_m) const noexcept;
   /// The Z command after the mass hand-over (enabled: FlightConfig::mass_handover, flying the
   /// cascade, primed); tracks the mass estimate's source either way.
   Real hand_over_mass(Real rz_mps2, const estimation::Estimates& est, bool enabled) noexcept;

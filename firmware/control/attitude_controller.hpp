@@ -1,5 +1,7 @@
 // Attitude loop: roll / pitch / yaw PIDs give angular acceleration commands; the
-// compensation terms of (10)-(12) invert the rotational model into u2, u3, u4.
+// compensation terms of (10)-(12) invert the rotational model into u2, u3, u4. The D terms
+// take the measured rates (the mean of the last two samples) against the setpoints' rate
+// (control/pid.hpp, ReferenceRate), never a difference of measured angles.
 #pragma once
 
 #include <array>
@@ -34,9 +36,10 @@ class AttitudeController {
   TorqueCommand update(const AttitudeSetpoint& sp, const AttitudeState& state,
                        bool integrate = true) noexcept;
   void reset() noexcept;
-  /// Rebuilds the PIDs' derivative memory as if the last setpoint had been compared with the
-  /// attitude one period before `state`, extrapolated back with its rates.
-  void rebase(const AttitudeState& state) noexcept;
+  /// After a tick this loop did not observe (or predicted): the next setpoint is not
+  /// differenced against the last one and the next rates are not averaged with the last ones,
+  /// so nothing from before the gap enters the D terms as a kick.
+  void rebase() noexcept;
   /// The angular acceleration commands of the last update: roll, pitch, yaw [rad/s^2].
   [[nodiscard]] const std::array<Real, 3>& last_acc_cmd_radps2() const noexcept { return acc_cmd_; }
 
@@ -45,9 +48,13 @@ class AttitudeController {
   Pid roll_;
   Pid pitch_;
   Pid yaw_;
+  ReferenceRate roll_ref_rate_;
+  ReferenceRate pitch_ref_rate_;
+  ReferenceRate yaw_ref_rate_;
+  Real yaw_previous_sp_rad_ = 0.0;  ///< for the wrapped yaw setpoint step
+  std::array<Real, 3> previous_rate_radps_{};  ///< the last sample's rates
+  bool rates_primed_ = false;
   std::array<Real, 3> acc_cmd_{};
-  AttitudeSetpoint last_sp_{};
-  Real ts_s_;
 };
 
 }  // namespace windhover::control

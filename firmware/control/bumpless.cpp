@@ -9,8 +9,4 @@ math::Guarded<Real> handed_over_rz_mps2(Real rz_mps2, Real old_mass_kg, Real new
   return {(rz_mps2 + kGravity_mps2) * (old_mass_kg / new_mass_kg) - kGravity_mps2, false};
 }
 
-Real previous_position_m(Real pos_m, Real vel_mps, Real acc_mps2, Real ts_s) noexcept {
-  return pos_m - vel_mps * ts_s + Real(0.5) * acc_mps2 * ts_s * ts_s;
-}
-
 }  // namespace windhover::control

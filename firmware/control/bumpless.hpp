@@ -6,9 +6,10 @@
 //   not know; when the trained network's estimate takes over (or a reset hands back), the Z
 //   command is shifted so that (18) gives the same collective as the old estimate would:
 //   m_old (rZ + g) = m_new (rZ' + g).
-// - The D-term rebase (docs/failsafe.md): after a tick the task did not observe (or predicted),
-//   the PIDs' derivative memory is rebuilt from the previous position this sample implies, so
-//   the gap does not enter the D terms as a kick.
+// - The D-term rebase (docs/failsafe.md): the D terms take measured rates (control/pid.hpp),
+//   so no measured value is differenced across a gap; after a tick the task did not observe
+//   (or predicted), the attitude setpoints' filtered derivative is primed again
+//   (AttitudeController::rebase), so a setpoint that jumped across the gap is no kick.
 #pragma once
 
 #include "firmware/math/guarded.hpp"
@@ -19,9 +20,5 @@ namespace windhover::control {
 /// rZ' [m/s^2] with m_old (rZ + g) = m_new (rZ' + g). Guarded division by the new estimate:
 /// a new mass that is not positive (or not a number) keeps rZ (intervened).
 math::Guarded<Real> handed_over_rz_mps2(Real rz_mps2, Real old_mass_kg, Real new_mass_kg) noexcept;
-
-/// The position one period ts_s earlier [m] by a second-order expansion backwards from this
-/// sample's position, velocity and acceleration: p - v Ts + a Ts^2 / 2.
-Real previous_position_m(Real pos_m, Real vel_mps, Real acc_mps2, Real ts_s) noexcept;
 
 }  // namespace windhover::control

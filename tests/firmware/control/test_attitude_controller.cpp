@@ -1,7 +1,8 @@
 // The attitude loop against a hand calculation of (10)-(12) solved for u2, u3, u4: first
-// sample of each PID (Table 2 gains, Kp = 8; the derivative is primed, so no kick), with
-// non-zero rates so each gyroscopic compensation term counts, and a yaw reference across
-// +-pi that must take the short way round.
+// sample of each PID (Table 2 gains, Kp = Kd = 8; the setpoints' derivative is primed, so the
+// D term is -Kd times the measured rate), with non-zero rates so each gyroscopic compensation
+// term and each D term counts, and a yaw reference across +-pi that must take the short way
+// round.
 #include "firmware/control/attitude_controller.hpp"
 
 #include <gtest/gtest.h>
@@ -21,13 +22,13 @@ TEST(AttitudeController, EachCompensationTermMatchesTheHandCalculation) {
   AttitudeController c(VehicleParams{}, CascadeGains{}, kTs_s);
   // Errors: roll 0.08, pitch -0.06, yaw 3.1 - (-3.1) = 6.2 -> wrapped to 6.2 - 2 pi.
   const TorqueCommand u = c.update({0.1, -0.05, 3.1}, state(0.02, 0.01, -3.1, 0.3, -0.4, 0.5));
-  // u2 = (8 * 0.08 - q r (Iy - Iz) / Ix) Ix / (l b): 548.9038 from the error, -137.2976 from
-  // the gyroscopic term.
-  EXPECT_NEAR(u.u2, 411.6062575740883, 1e-9);
-  // u3 = (8 * -0.06 - p r (Iz - Ix) / Iy) Iy / (l b): -411.4796 and -102.9112.
-  EXPECT_NEAR(u.u3, -514.3907678748485, 1e-9);
-  // u4 = (8 * (6.2 - 2 pi) - p q (Ix - Iy) / Iz) Iz / d: -9946.7445 and +0.4800.
-  EXPECT_NEAR(u.u4, -9946.26446382037, 1e-7);
+  // u2 = (8 * 0.08 - 8 p - q r (Iy - Iz) / Ix) Ix / (l b): 548.9038 from the error,
+  // -2058.3893 from the rate, -137.2976 from the gyroscopic term.
+  EXPECT_NEAR(u.u2, -1646.7830781095072, 1e-9);
+  // u3 = (8 * -0.06 - 8 q - p r (Iz - Ix) / Iy) Iy / (l b): -411.4796, +2743.1971, -102.9112.
+  EXPECT_NEAR(u.u3, 2228.8063236752228, 1e-9);
+  // u4 = (8 * (6.2 - 2 pi) - 8 r - p q (Ix - Iy) / Iz) Iz / d: -9946.7445, -59786.6667, +0.4800.
+  EXPECT_NEAR(u.u4, -69732.93113048702, 1e-6);
 }
 
 TEST(AttitudeController, WithoutRatesOnlyTheErrorTermsRemain) {
