@@ -237,9 +237,10 @@ void FlightTask::control(const safety::TickPlan& plan) noexcept {
 void FlightTask::rebase_derivatives() noexcept {
   // After a tick this task did not observe (or predicted), nothing measured is differenced:
   // the position D terms take this sample's velocity and acceleration against the
-  // trajectory's rate, none of which has memory. What is left is in the attitude loop: a
-  // setpoint that jumped across the gap is not differenced against the last one, and the
-  // rates are not averaged with those of before the gap (docs/failsafe.md, "Derivative memory").
+  // trajectory's rate, none of which has memory (the law is, every tick, what the rebuilt
+  // memory p - v Ts + a Ts^2 / 2 used to give after a gap). What is left is in the attitude
+  // loop: its rates are not averaged with those of the tick before (docs/failsafe.md,
+  // "Derivative memory").
   attitude_.rebase();
 }
 

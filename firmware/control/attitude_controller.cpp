@@ -12,10 +12,9 @@ AttitudeController::AttitudeController(const VehicleParams& vehicle, const Casca
       yaw_ref_rate_(gains.attitude_ref_rate_n_radps, ts_s) {}
 
 void AttitudeController::rebase() noexcept {
-  roll_ref_rate_.reprime();
-  pitch_ref_rate_.reprime();
-  yaw_ref_rate_.reprime();
-  rates_primed_ = false;  // the last observed rate is from before the gap
+  // The setpoints are computed every tick, predicted ones included, so their last value is
+  // one period old and stays; the last rates may be a prediction or from before the gap.
+  rates_primed_ = false;
 }
 
 TorqueCommand AttitudeController::update(const AttitudeSetpoint& sp,

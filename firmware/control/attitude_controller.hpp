@@ -36,9 +36,9 @@ class AttitudeController {
   TorqueCommand update(const AttitudeSetpoint& sp, const AttitudeState& state,
                        bool integrate = true) noexcept;
   void reset() noexcept;
-  /// After a tick this loop did not observe (or predicted): the next setpoint is not
-  /// differenced against the last one and the next rates are not averaged with the last ones,
-  /// so nothing from before the gap enters the D terms as a kick.
+  /// After a tick this loop did not observe (or predicted): the next rates are not averaged
+  /// with the last ones (a prediction, or from before the gap); the D term takes this sample's
+  /// rate alone, as the old rebuilt memory `setpoint_prev - (angle - rate Ts)` did.
   void rebase() noexcept;
   /// The angular acceleration commands of the last update: roll, pitch, yaw [rad/s^2].
   [[nodiscard]] const std::array<Real, 3>& last_acc_cmd_radps2() const noexcept { return acc_cmd_; }

@@ -8,8 +8,8 @@
 //   m_old (rZ + g) = m_new (rZ' + g).
 // - The D-term rebase (docs/failsafe.md): the D terms take measured rates (control/pid.hpp),
 //   so no measured value is differenced across a gap; after a tick the task did not observe
-//   (or predicted), the attitude setpoints' filtered derivative is primed again
-//   (AttitudeController::rebase), so a setpoint that jumped across the gap is no kick.
+//   (or predicted), the attitude loop takes this sample's rates alone instead of their mean
+//   with the last ones (AttitudeController::rebase).
 #pragma once
 
 #include "firmware/math/guarded.hpp"

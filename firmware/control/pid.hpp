@@ -70,15 +70,6 @@ class ReferenceRate {
     primed_ = true;
     return rate_;
   }
-  /// Replaces the memory of the previous reference (e.g. the trajectory one period ago, after
-  /// a tick this loop did not observe): the next rate is taken against it.
-  constexpr void set_previous(Real r) noexcept {
-    previous_ = r;
-    primed_ = true;
-  }
-  /// The next sample primes again: its own value is taken as the previous one (no kick from a
-  /// setpoint that jumped across a gap); the filter's state is kept.
-  constexpr void reprime() noexcept { primed_ = false; }
   constexpr void reset() noexcept {
     previous_ = 0.0;
     rate_ = 0.0;

@@ -7,3 +7,14 @@ windhover_test(windhover_functional_tests
   LABELS functional)
 # test_neuro.cpp reads the timing schedules' scenario files (tools/scenarios/timing).
 target_compile_definitions(windhover_functional_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 22: white sensor noise (3 cm of position, 0.3 degrees of attitude per sample) through
+# the scenario file's [sensors] keys, every estimator, payload and wind step, two trajectories
+# x seeds 1..2: every flight stable (no failsafe, no network reset) and MSE_T and MAX_T within
+# 1.30 x the noise-free flight of the same seed (tools/scripts/campaign/noise_sweep.py; the
+# full sweep and its table: docs/model.md, "PID discretisation").
+add_test(NAME functional_sensor_noise
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/scripts/campaign/noise_sweep.py
+          --bin $<TARGET_FILE_DIR:windhover-sim> --seeds 2 --jobs 2
+          --trajectories helical-lemniscate,cyclic-helical --bound 1.30 --check)
+set_tests_properties(functional_sensor_noise PROPERTIES LABELS "functional" TIMEOUT 120)

@@ -138,12 +138,16 @@ TEST(FaultFlightTest, SensorLossBeyondTheTimeoutHoldsThenStopsTheMotors) {
 TEST(FaultFlightTest, EscLinkLossStopsTheMotorsAtTheEscTimeout) {
   const tools::RunResult r = tools::run_scenario(with_faults({"esc-link@5-15"}));
   EXPECT_EQ(r.esc_timeouts, 1u);
-  EXPECT_GT(r.metrics.max_t, 50.0);    // the vehicle falls
-  // The flight controller still sees its sensors: no sensor failsafe; the falling vehicle tips
-  // over and the attitude failure detector stops the (already stopped) motors.
-  ASSERT_EQ(r.failsafe.logged(), 1u);
-  EXPECT_EQ(r.failsafe.transition(0).reason, safety::Reason::kAttitudeFailure);
-  EXPECT_GT(static_cast<double>(r.failsafe.transition(0).tick) * kTs, 5.0);
+  EXPECT_GT(r.metrics.max_t, 15.0);  // the vehicle falls, from about 20 m ...
+  // ... to the ground (sitl/ground.hpp), where it comes to rest.
+  EXPECT_TRUE(r.ground.landed);
+  EXPECT_GT(r.ground.first_contact_s, 5.2);
+  // The flight controller still sees its sensors: no failsafe while it falls. At rest on the
+  // ground the noise-free sensors repeat the same snapshot every tick, which the guard takes
+  // for frozen data: hold, then motor stop, for motors that are stopped already.
+  ASSERT_GE(r.failsafe.logged(), 1u);
+  EXPECT_EQ(r.failsafe.transition(0).reason, safety::Reason::kSensorFrozen);
+  EXPECT_GT(static_cast<double>(r.failsafe.transition(0).tick) * kTs, r.ground.first_contact_s);
 }
 
 TEST(FaultFlightTest, SameSeedSameFlightOtherSeedOtherLosses) {

@@ -31,31 +31,6 @@ TEST(MassHandover, GuardsTheDivisionByTheNewEstimate) {
   EXPECT_FALSE(handed_over_rz_mps2(2.0, 0.52, std::numeric_limits<Real>::min()).intervened);
 }
 
-TEST(DTermRebase, ASetpointThatJumpedAcrossAGapGivesNoKick) {
-  // Two loops fly the same setpoints up to a gap; after it the setpoint has jumped 0.2 rad.
-  // Without the rebase its derivative enters the D term; with it the command is the P term
-  // and the measured rate only.
-  AttitudeController plain(VehicleParams{}, CascadeGains{}, kTs_s);
-  AttitudeController rebased(VehicleParams{}, CascadeGains{}, kTs_s);
-  AttitudeState s;
-  s.rate_radps = {0.5, 0.0, 0.0};
-  for (AttitudeController* c : {&plain, &rebased}) c->update({0.1, 0.0, 0.0}, s);
-  rebased.rebase();
-  plain.update({0.3, 0.0, 0.0}, s, false);
-  rebased.update({0.3, 0.0, 0.0}, s, false);
-  const CascadeGains g;
-  const Real n = g.attitude_ref_rate_n_radps;
-  // The setpoint's rate for a step of dr from rest (control/pid.hpp, ReferenceRate).
-  const auto step_rate = [&](Real dr) { return n > 0.0 ? n * dr / (1.0 + n * kTs_s) : dr / kTs_s; };
-  EXPECT_NEAR(rebased.last_acc_cmd_radps2()[0], g.roll.kp * 0.3 - g.roll.kd * 0.5, 1e-12);
-  EXPECT_NEAR(plain.last_acc_cmd_radps2()[0] - rebased.last_acc_cmd_radps2()[0],
-              g.roll.kd * step_rate(0.2), 1e-9);
-  // The next setpoint is differenced again as usual.
-  rebased.update({0.4, 0.0, 0.0}, s, false);
-  EXPECT_NEAR(rebased.last_acc_cmd_radps2()[0],
-              g.roll.kp * 0.4 + g.roll.kd * (step_rate(0.1) - 0.5), 1e-9);
-}
-
 TEST(DTermRebase, TheRatesAreNotAveragedAcrossAGap) {
   // The measured side of the D term is the mean of this and the last sample's rates; after a
   // rebase the last one is from before the gap and is not used.
@@ -70,6 +45,10 @@ TEST(DTermRebase, TheRatesAreNotAveragedAcrossAGap) {
   s.rate_radps = {0.2, 0.0, 0.0};
   c.update({}, s, false);
   EXPECT_NEAR(c.last_acc_cmd_radps2()[0], -CascadeGains{}.roll.kd * 0.3, 1e-12);
+  // The setpoints keep their memory: the step from the last one is its rate.
+  c.update({0.01, 0.0, 0.0}, s, false);
+  EXPECT_NEAR(c.last_acc_cmd_radps2()[0],
+              CascadeGains{}.roll.kp * 0.01 + CascadeGains{}.roll.kd * (0.01 / kTs_s - 0.2), 1e-9);
 }
 
 }  // namespace

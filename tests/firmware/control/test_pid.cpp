@@ -30,8 +30,9 @@ TEST(ReferenceRate, UnfilteredIsTheBackwardDifferencePrimedOnTheFirstSample) {
   ReferenceRate d(0.0, 0.01);
   EXPECT_DOUBLE_EQ(d.update(5.0), 0.0);  // no kick from the initial reference
   EXPECT_NEAR(d.update(5.1), 10.0, 1e-9);
-  d.set_previous(5.0);
-  EXPECT_NEAR(d.update(5.2), 20.0, 1e-9);
+  d.reset();
+  EXPECT_DOUBLE_EQ(d.update(7.0), 0.0);  // primed again
+  EXPECT_NEAR(d.update(7.2), 20.0, 1e-9);
 }
 
 TEST(ReferenceRate, FilteredFollowsARampAndAttenuatesWhiteNoise) {
@@ -57,14 +58,6 @@ TEST(ReferenceRate, FilteredFollowsARampAndAttenuatesWhiteNoise) {
     s_filt += b * b;
   }
   EXPECT_LT(std::sqrt(s_filt / s_raw), 0.5);
-}
-
-TEST(ReferenceRate, ReprimeTakesTheNextValueAsThePreviousOne) {
-  ReferenceRate d(0.0, 0.01);
-  d.update(1.0);
-  d.reprime();
-  EXPECT_DOUBLE_EQ(d.update(3.0), 0.0);
-  EXPECT_NEAR(d.update(3.01), 1.0, 1e-9);
 }
 
 }  // namespace
