@@ -24,7 +24,7 @@ TorqueCommand AttitudeController::update(const AttitudeSetpoint& sp,
   const Real r = s.rate_radps[2];
   // Angular acceleration commands [rad/s^2]; the yaw error is wrapped so that a reference
   // across +-pi takes the short way round.
-  // The D terms: setpoint rate (filtered derivative) minus the measured rate, never a
+  // The D terms: the setpoints' rate (ReferenceRate) minus the measured rate, never a
   // difference of measured angles.
   const Real roll_ref_rate = roll_ref_rate_.update(sp.roll_rad);
   const Real pitch_ref_rate = pitch_ref_rate_.update(sp.pitch_rad);
