@@ -40,14 +40,19 @@ def fly(sim, scenario, traj, est, seed):
     for ch in ("mass", "dist_x", "dist_y"):
         c = j.get("estimators", {}).get(ch, {})
         resets += sum(c.get(k, 0) for k in ("resets_non_finite", "resets_divergence", "resets_mu_limit"))
+    # A diverged flight's metrics are not finite; its JSON has null for them.
+    mse_t = j["mse_t"] if isinstance(j["mse_t"], float) else math.inf
+    max_t = j["max_t"] if isinstance(j["max_t"], float) else math.inf
     stable = (not fs["engaged"] and resets == 0
               and j["command_audit"]["non_finite_outputs"] == 0
-              and math.isfinite(j["mse_t"]) and math.isfinite(j["max_t"]))
-    return {"mse_t": j["mse_t"], "max_t": j["max_t"], "stable": stable,
+              and math.isfinite(mse_t) and math.isfinite(max_t))
+    return {"mse_t": mse_t, "max_t": max_t, "stable": stable,
             "failsafe": fs["level"] if fs["engaged"] else None, "resets": resets}
 
 
 def mean_sd(xs):
+    if not all(math.isfinite(x) for x in xs):
+        return math.inf, math.inf
     return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else 0.0)
 
 
@@ -116,6 +121,15 @@ def main():
             ok = ok and within == len(cs)
             rows.append(row)
     if a.json:
+        def finite_or_null(v):
+            if isinstance(v, float):
+                return v if math.isfinite(v) else None
+            if isinstance(v, (list, tuple)):
+                return [finite_or_null(x) for x in v]
+            if isinstance(v, dict):
+                return {k: finite_or_null(x) for k, x in v.items()}
+            return v
+        rows = finite_or_null(rows)
         print(json.dumps({"pos_sigma_m": a.pos_sigma_m, "att_sigma_deg": a.att_sigma_deg, "seeds": a.seeds,
                           "trajectories": trajs, "bound": a.bound, "rows": rows}, indent=1))
     else:
