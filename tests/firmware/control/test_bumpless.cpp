@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "firmware/control/attitude_controller.hpp"
 #include "firmware/control/vehicle.hpp"
 
 namespace windhover::control {
@@ -30,14 +31,24 @@ TEST(MassHandover, GuardsTheDivisionByTheNewEstimate) {
   EXPECT_FALSE(handed_over_rz_mps2(2.0, 0.52, std::numeric_limits<Real>::min()).intervened);
 }
 
-TEST(DTermRebase, PreviousPositionIsExactForConstantAcceleration) {
-  // p(t) = p0 + v0 t + a t^2 / 2 sampled at t = 1 s and, one period earlier, at t - Ts.
-  const Real p0 = 2.0, v0 = -0.5, a = 3.0, t = 1.0, ts = kTs_s;
-  const auto p = [&](Real tt) { return p0 + v0 * tt + Real(0.5) * a * tt * tt; };
-  const Real v = v0 + a * t;
-  EXPECT_NEAR(previous_position_m(p(t), v, a, ts), p(t - ts), 1e-12);
-  // At rest it is the position itself.
-  EXPECT_DOUBLE_EQ(previous_position_m(4.0, 0.0, 0.0, ts), 4.0);
+TEST(DTermRebase, TheRatesAreNotAveragedAcrossAGap) {
+  // The measured side of the D term is the mean of this and the last sample's rates; after a
+  // rebase the last one is from before the gap and is not used.
+  AttitudeController c(VehicleParams{}, CascadeGains{}, kTs_s);
+  AttitudeState s;
+  s.rate_radps = {2.0, 0.0, 0.0};
+  c.update({}, s);
+  s.rate_radps = {0.4, 0.0, 0.0};
+  c.rebase();
+  c.update({}, s, false);
+  EXPECT_NEAR(c.last_acc_cmd_radps2()[0], -CascadeGains{}.roll.kd * 0.4, 1e-12);
+  s.rate_radps = {0.2, 0.0, 0.0};
+  c.update({}, s, false);
+  EXPECT_NEAR(c.last_acc_cmd_radps2()[0], -CascadeGains{}.roll.kd * 0.3, 1e-12);
+  // The setpoints keep their memory: the step from the last one is its rate.
+  c.update({0.01, 0.0, 0.0}, s, false);
+  EXPECT_NEAR(c.last_acc_cmd_radps2()[0],
+              CascadeGains{}.roll.kp * 0.01 + CascadeGains{}.roll.kd * (0.01 / kTs_s - 0.2), 1e-9);
 }
 
 }  // namespace
