@@ -18,6 +18,7 @@
 
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/bank_config.hpp"
+#include "firmware/estimation/estimator_counters.hpp"
 #include "firmware/estimation/neural_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/nn/batch_trainer.hpp"
@@ -30,14 +31,6 @@ using MassEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kMassWindow, kOf
 using DistEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kDistWindow, kOfflineSamples>;
 using EstimatorNet = MassEstimator::Net;
 static_assert(EstimatorNet::kParams == 121, "P = Hidden (In + 2) + 1");
-
-struct BankCounters {
-  EstimatorCounters mass{};
-  EstimatorCounters dist_x{};
-  EstimatorCounters dist_y{};
-  std::uint32_t batch_units = 0;  ///< offline work units done
-  std::uint32_t held_ticks = 0;   ///< ticks without period data (estimates held)
-};
 
 /// The tapped delay lines that make the three networks' inputs (physical units; the layout in
 /// this file's header). Public so that host tools (windhover-train) build exactly these inputs.

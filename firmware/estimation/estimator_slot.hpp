@@ -13,30 +13,13 @@
 #include <string_view>
 
 #include "firmware/estimation/disturbance_observer.hpp"
+#include "firmware/estimation/estimates.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
 #include "firmware/estimation/mode.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/estimation/rls_estimator.hpp"
 
 namespace windhover::estimation {
-
-struct Estimates {
-  Real mass_kg = 0.0;
-  Real dist_x_mps2 = 0.0;  ///< dist_w X of (37): the controller adds it to rX in (20)
-  Real dist_y_mps2 = 0.0;  ///< dist_w Y of (38)
-  /// mass_kg comes from the trained mass network (neuro), not the nominal value: the flight
-  /// task hands the Z integrator over when this changes (docs/model.md, "Hand-over of the Z
-  /// integrator"; control/bumpless.hpp).
-  bool mass_learned = false;
-};
-
-/// The disturbance truth a SITL plant can publish (never present on a real aircraft).
-struct Truth {
-  Real mass_kg = 0.0;
-  Real dist_x_mps2 = 0.0;
-  Real dist_y_mps2 = 0.0;
-  Real dist_z_mps2 = 0.0;
-};
 
 class EstimatorSlot {
  public:

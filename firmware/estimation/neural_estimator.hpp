@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "firmware/estimation/estimator_counters.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/math/guarded.hpp"
 #include "firmware/nn/lm_config.hpp"
@@ -40,23 +41,6 @@ struct NeuralEstimatorConfig {
   Real diverge_rms = Real(0.5);      ///< window RMS error [normalised units] counted as divergence
   int diverge_ticks = 50;        ///< ... for this many ticks in a row
   std::uint64_t seed = 1;
-};
-
-struct EstimatorCounters {
-  std::uint32_t samples = 0;          ///< valid targets learnt from
-  std::uint32_t singular = 0;         ///< targets dropped: singular model (section 3.3)
-  std::uint32_t implausible = 0;      ///< targets dropped: outside the physical range
-  std::uint32_t non_finite_targets = 0;
-  std::uint32_t offline_trainings = 0;
-  std::uint32_t online_steps = 0;     ///< online LM iterations
-  std::uint32_t online_improved = 0;  ///< ... that took a step
-  std::uint32_t online_trials = 0;    ///< mu trials those iterations made (each a solve)
-  std::uint32_t clamped = 0;          ///< estimates bounded
-  std::uint32_t rate_limited = 0;     ///< estimates rate-limited
-  std::uint32_t nominal_ticks = 0;    ///< ticks the controller got the nominal value
-  std::uint32_t resets_non_finite = 0;
-  std::uint32_t resets_divergence = 0;
-  std::uint32_t resets_mu_limit = 0;
 };
 
 enum class EstimatorPhase : std::uint8_t { kCollect, kAwaitBatch, kBatch, kOnline };

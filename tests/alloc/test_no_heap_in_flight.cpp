@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "firmware/app/flight_task.hpp"
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "tests/alloc/counting_allocator.hpp"

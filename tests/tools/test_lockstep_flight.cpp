@@ -6,6 +6,8 @@
 
 #include <memory>
 
+#include "firmware/app/flight_task.hpp"
+
 namespace windhover::tools {
 namespace {
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <ostream>
 
+#include "firmware/app/flight_task.hpp"
 #include "tests/tools/temp_path.hpp"
 #include "tools/lib/io/csv_log.hpp"
 #include "tools/lib/io/weights_file.hpp"

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <vector>
 
+#include "firmware/app/flight_task.hpp"
 #include "tools/lib/io/csv_log.hpp"
 #include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"

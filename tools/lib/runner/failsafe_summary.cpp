@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "firmware/app/flight_task.hpp"
+#include "firmware/app/flight_telemetry.hpp"
 #include "firmware/control/period.hpp"
 
 namespace windhover::tools {

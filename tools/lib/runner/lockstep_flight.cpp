@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/status_frame.hpp"
 #include "firmware/control/period.hpp"
@@ -22,7 +23,9 @@ LockstepFlight::LockstepFlight(const Scenario& sc)
       auditor_(fc_link_, sc.vehicle.reversible_rotors),
       rig_(sc),
       node_(rig_.plant(), *plant_port_, /*publish_truth=*/true),
-      fc_(flight_config(sc), auditor_) {}
+      fc_(std::make_unique<app::FlightTask>(flight_config(sc), auditor_)) {}
+
+LockstepFlight::~LockstepFlight() = default;
 
 hal::SendStatus CommandAuditor::send(const hal::CanFrame& frame) noexcept {
   check(frame);
@@ -76,8 +79,8 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
       if (observer != nullptr) observer->on_tick(rec);
       break;
     }
-    fc_.step();
-    rec.fc = &fc_.telemetry();
+    fc_->step();
+    rec.fc = &fc_->telemetry();
     if (observer != nullptr) observer->on_tick(rec);
     fc_link_.flush();  // delayed commands whose time has come
     node_.receive();
@@ -85,23 +88,23 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
   }
   bus_.set_observer(nullptr);
   result_.metrics = acc.result();
-  result_.fc = fc_.counters();
+  result_.fc = fc_->counters();
   result_.plant = node_.counters();
   result_.esc_timeouts = node_.escs().timeouts();
   result_.bus_frames = bus_.frames_sent();
   result_.rx_overflows = plant_port_->rx_overflows() + fc_port_->rx_overflows();
   result_.ticks = last + 1;
-  result_.estimators = fc_.estimator().bank().snapshot_counters();
+  result_.estimators = fc_->estimator().bank().snapshot_counters();
   for (const estimation::EstimatorCounters* c :
        {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
     result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
   }
-  result_.failsafe = fc_.guard().failsafe();
-  result_.guard = fc_.guard().counters();
+  result_.failsafe = fc_->guard().failsafe();
+  result_.guard = fc_->guard().counters();
   result_.faults = injector_.counters();
   result_.audit = auditor_.audit();
-  result_.audit.non_finite_outputs = fc_.guard().counters().non_finite_outputs;
-  result_.baseline = fc_.estimator().baseline_counters();
+  result_.audit.non_finite_outputs = fc_->guard().counters().non_finite_outputs;
+  result_.baseline = fc_->estimator().baseline_counters();
   for (const estimation::BaselineChannelCounters* c :
        {&result_.baseline.mass, &result_.baseline.dist_x, &result_.baseline.dist_y}) {
     result_.estimator_resets += c->resets_non_finite;

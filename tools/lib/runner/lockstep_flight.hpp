@@ -10,7 +10,11 @@
 #include <memory>
 #include <string>
 
-#include "firmware/app/flight_task.hpp"
+#include "firmware/app/flight_telemetry.hpp"
+#include "firmware/estimation/baseline_common.hpp"
+#include "firmware/estimation/estimator_counters.hpp"
+#include "firmware/safety/failsafe.hpp"
+#include "firmware/safety/tick_guard.hpp"
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/fault_injector.hpp"
@@ -19,6 +23,10 @@
 #include "tools/lib/runner/metrics.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
 #include "tools/lib/scenario/scenario.hpp"
+
+namespace windhover::app {
+class FlightTask;
+}  // namespace windhover::app
 
 namespace windhover::tools {
 
@@ -88,10 +96,11 @@ class LockstepFlight {
   explicit LockstepFlight(const Scenario& scenario);
   LockstepFlight(const LockstepFlight&) = delete;
   LockstepFlight& operator=(const LockstepFlight&) = delete;
+  ~LockstepFlight();
 
   /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
-  [[nodiscard]] app::FlightTask& task() noexcept { return fc_; }
-  [[nodiscard]] const app::FlightTask& task() const noexcept { return fc_; }
+  [[nodiscard]] app::FlightTask& task() noexcept { return *fc_; }
+  [[nodiscard]] const app::FlightTask& task() const noexcept { return *fc_; }
 
   /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
   /// and the result of the first run is returned): the plant and the task have moved on.
@@ -109,7 +118,9 @@ class LockstepFlight {
   CommandAuditor auditor_;
   PlantRig rig_;
   sitl::PlantNode node_;
-  app::FlightTask fc_;
+  /// On the heap, so that this header does not need the task's (and the estimators', Eigen's)
+  /// headers; a program that reaches into the task includes firmware/app/flight_task.hpp.
+  std::unique_ptr<app::FlightTask> fc_;
   bool ran_ = false;
   RunResult result_{};
 };
