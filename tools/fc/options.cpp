@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/lib/canproc/process_flags.hpp"
 #include "tools/lib/cli/checks.hpp"
 
 #include "tools/lib/cli/scenario_cli.hpp"

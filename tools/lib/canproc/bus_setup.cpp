@@ -1,11 +1,8 @@
 #include "tools/lib/canproc/bus_setup.hpp"
 
-#include <CLI/CLI.hpp>
-
 #include <nlohmann/json.hpp>
 
 #include "tools/lib/canproc/tick_done.hpp"
-#include "tools/lib/cli/checks.hpp"
 
 #include <cstdio>
 
@@ -34,21 +31,6 @@ void add_sensor_and_truth(std::vector<Filter>& f) {
 }
 
 }  // namespace
-
-void add_process_flags(CLI::App& app, ProcessFlags& fl) {
-  app.add_option("--iface", fl.iface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
-      ->check(iface_name())
-      ->capture_default_str();
-  app.add_option("--mode", fl.mode,
-                 "lockstep: one tick per sensor snapshot/rotor command exchange, deterministic; "
-                 "realtime: fixed 10 ms periods on the wall clock")
-      ->check(CLI::IsMember({"lockstep", "realtime"}))
-      ->capture_default_str();
-  app.add_option("--log", fl.log_path,
-                 "write every frame this process sees or sends to FILE, candump -l format, "
-                 "kernel timestamps");
-  app.add_flag("--json", fl.json, "print one JSON summary object on stdout");
-}
 
 std::vector<Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames) {
   std::vector<Filter> f;

@@ -1,8 +1,8 @@
 // What windhover-fc and windhover-plant share about the bus: the flags every two-process
-// program takes, the receive filters of each side, and the port statistics in the summary.
+// program takes (their definition on a command line: process_flags.hpp), the receive filters
+// of each side, and the port statistics in the summary.
 #pragma once
 
-#include "tools/lib/cli/cli_fwd.hpp"
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
@@ -26,9 +26,6 @@ struct ProcessFlags {
     return mode == "realtime" ? ProcessMode::kRealtime : ProcessMode::kLockstep;
   }
 };
-
-/// --iface, --mode {lockstep,realtime}, --log FILE, --json.
-void add_process_flags(CLI::App& app, ProcessFlags& flags);
 
 /// Filters of the flight controller: sensor snapshot 0x100..0x107, truth 0x1F0..0x1F1, and,
 /// when it logs, its own RawCommand and NodeStatus (own frames pass the filters too).
