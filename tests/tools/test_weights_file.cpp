@@ -3,6 +3,7 @@
 #include "tools/lib/io/weights_file.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -23,7 +24,7 @@ EstimatorWeights sample_weights() {
     w.dist_x(i) = 1.0 / (i + 3.0);
     w.dist_y(i) = -std::exp(-0.1 * i) + 1e-17 * i;
   }
-  w.provenance = {{"tool", "test"}};
+  w.provenance = nlohmann::json{{"tool", "test"}}.dump();
   return w;
 }
 
@@ -49,7 +50,7 @@ TEST(WeightsFile, RoundTripThroughAFileIsBitExact) {
   ASSERT_TRUE(read_weights_file(path.string(), back, error)) << error;
   std::filesystem::remove(path);
   expect_same(w, back);
-  EXPECT_EQ(back.provenance.value("tool", ""), "test");
+  EXPECT_EQ(nlohmann::json::parse(back.provenance).value("tool", ""), "test");
 }
 
 TEST(WeightsFile, RoundTripThroughAnEstimatorBank) {

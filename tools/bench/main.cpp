@@ -6,8 +6,6 @@
 //   throughput: send frames back to back (waiting for socket space when the kernel says it
 //               is full), the child counts what it receives; rate = received frames over the
 //               time from the first send to the child's last receive.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <string>
 
@@ -28,7 +26,7 @@ int main(int argc, char** argv) {
     return code;
   }
   if (opts.json) {
-    std::printf("%s\n", wt::canbench_json(cfg.iface, r).dump().c_str());
+    wt::print_canbench_json(stdout, cfg.iface, r);
   } else {
     wt::print_canbench(stdout, cfg.iface, r);
   }

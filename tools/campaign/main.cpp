@@ -4,7 +4,6 @@
 // Cases run in parallel (--jobs), each result is kept as a file (--out) so an interrupted
 // campaign resumes, and a grid can be cut into deterministic slices (--shard) that --merge
 // combines into the summary a single run gives.
-#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cstdio>
@@ -112,7 +111,7 @@ int main(int argc, char** argv) {
     }
   }
   if (json) {
-    std::printf("%s\n", wt::summary_json(summary).dump().c_str());
+    wt::print_summary_json(stdout, summary);
   } else {
     std::fputs(wt::summary_markdown(summary).c_str(), stdout);
   }

@@ -2,8 +2,6 @@
 // task offline and compares the rotor commands it sends with the recorded ones; on --target
 // cortex-m7/cortex-m4f also through the flight image in QEMU, compared with the host's replay.
 // The report's printing is tools/lib/replay/replay_report.hpp.
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -92,7 +90,7 @@ int main(int argc, char** argv) {
   }
   if (o.parse_only) {
     if (o.json) {
-      std::printf("%s\n", wt::parse_only_json(trace).dump().c_str());
+      wt::print_parse_only_json(stdout, trace);
     } else {
       wt::print_parse_only(stdout, path, trace);
     }
@@ -139,7 +137,7 @@ int main(int argc, char** argv) {
                                   on_image ? &qemu : nullptr, on_image ? &*image_target : nullptr,
                                   on_image ? &image_vs_host : nullptr};
   if (o.json) {
-    std::printf("%s\n", wt::replay_json(outcome).dump().c_str());
+    wt::print_replay_json(stdout, outcome);
   } else {
     wt::print_replay(stdout, outcome);
   }

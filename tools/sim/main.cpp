@@ -1,6 +1,4 @@
 // windhover-sim: one SITL flight in-process (firmware + plant on the in-memory CAN bus).
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -99,14 +97,12 @@ int main(int argc, char** argv) {
         }
       }
       end_weights = wt::weights_of(bank);
-      end_weights.provenance = {{"tool", "windhover-sim"},
-                                {"scenario", wt::scenario_json(sc)},
-                                {"started_from", weights_path}};
+      end_weights.provenance = wt::sim_weights_provenance(sc, weights_path);
     }
   }
   // The report first: a failing standard output leaves no file (the partials are discarded).
   if (json) {
-    std::printf("%s\n", wt::run_json(sc, r).dump().c_str());
+    wt::print_run_json(stdout, sc, r);
   } else {
     wt::print_metrics_table(stdout, "windhover-sim", sc, r.metrics);
     std::printf("  guards: tilt %llu, roll %llu, pitch %llu; saturated rotor-samples %llu; "

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
                   {"epochs_max", epochs},
                   {"seed", seed},
                   {"networks", nets}};
-  weights.provenance = {{"tool", "windhover-train"}, {"training", summary}};
+  weights.provenance = json{{"tool", "windhover-train"}, {"training", summary}}.dump();
   // The report first: a failing standard output leaves no weights file.
   if (json_out) {
     std::printf("%s\n", summary.dump().c_str());

@@ -1,8 +1,6 @@
 // windhover-wcet: times the flight task (the firmware library as flown) tick by tick and stage
 // by stage over a recorded sensor stream that drives every phase of the estimators, on the
 // host (monotonic clock) or on the Cortex-M7 image in QEMU (instruction counts).
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <string>
 
@@ -96,7 +94,7 @@ int main(int argc, char** argv) {
 
   // The report first: a failing standard output leaves neither --histogram nor --stream-out.
   if (json) {
-    std::printf("%s\n", ww::host_timing_json(table).dump().c_str());
+    ww::print_host_timing_json(stdout, table);
   } else {
     ww::print_host_timing(stdout, table, stream, cold, rt, pacer.describe());
   }

@@ -157,4 +157,8 @@ bool write_summary_files(const std::string& dir, const Summary& s, std::string& 
   return true;
 }
 
+void print_summary_json(std::FILE* out, const Summary& s) {
+  std::fprintf(out, "%s\n", summary_json(s).dump().c_str());
+}
+
 }  // namespace windhover::tools

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct Summary {
 std::string summary_markdown(const Summary& s);
 /// {"esc", "duration_s", "experiments": [{name, payload, wind, seeds, rows: [...]}]}
 nlohmann::json summary_json(const Summary& s);
+/// summary_json on one line of out (windhover-campaign --json).
+void print_summary_json(std::FILE* out, const Summary& s);
 /// experiment,trajectory,estimator,runs,statistic,mse_x,...,max_t (statistic: mean, sd, min, max, paper)
 std::string summary_csv(const Summary& s);
 /// DIR/summary.md, DIR/summary.csv, DIR/summary.json.

@@ -248,4 +248,8 @@ void print_canbench(std::FILE* out, const std::string& iface, const CanbenchResu
               static_cast<unsigned long long>(r.receiver_kernel_drops));
 }
 
+void print_canbench_json(std::FILE* out, const std::string& iface, const CanbenchResult& r) {
+  std::fprintf(out, "%s\n", canbench_json(iface, r).dump().c_str());
+}
+
 }  // namespace windhover::tools

@@ -46,6 +46,8 @@ int run_canbench(const CanbenchConfig& cfg, CanbenchResult& r, std::string& erro
 double quantile(std::vector<double> v, double p);
 
 nlohmann::json canbench_json(const std::string& iface, const CanbenchResult& r);
+/// canbench_json on one line of out (windhover-canbench --json).
+void print_canbench_json(std::FILE* out, const std::string& iface, const CanbenchResult& r);
 void print_canbench(std::FILE* out, const std::string& iface, const CanbenchResult& r);
 
 }  // namespace windhover::tools

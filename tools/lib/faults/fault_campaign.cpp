@@ -172,4 +172,22 @@ nlohmann::json fault_campaign_json(const FaultCampaignConfig& cfg, const nlohman
   return out;
 }
 
+std::uint64_t print_fault_campaign(std::FILE* out, const FaultCampaignConfig& cfg, bool json) {
+  nlohmann::json trajectories = nlohmann::json::array();
+  if (!json) print_fault_campaign_header(out, cfg);
+  const std::uint64_t bad = run_fault_campaign(cfg, [&](const FaultTrajectoryResult& t) {
+    if (json) {
+      trajectories.push_back(fault_trajectory_json(t));
+    } else {
+      print_fault_trajectory_table(out, t);
+    }
+  });
+  if (json) {
+    std::fprintf(out, "%s\n", fault_campaign_json(cfg, trajectories, bad).dump().c_str());
+  } else {
+    print_fault_campaign_footer(out, bad);
+  }
+  return bad;
+}
+
 }  // namespace windhover::tools

@@ -63,6 +63,9 @@ std::uint64_t run_fault_campaign(const FaultCampaignConfig& cfg,
 void print_fault_campaign_header(std::FILE* out, const FaultCampaignConfig& cfg);
 void print_fault_trajectory_table(std::FILE* out, const FaultTrajectoryResult& t);
 void print_fault_campaign_footer(std::FILE* out, std::uint64_t bad_commands);
+/// windhover-faults' report: runs the campaign and prints to out the tables as each trajectory
+/// is done, or (json) one JSON object at the end. Returns the out-of-range commands.
+std::uint64_t print_fault_campaign(std::FILE* out, const FaultCampaignConfig& cfg, bool json);
 
 /// One trajectory's cases as the JSON array element of windhover-faults --json.
 nlohmann::json fault_trajectory_json(const FaultTrajectoryResult& t);

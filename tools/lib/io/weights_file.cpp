@@ -1,6 +1,8 @@
 #include "tools/lib/io/weights_file.hpp"
 #include "tools/lib/io/input_file.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -109,7 +111,8 @@ bool weights_to_json(const EstimatorWeights& w, json& out, std::string& error) {
                         {"hidden_units", EstimatorNet::kHidden},
                         {"params", EstimatorNet::kParams}};
   doc["networks"] = std::move(nets);
-  doc["provenance"] = w.provenance.is_object() ? w.provenance : json::object();
+  const json provenance = json::parse(w.provenance, nullptr, /*allow_exceptions=*/false);
+  doc["provenance"] = provenance.is_object() ? provenance : json::object();
   out = std::move(doc);
   return true;
 }
@@ -146,7 +149,7 @@ bool weights_from_json(const json& doc, EstimatorWeights& out, std::string& erro
     }
   }
   const auto prov = doc.find("provenance");
-  if (prov != doc.end() && prov->is_object()) w.provenance = *prov;
+  if (prov != doc.end() && prov->is_object()) w.provenance = prov->dump();
   out = std::move(w);
   return true;
 }

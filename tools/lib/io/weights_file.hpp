@@ -15,7 +15,7 @@
 // this build instead of flying with weights for other inputs.
 #pragma once
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
 #include <string>
 #include <string_view>
@@ -37,8 +37,9 @@ struct EstimatorWeights {
   NetParams mass = NetParams::Zero();
   NetParams dist_x = NetParams::Zero();
   NetParams dist_y = NetParams::Zero();
-  /// Free-form description of what produced the weights (tool, data, training summary).
-  nlohmann::json provenance = nlohmann::json::object();
+  /// Free-form description of what produced the weights (tool, data, training summary): the
+  /// text of a JSON object (text, so that this header needs only json_fwd.hpp).
+  std::string provenance = "{}";
 };
 
 /// The document above. Fails (error set) if a parameter is not finite: JSON has no NaN or

@@ -169,4 +169,12 @@ void print_replay(std::FILE* out, const ReplayOutcome& o) {
   }
 }
 
+void print_parse_only_json(std::FILE* out, const TraceFile& trace) {
+  std::fprintf(out, "%s\n", parse_only_json(trace).dump().c_str());
+}
+
+void print_replay_json(std::FILE* out, const ReplayOutcome& o) {
+  std::fprintf(out, "%s\n", replay_json(o).dump().c_str());
+}
+
 }  // namespace windhover::tools

@@ -23,6 +23,8 @@ void print_bad_trace(bool json, const char* program, const std::string& message,
 
 /// --parse-only: the frame counts by kind and interface.
 nlohmann::json parse_only_json(const TraceFile& trace);
+/// parse_only_json on one line of out (windhover-replay --parse-only --json).
+void print_parse_only_json(std::FILE* out, const TraceFile& trace);
 void print_parse_only(std::FILE* out, const std::string& path, const TraceFile& trace);
 
 /// Writes the trace without the frames of the node node_id (the plant's side of the bus) as
@@ -49,6 +51,8 @@ struct ReplayOutcome {
 };
 
 nlohmann::json replay_json(const ReplayOutcome& o);
+/// replay_json on one line of out (windhover-replay --json).
+void print_replay_json(std::FILE* out, const ReplayOutcome& o);
 void print_replay(std::FILE* out, const ReplayOutcome& o);
 
 }  // namespace windhover::tools

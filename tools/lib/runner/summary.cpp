@@ -132,4 +132,15 @@ void print_metrics_table(std::FILE* out, const char* program, const Scenario& sc
   std::fprintf(out, "  (MSE_T is the mean Euclidean error (24); see docs/results.md)\n");
 }
 
+void print_run_json(std::FILE* out, const Scenario& scenario, const RunResult& result) {
+  std::fprintf(out, "%s\n", run_json(scenario, result).dump().c_str());
+}
+
+std::string sim_weights_provenance(const Scenario& scenario, const std::string& started_from) {
+  const nlohmann::json j = {{"tool", "windhover-sim"},
+                            {"scenario", scenario_json(scenario)},
+                            {"started_from", started_from}};
+  return j.dump();
+}
+
 }  // namespace windhover::tools

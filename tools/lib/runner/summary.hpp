@@ -5,6 +5,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstdio>
+#include <string>
 
 #include "tools/lib/runner/failsafe_summary.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
@@ -22,6 +23,11 @@ nlohmann::json estimators_json(const estimation::BankCounters& counters);
 nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
 /// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
+/// run_json on one line of out (windhover-sim --json).
+void print_run_json(std::FILE* out, const Scenario& scenario, const RunResult& result);
+/// The provenance of the weights windhover-sim --save-weights writes (EstimatorWeights): the
+/// tool, the scenario flown and the weights file it started from (empty: none).
+std::string sim_weights_provenance(const Scenario& scenario, const std::string& started_from);
 
 /// The human-readable table (title line, MSE and MAX rows).
 void print_metrics_table(std::FILE* out, const char* program, const Scenario& scenario,

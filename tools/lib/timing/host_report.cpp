@@ -104,4 +104,8 @@ bool write_histogram_csv(const std::string& path, const CostTable& table, const 
   return publish_file(partial, path, error);
 }
 
+void print_host_timing_json(std::FILE* out, const CostTable& table) {
+  std::fprintf(out, "%s\n", host_timing_json(table).dump().c_str());
+}
+
 }  // namespace windhover::tools::wcet

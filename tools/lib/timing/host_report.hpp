@@ -15,6 +15,8 @@ namespace windhover::tools::wcet {
 
 /// windhover-wcet --target host --json.
 nlohmann::json host_timing_json(const CostTable& table);
+/// host_timing_json on one line of out (windhover-wcet --json).
+void print_host_timing_json(std::FILE* out, const CostTable& table);
 
 /// The text report: ticks, the real-time set-up lines, the pacer, the tick, latency, stage
 /// and phase tables and the histogram.

@@ -1,7 +1,5 @@
 #include "tools/lib/timing/host_timing.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
