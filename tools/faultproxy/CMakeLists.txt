@@ -8,5 +8,5 @@ target_link_libraries(windhover_faultproxy_options PUBLIC windhover_cli_faults w
 if(TARGET windhover_hal_socketcan)
   add_executable(windhover-faultproxy main.cpp)
   target_link_libraries(windhover-faultproxy PRIVATE windhover_faultproxy_options windhover_faultproxy_relay
-    windhover_canproc windhover_warnings)
+    windhover_canproc windhover_process_summary windhover_warnings)
 endif()

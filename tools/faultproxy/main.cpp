@@ -3,7 +3,6 @@
 // (sitl::FaultInjector) that windhover-sim and the fc/plant processes use in-process. The
 // relay, its flight time and its exit are FaultRelay's and run_relay's
 // (tools/lib/faults/relay.hpp); here: the flags, the two sockets, waiting on both, the summary.
-#include <nlohmann/json.hpp>
 #include <poll.h>
 
 #include <cerrno>
@@ -15,16 +14,14 @@
 #include <string>
 
 #include "hal/socketcan/socketcan_port.hpp"
-#include "tools/lib/canproc/bus_setup.hpp"
+#include "tools/lib/canproc/process_summary.hpp"
 #include "tools/lib/canproc/rt_timing.hpp"
 #include "tools/faultproxy/options.hpp"
 #include "tools/lib/faults/relay.hpp"
 #include "tools/lib/io/output_file.hpp"
-#include "tools/lib/runner/failsafe_summary.hpp"
 
 namespace wt = windhover::tools;
 namespace sc = windhover::hal::socketcan;
-using windhover::sitl::LinkDirection;
 
 namespace {
 
@@ -84,40 +81,10 @@ int main(int argc, char** argv) {
   std::fflush(stderr);
   const wt::RelayExit why = wt::run_relay(relay, env, o.relay);
 
-  const auto& to_fc = relay.stats(LinkDirection::kToFlightController);
-  const auto& to_plant = relay.stats(LinkDirection::kToPlant);
-  nlohmann::json j;
-  j["program"] = kProgram;
-  j["fc_iface"] = o.fc_iface;
-  j["plant_iface"] = o.plant_iface;
-  j["mode"] = o.mode;
-  j["seed"] = o.seed;
-  j["faults"] = wt::fault_specs_json(o.faults);
-  j["exit"] = wt::to_string(why);
-  j["flight_time_s"] = static_cast<double>(relay.flight_time_us()) / 1e6;
-  j["to_flight_controller"] = wt::direction_json(relay, LinkDirection::kToFlightController);
-  j["to_plant"] = wt::direction_json(relay, LinkDirection::kToPlant);
-  j["fault_counters"] = wt::faults_json(injector.counters());
-  j["ports"] = {{"fc", wt::port_json(fc_port->stats())}, {"plant", wt::port_json(plant_port->stats())}};
-  if (o.json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    std::printf("%s: %s <-> %s, %s mode, exit: %s, flight time %.2f s\n", kProgram, o.fc_iface.c_str(),
-                o.plant_iface.c_str(), o.mode.c_str(), wt::to_string(why), j["flight_time_s"].get<double>());
-    for (const auto& [name, st] : {std::pair{"to the fc   ", &to_fc}, std::pair{"to the plant", &to_plant}}) {
-      std::printf("  %s: received %llu, relayed %llu, dropped %llu, delayed %llu, duplicated %llu, "
-                  "reordered %llu, bit flips %llu, frozen %llu, biased %llu\n",
-                  name, static_cast<unsigned long long>(st->received),
-                  static_cast<unsigned long long>(st->relayed),
-                  static_cast<unsigned long long>(st->faults.dropped),
-                  static_cast<unsigned long long>(st->faults.delayed),
-                  static_cast<unsigned long long>(st->faults.duplicated),
-                  static_cast<unsigned long long>(st->faults.reordered),
-                  static_cast<unsigned long long>(st->faults.bitflips),
-                  static_cast<unsigned long long>(st->faults.frozen),
-                  static_cast<unsigned long long>(st->faults.biased));
-    }
-  }
+  wt::FaultProxySummary sum{kProgram, o.fc_iface, o.plant_iface, o.mode, o.seed, o.json, &o.faults,
+                            wt::to_string(why), &relay, injector.counters(), fc_port->stats(),
+                            plant_port->stats()};
+  wt::print_faultproxy_summary(stdout, sum);
   if (!wt::stdout_ok(kProgram)) return kExitSetup;
   if (why == wt::RelayExit::kNoTraffic) {
     std::fprintf(stderr, "%s: no frame on %s or %s within %.1f s (are windhover-fc and windhover-plant running?)\n",

@@ -7,4 +7,4 @@ target_link_libraries(windhover_fc_options PUBLIC windhover_cli windhover_canpro
 add_executable(windhover-fc main.cpp)
 target_link_libraries(windhover-fc PRIVATE windhover_fc_options windhover_canproc windhover_canproc_fc windhover_cli
   windhover_faults windhover_failsafe_summary
-  windhover_weights windhover_warnings)
+  windhover_weights windhover_process_summary windhover_warnings)

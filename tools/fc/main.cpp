@@ -5,22 +5,21 @@
 // Flags, wiring and the summary; when to step (lockstep or realtime) is FcDriver's
 // (tools/lib/canproc/fc_driver.hpp), the port, log and process set-up open_process_bus's.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "firmware/app/flight_task.hpp"
 #include "tools/lib/io/output_file.hpp"
 #include "tools/lib/canproc/bus_setup.hpp"
 #include "tools/lib/canproc/fc_driver.hpp"
+#include "tools/lib/canproc/process_summary.hpp"
 #include "tools/lib/canproc/socket_process.hpp"
 #include "tools/fc/options.hpp"
 #include "tools/lib/io/weights_file.hpp"
 #include "tools/lib/scenario/scenario.hpp"
 #include "tools/lib/canproc/fault_link.hpp"
-#include "tools/lib/runner/failsafe_summary.hpp"
 
 namespace wt = windhover::tools;
 using windhover::app::FlightTask;
@@ -79,58 +78,37 @@ int main(int argc, char** argv) {
                kProgram, s.proc.iface.c_str(), s.proc.mode.c_str());
   std::fflush(stderr);
 
-  nlohmann::json j;
-  j["program"] = kProgram;
-  j["iface"] = s.proc.iface;
-  j["mode"] = s.proc.mode;
+  wt::FcSummary sum;
+  sum.program = kProgram;
+  sum.proc = &s.proc;
   wt::FcExit why;
-  std::uint64_t steps = 0;
+  std::optional<wt::FcRealtimeResult> rt;
   if (realtime) {
-    wt::FcRealtimeResult rt(s.drive.late_us);
-    why = driver.run_realtime(s.drive, fc, rt);
-    steps = rt.steps;
-    j["realtime"] = rt.lateness.json();
-    j["realtime"]["overruns"] = rt.overruns;
-    j["realtime"]["phase_us"] = s.drive.phase_us;
+    rt.emplace(s.drive.late_us);
+    why = driver.run_realtime(s.drive, fc, *rt);
+    sum.steps = rt->steps;
+    sum.lateness = &rt->lateness;
+    sum.overruns = rt->overruns;
+    sum.phase_us = s.drive.phase_us;
+    sum.late_us = s.drive.late_us;
   } else {
     wt::FcLockstepResult ls;
     why = driver.run_lockstep(s.drive, fc, ls);
-    steps = ls.steps;
-    j["lockstep"] = {{"truth_grace_expired", ls.truth_grace_expired}, {"truth_only_steps", ls.truth_only_steps}};
+    sum.steps = ls.steps;
+    sum.truth_grace_expired = ls.truth_grace_expired;
+    sum.truth_only_steps = ls.truth_only_steps;
   }
   const bool log_ok = bus.close_log(kProgram, s.proc);
-  j["exit"] = wt::to_string(why);
-  j["steps"] = steps;
-  j["flight"] = wt::flight_counters_json(fc.counters());
-  j["failsafe"] = wt::failsafe_json(fc.guard().failsafe(), fc.guard().counters());
-  if (!scenario.faults.empty()) {
-    j["faults"] = wt::fault_specs_json(scenario.faults);
-    j["fault_counters"] = wt::faults_json(faults.counters());
-  }
-  j["port"] = wt::port_json(port.stats());
-  j["queue_overflows"] = driver.port().overflows();
-  if (bus.log) j["log_lines"] = bus.log->lines();
-
-  if (s.proc.json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    std::printf("%s: %s mode on %s, %llu control steps, exit: %s\n", kProgram,
-                s.proc.mode.c_str(), s.proc.iface.c_str(), static_cast<unsigned long long>(steps),
-                wt::to_string(why));
-    std::printf("  snapshots %llu, missed %llu, rejected frames %llu; bus errors %llu, bus-off %llu\n",
-                static_cast<unsigned long long>(fc.counters().snapshots),
-                static_cast<unsigned long long>(fc.counters().missed_snapshots),
-                static_cast<unsigned long long>(fc.counters().rejected_frames),
-                static_cast<unsigned long long>(port.stats().error_frames),
-                static_cast<unsigned long long>(port.stats().bus_off_events));
-    if (realtime) {
-      std::printf("  late ticks %llu (> %llu us), worst lateness %llu us, overruns %llu\n",
-                  j["realtime"]["late_ticks"].get<unsigned long long>(),
-                  static_cast<unsigned long long>(s.drive.late_us),
-                  j["realtime"]["worst_lateness_us"].get<unsigned long long>(),
-                  j["realtime"]["overruns"].get<unsigned long long>());
-    }
-  }
+  sum.exit = wt::to_string(why);
+  sum.flight = fc.counters();
+  sum.failsafe = &fc.guard().failsafe();
+  sum.guard = fc.guard().counters();
+  sum.faults = &scenario.faults;
+  sum.fault_counters = faults.counters();
+  sum.port = port.stats();
+  sum.queue_overflows = driver.port().overflows();
+  if (bus.log) sum.log_lines = bus.log->lines();
+  wt::print_fc_summary(stdout, sum);
   if (!log_ok) return kExitSetup;
   if (!wt::stdout_ok(kProgram)) return kExitSetup;
   if (why == wt::FcExit::kNoPlant) {

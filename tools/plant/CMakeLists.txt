@@ -4,4 +4,4 @@ target_link_libraries(windhover_plant_options PUBLIC windhover_cli windhover_can
 
 add_executable(windhover-plant main.cpp)
 target_link_libraries(windhover-plant PRIVATE windhover_plant_options windhover_canproc windhover_canproc_plant
-  windhover_runner windhover_cli windhover_warnings)
+  windhover_runner windhover_cli windhover_process_summary windhover_warnings)

@@ -8,11 +8,10 @@
 // PlantDriver's (tools/lib/canproc/plant_driver.hpp), the port, log and process set-up
 // open_process_bus's.
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "hal/mem/sim_clock.hpp"
@@ -21,10 +20,10 @@
 #include "tools/lib/canproc/bus_setup.hpp"
 #include "tools/lib/canproc/fault_link.hpp"
 #include "tools/lib/canproc/plant_driver.hpp"
+#include "tools/lib/canproc/process_summary.hpp"
 #include "tools/lib/canproc/socket_process.hpp"
 #include "tools/plant/options.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
-#include "tools/lib/runner/summary.hpp"
 
 namespace wt = windhover::tools;
 
@@ -59,77 +58,44 @@ int main(int argc, char** argv) {
   windhover::sitl::PlantNode node(rig.plant(), faults.port(), /*publish_truth=*/true);
   wt::PlantFlight flight(scenario, rig.plant(), node);
 
-  nlohmann::json j = wt::scenario_json(scenario);
-  j["program"] = kProgram;
-  j["iface"] = s.proc.iface;
-  j["mode"] = s.proc.mode;
+  wt::PlantSummary sum;
+  sum.program = kProgram;
+  sum.scenario = &scenario;
+  sum.proc = &s.proc;
   wt::PlantOutcome outcome;
+  std::optional<wt::PlantRealtimeStats> rt;
+  wt::PlantLockstepStats ls;
   const std::uint64_t started_us = env.now_us();
   if (realtime) {
-    wt::PlantRealtimeStats st(s.drive.late_us);
-    outcome = driver.run_realtime(s.drive, flight, st);
-    j["realtime"] = {{"publish", st.publish.json()},
-                     {"command_window", st.window.json()},
-                     {"window_us", s.drive.window_us},
-                     {"stale_ticks", st.stale_ticks},
-                     {"preflight_publishes", st.preflight_publishes}};
+    rt.emplace(s.drive.late_us);
+    outcome = driver.run_realtime(s.drive, flight, *rt);
+    sum.realtime = &*rt;
+    sum.window_us = s.drive.window_us;
+    sum.late_us = s.drive.late_us;
   } else {
-    wt::PlantLockstepStats st;
-    outcome = driver.run_lockstep(s.drive, flight, sim_clock, st);
-    j["lockstep"] = {{"command_timeouts", st.command_timeouts},
-                     {"step_timeout_ms", s.drive.step_timeout_ms},
-                     {"ticks_without_command", st.ticks_without_command},
-                     {"preflight_publishes", st.preflight_publishes},
-                     {"final_answers", st.final_answers},
-                     {"fc_returns", st.fc_returns},
-                     {"tick_done_frames", driver.watch().tick_done}};
+    outcome = driver.run_lockstep(s.drive, flight, sim_clock, ls);
+    sum.lockstep = &ls;
+    sum.step_timeout_ms = s.drive.step_timeout_ms;
+    sum.tick_done_frames = driver.watch().tick_done;
   }
   // Wall time of the flight itself (pre-flight wait included), before lingering for the log.
   const double wall_s = static_cast<double>(env.now_us() - started_us) / 1e6;
   if (outcome == wt::PlantOutcome::kFlown) driver.linger(std::llround(s.linger_ms * 1000.0));
   const bool log_ok = bus.close_log(kProgram, s.proc);
 
-  const wt::Metrics m = flight.metrics.result();
-  j.update(wt::metrics_json(m));
-  j["outcome"] = wt::to_string(outcome);
-  j["ticks"] = flight.ticks;
-  j["wall_s"] = wall_s;
-  const auto& pc = node.counters();
-  j["counters"] = {{"snapshots_sent", pc.snapshots_sent},
-                   {"sensor_clipped_fields", pc.clipped_fields},
-                   {"esc_commands", pc.commands},
-                   {"bad_commands", pc.bad_commands},
-                   {"stale_commands", pc.stale_commands},
-                   {"foreign_frames", pc.foreign_frames},
-                   {"send_failures", pc.send_failures},
-                   {"queue_overflows", driver.port().overflows()}};
-  j["esc"] = flight.esc_json(realtime ? "monotonic" : "simulated");
-  j["fc_heartbeat"] = driver.heartbeat_json();
-  j["port"] = wt::port_json(port.stats());
-  if (!scenario.faults.empty()) j["fault_counters"] = wt::faults_json(faults.counters());
-  if (bus.log) j["log_lines"] = bus.log->lines();
-
-  if (s.proc.json) {
-    std::printf("%s\n", j.dump().c_str());
-  } else {
-    wt::print_metrics_table(stdout, kProgram, scenario, m);
-    std::printf("  %s mode on %s: %s in %.2f s wall; %llu commands applied, ESC timeouts %llu, "
-                "bus errors %llu\n",
-                s.proc.mode.c_str(), s.proc.iface.c_str(), wt::to_string(outcome), wall_s,
-                static_cast<unsigned long long>(pc.commands),
-                static_cast<unsigned long long>(node.escs().timeouts()),
-                static_cast<unsigned long long>(port.stats().error_frames));
-    if (realtime) {
-      std::printf("  late ticks %llu (> %llu us), worst lateness %llu us, stale commands %llu\n",
-                  j["realtime"]["publish"]["late_ticks"].get<unsigned long long>(),
-                  static_cast<unsigned long long>(s.drive.late_us),
-                  j["realtime"]["publish"]["worst_lateness_us"].get<unsigned long long>(),
-                  j["realtime"]["stale_ticks"].get<unsigned long long>());
-    } else {
-      std::printf("  command timeouts %llu (%.0f ms each)\n",
-                  j["lockstep"]["command_timeouts"].get<unsigned long long>(), s.drive.step_timeout_ms);
-    }
-  }
+  sum.metrics = flight.metrics.result();
+  sum.outcome = wt::to_string(outcome);
+  sum.ticks = flight.ticks;
+  sum.wall_s = wall_s;
+  sum.node = node.counters();
+  sum.esc_timeouts = node.escs().timeouts();
+  sum.queue_overflows = driver.port().overflows();
+  sum.flight = &flight;
+  sum.watch = &driver.watch();
+  sum.port = port.stats();
+  if (!scenario.faults.empty()) sum.fault_counters = &faults.counters();
+  if (bus.log) sum.log_lines = bus.log->lines();
+  wt::print_plant_summary(stdout, sum);
   if (!log_ok) return kExitSetup;
   if (!wt::stdout_ok(kProgram)) return kExitSetup;
   switch (outcome) {

@@ -25,6 +25,13 @@ if(TARGET windhover_hal_socketcan)
            windhover_cli_core windhover_input_file CLI11::CLI11 nlohmann_json::nlohmann_json
     PRIVATE windhover_warnings)
 
+  # The summaries windhover-fc, windhover-plant and windhover-faultproxy print: the one
+  # translation unit of theirs that includes nlohmann/json.
+  add_library(windhover_process_summary STATIC process_summary.cpp)
+  target_link_libraries(windhover_process_summary
+    PUBLIC windhover_canproc windhover_canproc_plant windhover_faultproxy_relay windhover_failsafe_summary
+           windhover_runner
+    PRIVATE nlohmann_json::nlohmann_json windhover_warnings)
   # windhover-canbench's measurement: throughput and round trips between two processes.
   add_library(windhover_canbench STATIC canbench.cpp)
   target_include_directories(windhover_canbench PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,7 +1,5 @@
 #include "tools/lib/canproc/bus_setup.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include "tools/lib/canproc/tick_done.hpp"
 
 #include <cstdio>
@@ -49,25 +47,6 @@ std::vector<Filter> plant_filters(bool own_frames) {
   f.push_back({kTickDoneId, 0x7FF, false});  // from windhover-faultproxy, lockstep
   if (own_frames) add_sensor_and_truth(f);
   return f;
-}
-
-nlohmann::json port_json(const hal::socketcan::PortStats& s) {
-  return {{"frames_sent", s.frames_sent},
-          {"frames_received", s.frames_received},
-          {"own_frames_seen", s.own_frames_seen},
-          {"send_queue_full", s.send_queue_full},
-          {"send_errors", s.send_errors},
-          {"send_refused_bus_off", s.send_refused_bus_off},
-          {"error_frames", s.error_frames},
-          {"bus_off_events", s.bus_off_events},
-          {"bus_off", s.bus_off},
-          {"restarts", s.restarts},
-          {"controller_problems", s.controller_problems},
-          {"protocol_errors", s.protocol_errors},
-          {"other_errors", s.other_errors},
-          {"kernel_drops", s.kernel_drops},
-          {"malformed", s.malformed},
-          {"receive_errors", s.receive_errors}};
 }
 
 }  // namespace windhover::tools

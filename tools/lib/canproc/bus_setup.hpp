@@ -1,9 +1,8 @@
 // What windhover-fc and windhover-plant share about the bus: the flags every two-process
 // program takes (their definition on a command line: process_flags.hpp), the receive filters
-// of each side, and the port statistics in the summary.
+// of each side (the summaries: process_summary.hpp).
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <string>
@@ -35,7 +34,5 @@ std::vector<hal::socketcan::Filter> flight_controller_filters(std::uint8_t node_
 /// SIM_TICK_DONE (tools/lib/canproc/tick_done.hpp), and, when it logs,
 /// its own sensor and truth frames.
 std::vector<hal::socketcan::Filter> plant_filters(bool own_frames);
-
-nlohmann::json port_json(const hal::socketcan::PortStats& stats);
 
 }  // namespace windhover::tools

@@ -1,7 +1,5 @@
 #include "tools/lib/canproc/plant_driver.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 
 #include "firmware/control/period.hpp"
@@ -45,26 +43,6 @@ void PlantFlight::apply_and_integrate(std::uint64_t k, std::uint64_t esc_now_us,
     stopped_at_tick = k;
   }
   if (!node.escs().timed_out()) motors_stopped = false;
-}
-
-nlohmann::json PlantFlight::esc_json(const char* clock) const {
-  const auto omega = plant.rotor_speeds();
-  return {{"clock", clock},
-          {"timeout_us", sitl::kEscTimeout_us},
-          {"timeouts", node.escs().timeouts()},
-          {"timed_out_at_end", node.escs().timed_out()},
-          {"last_command_us", last_applied_command_us},
-          {"motors_stopped_us", motors_stopped ? motors_stopped_us : 0},
-          {"stop_after_last_command_us", motors_stopped ? stop_after_last_command_us : 0},
-          {"stopped_at_tick", motors_stopped ? stopped_at_tick : 0},
-          {"final_rotor_speeds_radps", {omega[0], omega[1], omega[2], omega[3]}}};
-}
-
-nlohmann::json PlantDriver::heartbeat_json() const {
-  return {{"node_status_frames", w_.node_status},
-          {"last_uptime_s", w_.last_uptime_s},
-          {"last_health", w_.last_health},
-          {"node_id", w_.last_node}};
 }
 
 void PlantDriver::on_frame(const hal::ReceivedFrame& rf) noexcept {

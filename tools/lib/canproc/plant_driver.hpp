@@ -15,8 +15,6 @@
 #include <cstdint>
 #include <cstdio>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/plant.hpp"
 #include "sitl/plant_node.hpp"
@@ -86,8 +84,6 @@ struct PlantFlight {
   void sample(std::uint64_t k);
   /// Applies what has been received, stamps on the ESCs' clock `esc_now_us`, integrates.
   void apply_and_integrate(std::uint64_t k, std::uint64_t esc_now_us, std::uint64_t command_stamp_us);
-  /// The "esc" object of the summary (clock: "monotonic" or "simulated").
-  [[nodiscard]] nlohmann::json esc_json(const char* clock) const;
 };
 
 class PlantDriver {
@@ -103,8 +99,6 @@ class PlantDriver {
   /// The port the plant node must be built on: frames pass the driver's watch first.
   [[nodiscard]] QueuedPort& port() noexcept { return q_; }
   [[nodiscard]] const BusWatch& watch() const noexcept { return w_; }
-  /// The "fc_heartbeat" object of the summary.
-  [[nodiscard]] nlohmann::json heartbeat_json() const;
 
   /// clock: the simulated time of the flight, set to k Ts at tick k.
   PlantOutcome run_lockstep(const PlantDriverSettings& s, PlantFlight& f, hal::SimClock& clock,

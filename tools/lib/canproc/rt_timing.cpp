@@ -1,7 +1,5 @@
 #include "tools/lib/canproc/rt_timing.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
@@ -76,15 +74,6 @@ std::uint64_t LatenessStats::quantile_us(double p) const noexcept {
     }
   }
   return worst_us_;
-}
-
-nlohmann::json LatenessStats::json() const {
-  return {{"ticks", n_},
-          {"late_ticks", late_},
-          {"late_threshold_us", threshold_us_},
-          {"worst_lateness_us", worst_us_},
-          {"median_lateness_us", quantile_us(0.5)},
-          {"p99_lateness_us", quantile_us(0.99)}};
 }
 
 }  // namespace windhover::tools

@@ -6,8 +6,6 @@
 #include <array>
 #include <cstdint>
 
-#include <nlohmann/json_fwd.hpp>
-
 namespace windhover::tools {
 
 /// Sleeps until deadline_us on CLOCK_MONOTONIC. false when a stop signal arrived first.
@@ -30,8 +28,6 @@ class LatenessStats {
   [[nodiscard]] std::uint64_t threshold_us() const noexcept { return threshold_us_; }
   /// Upper edge of the bin holding the p-quantile (0 < p <= 1) [us]; 0 without samples.
   [[nodiscard]] std::uint64_t quantile_us(double p) const noexcept;
-  /// ticks, late_ticks, late_threshold_us, worst_lateness_us, median_lateness_us, p99_lateness_us.
-  [[nodiscard]] nlohmann::json json() const;
 
  private:
   std::uint64_t threshold_us_;

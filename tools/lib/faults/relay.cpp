@@ -1,7 +1,5 @@
 #include "tools/lib/faults/relay.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 
@@ -10,7 +8,6 @@
 #include "firmware/can/signal_table.hpp"
 #include "firmware/control/period.hpp"
 #include "tools/lib/canproc/tick_done.hpp"
-#include "tools/lib/runner/failsafe_summary.hpp"
 
 namespace windhover::tools {
 namespace {
@@ -184,18 +181,6 @@ RelayExit run_relay(FaultRelay& relay, RelayEnv& env, const RelaySettings& s) {
     }
     if (!env.wait_readable(wait)) return RelayExit::kPortError;
   }
-}
-
-nlohmann::json direction_json(const FaultRelay& relay, sitl::LinkDirection dir) {
-  const RelayDirectionStats& st = relay.stats(dir);
-  return {{"received", st.received},
-          {"relayed", st.relayed},
-          {"pending", relay.pending(dir)},
-          {"send_failures", st.send_failures},
-          {"error_frames", st.error_frames},
-          {"unfaulted", st.unfaulted},
-          {"tick_done", st.tick_done},
-          {"fault_counters", faults_json(st.faults)}};
 }
 
 }  // namespace windhover::tools

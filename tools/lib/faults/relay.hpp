@@ -22,8 +22,6 @@
 #include <cstdint>
 #include <limits>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "sitl/fault_injector.hpp"
@@ -115,10 +113,5 @@ struct RelaySettings {
 /// Relays until the bus is quiet (idle_exit_s on the env's clock), a stop is asked for, a port
 /// fails, or nothing came within start_timeout_s.
 RelayExit run_relay(FaultRelay& relay, RelayEnv& env, const RelaySettings& s);
-
-/// "to_flight_controller" / "to_plant": received, relayed (unfaulted and tick_done frames
-/// included / not included), pending, send_failures, error_frames, unfaulted, tick_done, fault_counters {frames, dropped, delayed, duplicated, reordered, bitflips,
-/// frozen, biased}.
-nlohmann::json direction_json(const FaultRelay& relay, sitl::LinkDirection dir);
 
 }  // namespace windhover::tools
