@@ -1,8 +1,6 @@
 #include "tools/lib/replay/replay.hpp"
 #include "tools/lib/io/input_file.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -96,12 +94,6 @@ const char* reason_name(can::RxStatus s) {
     case can::RxStatus::kMalformed: return "malformed";
     default: return "accepted";
   }
-}
-
-std::string hex32(std::uint32_t v) {
-  char b[16];
-  std::snprintf(b, sizeof b, "0x%08X", v);
-  return b;
 }
 
 // The flight task's view of the trace: a port that delivers what the replay pushes and keeps
@@ -218,6 +210,12 @@ class HostTarget final : public ReplayTarget {
 
 }  // namespace
 
+std::string hex32(std::uint32_t v) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%08X", v);
+  return b;
+}
+
 bool is_node_output(const CandumpRecord& record, std::uint8_t node_id) {
   return !record.fd && output_of(record.frame, node_id) != Output::kNone;
 }
@@ -229,11 +227,6 @@ TraceCounts count_frames(const TraceFile& trace) {
     count(c.by_iface[r.rec.iface], r.rec);
   }
   return c;
-}
-
-nlohmann::json to_json(const KindCounts& c) {
-  return {{"standard", c.standard}, {"extended", c.extended}, {"remote", c.remote},
-          {"error", c.error},       {"fd", c.fd},             {"total", c.total()}};
 }
 
 std::optional<ReplayReport> replay_trace(const TraceFile& trace, const app::FlightConfig& config,
@@ -513,72 +506,6 @@ CommandComparison compare_commands(const std::vector<TickFrame>& a, const std::v
     if (hb) ++j;
   }
   return c;
-}
-
-namespace {
-nlohmann::json divergence_json(const Divergence& d) {
-  nlohmann::json fd = {{"tick", d.tick}, {"t_s", d.t_s}, {"frame_id", hex32(d.frame_id)},
-                       {"field", d.field}, {"text", describe(d)}};
-  fd["line"] = d.line == 0 ? nlohmann::json(nullptr) : nlohmann::json(d.line);
-  if (d.field == "frame") {
-    fd["recorded"] = d.recorded_present;
-    fd["replayed"] = d.replayed_present;
-  } else {
-    fd["recorded"] = {{"lsb", d.recorded_lsb}};
-    fd["replayed"] = {{"lsb", d.replayed_lsb}};
-    if (!d.unit.empty()) {
-      fd["recorded"]["value"] = d.recorded_value;
-      fd["replayed"]["value"] = d.replayed_value;
-      fd["unit"] = d.unit;
-    }
-  }
-  return fd;
-}
-}  // namespace
-
-nlohmann::json to_json(const CommandComparison& c) {
-  return {{"match", c.divergent == 0 && c.compared > 0},
-          {"compared", c.compared},
-          {"equal", c.equal},
-          {"divergent", c.divergent},
-          {"max_difference_lsb", c.max_difference_lsb},
-          {"first_divergence", c.first_divergence ? divergence_json(*c.first_divergence) : nlohmann::json(nullptr)}};
-}
-
-nlohmann::json to_json(const ReplayReport& r) {
-  nlohmann::json j;
-  j["match"] = r.match();
-  j["iface"] = r.iface;
-  j["ticks"] = r.ticks;
-  j["frames"] = r.frames;
-  j["recorded_commands"] = r.recorded_commands;
-  j["replayed_commands"] = r.replayed_commands;
-  j["compared"] = r.compared;
-  j["equal"] = r.equal;
-  j["divergent"] = r.divergent;
-  j["max_difference_lsb"] = r.max_difference_lsb;
-  j["first_divergence"] = r.first_divergence ? divergence_json(*r.first_divergence) : nlohmann::json(nullptr);
-  nlohmann::json refused = nlohmann::json::array();
-  for (const RefusedFrame& f : r.refused) {
-    char id[8];
-    std::snprintf(id, sizeof id, "0x%03X", f.id);
-    refused.push_back({{"line", f.line}, {"tick", f.tick}, {"id", id}, {"reason", f.reason}});
-  }
-  j["anomalies"] = {{"refused", r.refused_total},
-                    {"refused_by_reason", r.refused_by_reason},
-                    {"refused_frames", refused},
-                    {"missed_snapshots", r.fc.missed_snapshots},
-                    {"incomplete_snapshots", r.incomplete_snapshots},
-                    {"lost_frames", r.lost_frames},
-                    {"overwritten_snapshots", r.overwritten_snapshots},
-                    {"timestamps_backwards", r.timestamps_backwards},
-                    {"foreign_frames", r.foreign_frames}};
-  j["skipped"] = {{"fd", r.skipped_fd},
-                  {"other_iface", r.skipped_other_iface},
-                  {"after_last_tick", r.after_last_tick}};
-  j["wall_s"] = r.wall_s;
-  j["ticks_per_s"] = r.wall_s > 0 ? static_cast<double>(r.ticks) / r.wall_s : 0.0;
-  return j;
 }
 
 }  // namespace windhover::tools

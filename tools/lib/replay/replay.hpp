@@ -15,8 +15,6 @@
 // control step answers, and a trace cut short ends where its outputs end.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
-
 #include <cstddef>
 #include <cstdint>
 #include <istream>
@@ -72,7 +70,6 @@ struct TraceCounts {
   std::map<std::string, KindCounts> by_iface;
 };
 TraceCounts count_frames(const TraceFile& trace);
-nlohmann::json to_json(const KindCounts& c);
 
 /// How a frame's tick is found.
 enum class TickSource : std::uint8_t {
@@ -193,14 +190,13 @@ struct CommandComparison {
 };
 CommandComparison compare_commands(const std::vector<TickFrame>& a, const std::vector<TickFrame>& b,
                                    double omega_max_radps, double tolerance_radps);
-nlohmann::json to_json(const CommandComparison& c);
 
 /// A RawCommand or NodeStatus sent by node_id (the flight controller's own frames).
 [[nodiscard]] bool is_node_output(const CandumpRecord& record, std::uint8_t node_id);
 
-/// The report as the JSON object windhover-replay --json prints.
-nlohmann::json to_json(const ReplayReport& report);
 /// "tick 150 (t = 1.500000 s, line 1651): 0x0804060A cmd[2]: recorded ..., replayed ..."
 std::string describe(const Divergence& d);
+/// "0x0804060A": a frame ID as the reports write it.
+std::string hex32(std::uint32_t v);
 
 }  // namespace windhover::tools

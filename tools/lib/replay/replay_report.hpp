@@ -22,6 +22,11 @@ struct QemuOptions;
 void print_bad_trace(bool json, const char* program, const std::string& message, const TraceFile* t);
 
 /// --parse-only: the frame counts by kind and interface.
+nlohmann::json to_json(const KindCounts& c);
+nlohmann::json to_json(const CommandComparison& c);
+/// The report as the JSON object windhover-replay --json prints.
+nlohmann::json to_json(const ReplayReport& report);
+
 nlohmann::json parse_only_json(const TraceFile& trace);
 /// parse_only_json on one line of out (windhover-replay --parse-only --json).
 void print_parse_only_json(std::FILE* out, const TraceFile& trace);

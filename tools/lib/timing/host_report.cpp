@@ -108,4 +108,30 @@ void print_host_timing_json(std::FILE* out, const CostTable& table) {
   std::fprintf(out, "%s\n", host_timing_json(table).dump().c_str());
 }
 
+void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& lat) {
+  nlohmann::json j;
+  j["target"] = "cortex-m7";
+  j["ticks"] = all.n;
+  j["median_instructions"] = all.median;
+  j["max_instructions"] = all.max;
+  j["worst_tick"] = table.worst_tick;
+  j["worst_phase"] = table.worst_phase;
+  nlohmann::json stages = nlohmann::json::object();
+  for (std::size_t i = 0; i < hal::kStageCount; ++i) {
+    const Summary s = summarize(table.stage[i]);
+    stages[std::string(hal::kStageNames[i])] = {{"ticks", s.n},
+                                                {"median_instructions", s.median},
+                                                {"p99_instructions", s.p99},
+                                                {"max_instructions", s.max},
+                                                {"in_worst_tick_instructions", table.worst_stages[i]}};
+  }
+  j["stages"] = stages;
+  j["estimate_us_at_480mhz"] = {{"cpi_1", all.max / 480.0}, {"cpi_2", 2.0 * all.max / 480.0}};
+  j["command_latency"] = {{"median_instructions", lat.median},
+                          {"p99_instructions", lat.p99},
+                          {"max_instructions", lat.max},
+                          {"worst_tick", table.worst_latency_tick}};
+  std::fprintf(out, "%s\n", j.dump().c_str());
+}
+
 }  // namespace windhover::tools::wcet

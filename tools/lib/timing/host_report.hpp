@@ -17,6 +17,9 @@ namespace windhover::tools::wcet {
 nlohmann::json host_timing_json(const CostTable& table);
 /// host_timing_json on one line of out (windhover-wcet --json).
 void print_host_timing_json(std::FILE* out, const CostTable& table);
+/// windhover-wcet --target cortex-m7 --json: the image's instruction counts (table) as one JSON
+/// object on one line of out; all: every tick's total, latency: up to the rotor command.
+void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& latency);
 
 /// The text report: ticks, the real-time set-up lines, the pacer, the tick, latency, stage
 /// and phase tables and the histogram.

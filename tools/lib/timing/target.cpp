@@ -15,11 +15,10 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "firmware/estimation/estimator_slot.hpp"
 #include "firmware/image/wcet_exchange.hpp"
 #include "tools/lib/pil/image_path.hpp"
+#include "tools/lib/timing/host_report.hpp"
 #include "tools/lib/timing/host_timing.hpp"
 #include "tools/lib/timing/replay.hpp"
 
@@ -202,29 +201,7 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
     exit_code = 1;
   }
   if (json) {
-    nlohmann::json j;
-    j["target"] = "cortex-m7";
-    j["ticks"] = all.n;
-    j["median_instructions"] = all.median;
-    j["max_instructions"] = all.max;
-    j["worst_tick"] = table.worst_tick;
-    j["worst_phase"] = table.worst_phase;
-    nlohmann::json stages = nlohmann::json::object();
-    for (std::size_t i = 0; i < hal::kStageCount; ++i) {
-      const Summary s = summarize(table.stage[i]);
-      stages[std::string(hal::kStageNames[i])] = {{"ticks", s.n},
-                                                  {"median_instructions", s.median},
-                                                  {"p99_instructions", s.p99},
-                                                  {"max_instructions", s.max},
-                                                  {"in_worst_tick_instructions", table.worst_stages[i]}};
-    }
-    j["stages"] = stages;
-    j["estimate_us_at_480mhz"] = {{"cpi_1", all.max / 480.0}, {"cpi_2", 2.0 * all.max / 480.0}};
-    j["command_latency"] = {{"median_instructions", lat.median},
-                            {"p99_instructions", lat.p99},
-                            {"max_instructions", lat.max},
-                            {"worst_tick", table.worst_latency_tick}};
-    std::printf("%s\n", j.dump().c_str());
+    print_target_json(stdout, table, all, lat);
     return exit_code;
   }
   std::printf("windhover-wcet --target cortex-m7: %llu ticks of %zu episodes through %s in QEMU "
