@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/fuzz/fuzz_check.hpp"
 #include "tools/lib/io/weights_file.hpp"
 
