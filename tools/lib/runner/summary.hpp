@@ -34,6 +34,11 @@ nlohmann::json ground_json(const sitl::GroundContact& ground);
 /// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro)
 /// + "ground".
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
+/// run_json on one line of out (windhover-sim --json).
+void print_run_json(std::FILE* out, const Scenario& scenario, const RunResult& result);
+/// The provenance of the weights windhover-sim --save-weights writes (EstimatorWeights): the
+/// tool, the scenario flown and the weights file it started from (empty: none).
+std::string sim_weights_provenance(const Scenario& scenario, const std::string& started_from);
 
 /// The human-readable table (title line, MSE and MAX rows).
 void print_metrics_table(std::FILE* out, const char* program, const Scenario& scenario,
