@@ -271,11 +271,12 @@ TEST(Replay, AnomaliesMeetTheLiveReceiversAndAreListed) {
   EXPECT_EQ(r.refused[0].id, 0x103u);
   EXPECT_EQ(r.refused[1].tick, 80u);
   EXPECT_EQ(r.refused[1].reason, "repeated");
-  // The corrupt frame and the missing one each cost a snapshot; the firmware commands those
-  // ticks from its prediction (docs/failsafe.md), so the replayed command differs from the
-  // recorded one there.
+  // The corrupt frame and the missing one each leave their set incomplete, but cost only their
+  // own signals: the flight task's receiver holds them one period (docs/can-protocol.md,
+  // "Frames lost from a snapshot"), so no tick goes without a snapshot; the held values differ
+  // from the lost ones, so the replayed command differs from the recorded one there.
   EXPECT_EQ(r.incomplete_snapshots, 2u);
-  EXPECT_EQ(r.fc.missed_snapshots, 2u);
+  EXPECT_EQ(r.fc.missed_snapshots, 0u);
   ASSERT_TRUE(r.first_divergence);
   EXPECT_EQ(r.first_divergence->tick, 50u);
   EXPECT_EQ(r.first_divergence->field, "cmd[0]");
