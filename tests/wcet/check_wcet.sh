@@ -33,7 +33,7 @@ print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_
     python3 - "$a" "$b" <<'PY'
 import json, sys
 a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
-want = {"target","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","estimate_us_at_480mhz","command_latency"}
+want = {"target","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","phases","estimate_us_at_480mhz","command_latency"}
 assert set(a) == want, sorted(set(a) ^ want)
 assert set(a["estimate_us_at_480mhz"]) == {"cpi_1", "cpi_2"}
 assert a["max_instructions"] > 0 and a["ticks"] >= 4500
@@ -65,6 +65,11 @@ print(f"worst period {worst:.0f} instructions (tick {j['worst_tick']}: {j['worst
       f"worst command latency {latency:.0f}, over {j['ticks']} ticks")
 for stage in ("train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
     assert j["stages"][stage]["ticks"] > 0, f"{stage} never ran: the bound would be an idle one"
+# The stream forces every estimator phase (docs/timing.md, "The stream"): a phase that never
+# ran is a path the bound does not cover.
+for phase in ("collecting", "offline_training_accumulate", "offline_training_solve", "online",
+              "online_all_mu_trials", "protection_reset", "snapshot_missed_held"):
+    assert j["phases"][phase]["ticks"] > 0, f"phase {phase} never ran in the stream"
 assert worst <= period_max, f"worst period {worst:.0f} > {period_max:.0f}"
 assert latency <= latency_max, f"worst command latency {latency:.0f} > {latency_max:.0f}"
 PY

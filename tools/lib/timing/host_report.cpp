@@ -126,6 +126,14 @@ void print_target_json(std::FILE* out, const CostTable& table, const Summary& al
                                                 {"in_worst_tick_instructions", table.worst_stages[i]}};
   }
   j["stages"] = stages;
+  nlohmann::json phases = nlohmann::json::object();
+  for (std::size_t c = 0; c < kPhaseCategoryCount; ++c) {
+    const Summary s = summarize(table.by_phase[c]);
+    phases[std::string(name(static_cast<PhaseCategory>(c)))] = {
+        {"ticks", s.n}, {"median_instructions", s.median}, {"max_instructions", s.max},
+        {"worst_tick", table.worst_in_phase[c]}};
+  }
+  j["phases"] = phases;
   j["estimate_us_at_480mhz"] = {{"cpi_1", all.max / 480.0}, {"cpi_2", 2.0 * all.max / 480.0}};
   j["command_latency"] = {{"median_instructions", lat.median},
                           {"p99_instructions", lat.p99},

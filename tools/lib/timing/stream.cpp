@@ -108,7 +108,11 @@ Stream record_stream(const StreamConfig& cfg) {
       can::SensorSample smp = sitl::sensor_sample(plant.sense(), k);
       if (kind != Episode::kPlain && t_s >= cfg.stuck_from_s) {
         smp.pos_m = trajectory::reference_m(sc.trajectory, t_s);
-        smp.vel_mps = {};
+        // The velocity the position law's D terms compare with the reference's own rate
+        // ((r(t) - r(t - Ts)) / Ts, docs/model.md "PID discretisation"): equal to it, so the
+        // outer loops see no error at all and the networks' inputs and targets stop changing.
+        const std::array<double, 3> before = trajectory::reference_m(sc.trajectory, t_s - period_s);
+        for (std::size_t i = 0; i < 3; ++i) smp.vel_mps[i] = (smp.pos_m[i] - before[i]) / period_s;
         // Vertically, the acceleration the controller commanded for the period (rZ): with it
         // the mass target is the estimate the controller used, a fixed point.
         stuck_acc_z_mps2 = fc->telemetry().accel_cmd_mps2[2];
@@ -122,7 +126,12 @@ Stream record_stream(const StreamConfig& cfg) {
           smp.att_rad[1] = 0.3;
           alternating = alternating || fc->estimator().bank().dist_x().ready();
           if (alternating) {
-            smp.pos_m[2] += (k % 2 == 0 ? 1.0 : -1.0) * cfg.reset_altitude_step_m;
+            const double sign = k % 2 == 0 ? 1.0 : -1.0;
+            smp.pos_m[2] += sign * cfg.reset_altitude_step_m;
+            // and the climb rate that goes with it (from -A to +A in one period), which the
+            // position law's D term takes: the thrust alternates as hard as when it
+            // differenced the altitude.
+            smp.vel_mps[2] += sign * 2.0 * cfg.reset_altitude_step_m / period_s;
           }
         }
       }
