@@ -6,14 +6,12 @@
 namespace windhover::sitl {
 
 void PlantNode::publish() noexcept {
-  const can::SensorSample s = sensor_sample(plant_.sense(), plant_.tick());
-  std::array<hal::CanFrame, can::kSensorFrameCount> frames;
-  cnt_.clipped_fields += can::encode_sensor_frames(s, sensor_counter_, frames);
-  sensor_counter_.advance();
-  for (const hal::CanFrame& f : frames) {
-    if (port_.send(f) != hal::SendStatus::kOk) ++cnt_.send_failures;
+  if (plant_.sensors().active()) {
+    sensor_pub_.publish(plant_.sensors().output(), port_);
+    ++cnt_.snapshots_sent;
+  } else {
+    publish_snapshot();
   }
-  ++cnt_.snapshots_sent;
   if (!publish_truth_) return;
   const PlantTruth t = plant_.truth();
   std::array<hal::CanFrame, can::kTruthFrameCount> tf;
@@ -22,6 +20,17 @@ void PlantNode::publish() noexcept {
   for (const hal::CanFrame& f : tf) {
     if (port_.send(f) != hal::SendStatus::kOk) ++cnt_.send_failures;
   }
+}
+
+void PlantNode::publish_snapshot() noexcept {
+  const can::SensorSample s = sensor_sample(plant_.sense(), plant_.tick());
+  std::array<hal::CanFrame, can::kSensorFrameCount> frames;
+  cnt_.clipped_fields += can::encode_sensor_frames(s, sensor_counter_, frames);
+  sensor_counter_.advance();
+  for (const hal::CanFrame& f : frames) {
+    if (port_.send(f) != hal::SendStatus::kOk) ++cnt_.send_failures;
+  }
+  ++cnt_.snapshots_sent;
 }
 
 void PlantNode::receive() noexcept {

@@ -9,6 +9,7 @@
 #include "hal/can_port.hpp"
 #include "sitl/esc.hpp"
 #include "sitl/plant.hpp"
+#include "sitl/sensor_node.hpp"
 
 namespace windhover::sitl {
 
@@ -39,9 +40,12 @@ struct PlantNodeCounters {
 class PlantNode {
  public:
   PlantNode(Plant& plant, hal::CanPort& port, bool publish_truth) noexcept
-      : plant_(plant), port_(port), escs_(plant.config().airframe.esc), publish_truth_(publish_truth) {}
+      : plant_(plant), port_(port), escs_(plant.config().airframe.esc), publish_truth_(publish_truth),
+        sensor_pub_(bus_config(plant)) {}
 
-  /// Sends the sensor frames (0x100..0x107) of the current tick, then the truth frames.
+  /// Sends the sensor frames (0x100..0x107) of the current tick, or, when the plant has sensor
+  /// models (a profile other than ideal), their fresh samples as DroneCAN messages and mocap
+  /// frames (sensor_node.hpp); then the truth frames.
   void publish() noexcept;
   /// Drains the port; RawCommands go to the ESCs, stamped with their receive time. A command
   /// whose transfer ID is not ahead of the last applied one (modulo 32, by less than half the
@@ -53,12 +57,20 @@ class PlantNode {
 
   [[nodiscard]] const PlantNodeCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] const EscBank& escs() const noexcept { return escs_; }
+  [[nodiscard]] const SensorNodeCounters& sensor_counters() const noexcept { return sensor_pub_.counters(); }
 
  private:
+  void publish_snapshot() noexcept;
   Plant& plant_;
   hal::CanPort& port_;
   EscBank escs_;
   bool publish_truth_;
+  static SensorBusConfig bus_config(const Plant& p) noexcept {
+    SensorBusConfig c;
+    c.period_s = p.config().period_s;
+    return c;
+  }
+  SensorPublisher sensor_pub_;
   can::AliveCounter sensor_counter_{};
   can::AliveCounter truth_counter_{};
   bool have_tid_ = false;

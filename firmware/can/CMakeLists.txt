@@ -5,6 +5,7 @@ add_library(windhover_can STATIC
   dronecan.cpp
   dsdl_bits.cpp
   esc_scaling.cpp
+  mocap_frames.cpp
   sensor_frames.cpp
   sensor_messages.cpp
   status_frame.cpp

@@ -45,10 +45,18 @@ inline constexpr std::uint16_t kIdSensRatePq = 0x106;
 inline constexpr std::uint16_t kIdSensRateRTick = 0x107;
 inline constexpr std::uint16_t kIdSimTruthMass = 0x1F0;
 inline constexpr std::uint16_t kIdSimTruthDist = 0x1F1;
+inline constexpr std::uint16_t kIdMocapPosXy = 0x110;
+inline constexpr std::uint16_t kIdMocapPosZQw = 0x111;
+inline constexpr std::uint16_t kIdMocapQxQy = 0x112;
+inline constexpr std::uint16_t kIdMocapQzTick = 0x113;
 
 inline constexpr std::size_t kSensorFrameCount = 8;  ///< 0x100..0x107, one snapshot
 inline constexpr std::size_t kTruthFrameCount = 2;   ///< 0x1F0, 0x1F1
-inline constexpr std::size_t kFrameCount = kSensorFrameCount + kTruthFrameCount;
+/// 0x110..0x113, one motion-capture sample (mocap_frames.hpp): a sensor with no standard
+/// DroneCAN message, sent only by a plant whose sensor profile has motion capture.
+inline constexpr std::size_t kMocapFrameCount = 4;
+inline constexpr std::size_t kMocapFirstFrame = kSensorFrameCount + kTruthFrameCount;
+inline constexpr std::size_t kFrameCount = kSensorFrameCount + kTruthFrameCount + kMocapFrameCount;
 
 /// Bit positions (Intel numbering: bit 8*k + j is bit j of byte k).
 inline constexpr std::uint8_t kCrcStartBit = 0;
@@ -63,7 +71,8 @@ inline constexpr std::uint8_t kClippedAMask = 0x10;  ///< in byte 1
 inline constexpr std::uint8_t kClippedBMask = 0x20;
 inline constexpr std::uint8_t kReservedMask = 0xC0;
 
-/// Frames in send order: the sensor snapshot (0x107 last), then the truth pair (0x1F1 last).
+/// Frames in send order: the sensor snapshot (0x107 last), then the truth pair (0x1F1 last),
+/// then the motion-capture set (0x113 last).
 inline constexpr std::array<FrameSpec, kFrameCount> kFrameSpecs{{
     {kIdSensPosXy, "SENS_POS_XY",
      {"pos_x", "pos_x_clipped", 1e-4, "m", true},
@@ -95,6 +104,18 @@ inline constexpr std::array<FrameSpec, kFrameCount> kFrameSpecs{{
     {kIdSimTruthDist, "SIM_TRUTH_DIST",
      {"dist_x", "dist_x_clipped", 1e-5, "m/s^2", true},
      {"dist_y", "dist_y_clipped", 1e-5, "m/s^2", true}, true},
+    {kIdMocapPosXy, "MOCAP_POS_XY",
+     {"mocap_pos_x", "mocap_pos_x_clipped", 1e-4, "m", true},
+     {"mocap_pos_y", "mocap_pos_y_clipped", 1e-4, "m", true}, false},
+    {kIdMocapPosZQw, "MOCAP_POS_Z_QW",
+     {"mocap_pos_z", "mocap_pos_z_clipped", 1e-4, "m", true},
+     {"mocap_qw", "mocap_qw_clipped", 1e-6, "", true}, false},
+    {kIdMocapQxQy, "MOCAP_QX_QY",
+     {"mocap_qx", "mocap_qx_clipped", 1e-6, "", true},
+     {"mocap_qy", "mocap_qy_clipped", 1e-6, "", true}, false},
+    {kIdMocapQzTick, "MOCAP_QZ_TICK",
+     {"mocap_qz", "mocap_qz_clipped", 1e-6, "", true},
+     {"valid_tick", "valid_tick_clipped", 1.0, "", false}, false},
 }};
 
 /// Index of a frame ID in kFrameSpecs, or kFrameCount when unknown.
@@ -138,7 +159,8 @@ inline constexpr std::array<SignalSpec, kSignalCount> kSignals = make_signal_tab
 
 static_assert(frame_index(kIdSensRateRTick) == kSensorFrameCount - 1,
               "0x107 closes the sensor snapshot");
-static_assert(frame_index(kIdSimTruthDist) == kFrameCount - 1, "0x1F1 closes the truth pair");
+static_assert(frame_index(kIdSimTruthDist) == kMocapFirstFrame - 1, "0x1F1 closes the truth pair");
+static_assert(frame_index(kIdMocapQzTick) == kFrameCount - 1, "0x113 closes the mocap set");
 static_assert(kSignalBStartBit + kValueBits == 64, "signals fill the 8-byte frame");
 
 }  // namespace windhover::can
