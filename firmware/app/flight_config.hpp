@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "firmware/app/nav_config.hpp"
 #include "firmware/control/pid.hpp"
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/bank_config.hpp"
@@ -35,6 +36,7 @@ struct FlightConfig {
   Real hold_descent_mps = 1.0;      ///< hold: controlled descent speed [m/s]
   Real hold_velocity_gain_ps = 2.0; ///< hold: velocity loop gain [1/s]
   Real hold_velocity_integral_ps2 = 1.0;  ///< hold: vertical speed integral gain [1/s^2]
+  NavConfig nav{};  ///< real sensors through the onboard EKF (sensor profiles other than ideal)
 };
 
 }  // namespace windhover::app

@@ -60,6 +60,7 @@ std::uint32_t network_resets(const estimation::EstimatorSlot& slot) noexcept {
 FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
     : cfg_(config),
       port_(port),
+      nav_(config.nav),
       estimator_(config.estimator, bank_config(config), dob_config(config)),
       guard_(config.failsafe, static_cast<double>(control::kTs_s)),
       pid_x_(config.gains.x, control::kTs_s),
@@ -77,6 +78,7 @@ void FlightTask::drain_port() noexcept {
   while (port_.receive(rf)) {
     can::RxStatus st = sensors_.on_frame(rf);
     if (st == can::RxStatus::kUnknownId) st = truth_.on_frame(rf);
+    if (st == can::RxStatus::kUnknownId && nav_.on_frame(rf)) continue;  // sensor messages
     if (st == can::RxStatus::kUnknownId) {
       ++cnt_.foreign_frames;
     } else if (!can::accepted(st)) {
@@ -100,7 +102,8 @@ void FlightTask::step() noexcept {
   tel_.priming = false;
 
   can::SensorSample sample;
-  const bool got = sensors_.take(sample);
+  // Real sensors: the EKF's estimate in the snapshot's place (nav_input.hpp).
+  const bool got = nav_.enabled() ? nav_.take(sample) : sensors_.take(sample);
   if (got) {
     ++cnt_.snapshots;
   } else {
@@ -132,6 +135,7 @@ void FlightTask::step() noexcept {
   // units). Nothing the command depended on changes, so the command's latency is the tick up
   // to here (docs/timing.md, "Learning after the command").
   estimator_.learn();
+  nav_.update();  // the EKF's horizon and covariance, after the command as the learning
   ++tick_;
   if (probe_ != nullptr) probe_->end_tick();
 }

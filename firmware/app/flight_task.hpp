@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "firmware/app/flight_config.hpp"
+#include "firmware/app/nav_input.hpp"
 #include "firmware/app/period_recorder.hpp"
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/sensor_frames.hpp"
@@ -74,6 +75,8 @@ class FlightTask {
   [[nodiscard]] const FlightTelemetry& telemetry() const noexcept { return tel_; }
   [[nodiscard]] const FlightCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] const can::SensorReceiver& sensor_receiver() const noexcept { return sensors_; }
+  /// Real sensors through the onboard EKF (FlightConfig::nav; disabled on ideal sensors).
+  [[nodiscard]] const NavInput& nav() const noexcept { return nav_; }
   [[nodiscard]] const estimation::EstimatorSlot& estimator() const noexcept { return estimator_; }
   [[nodiscard]] estimation::EstimatorSlot& estimator() noexcept { return estimator_; }
   /// The failsafe and what each tick controlled from.
@@ -107,6 +110,7 @@ class FlightTask {
   hal::CanPort& port_;
   can::SensorReceiver sensors_;
   can::TruthReceiver truth_;
+  NavInput nav_;
   estimation::EstimatorSlot estimator_;
   safety::TickGuard guard_;
   control::Pid pid_x_, pid_y_, pid_z_;

@@ -4,6 +4,28 @@
 
 namespace windhover::tools {
 
+app::NavConfig nav_config(const Scenario& sc) {
+  // What a vehicle on these sensors is configured with: armed at rest where the plant starts,
+  // and the site's facts (the earth field the magnetometer model uses, the barometer's
+  // reference atmosphere). The sensors themselves say nothing else to the firmware.
+  app::NavConfig n;
+  n.enabled = sc.sensors.any();
+  const sitl::State start = sitl::PlantConfig{}.initial;
+  for (std::size_t i = 0; i < 3; ++i) {
+    n.init_pos_m[i] = static_cast<Real>(start.pos_m[i]);
+    n.init_att_rad[i] = static_cast<Real>(start.att_rad[i]);
+  }
+  const sitl::MagParams& m = sc.sensors.mag;
+  const double inc = m.inclination_deg * sitl::kDegToRad;
+  const double dec = m.declination_deg * sitl::kDegToRad;
+  n.earth_field_gauss = {static_cast<Real>(m.field_gauss * std::cos(inc) * std::sin(dec)),
+                         static_cast<Real>(m.field_gauss * std::cos(inc) * std::cos(dec)),
+                         static_cast<Real>(-m.field_gauss * std::sin(inc))};
+  n.baro_reference_pa = static_cast<Real>(sc.sensors.baro.ground_pressure_pa);
+  n.baro_reference_k = static_cast<Real>(sc.sensors.baro.temperature_k);
+  return n;
+}
+
 app::FlightConfig flight_config(const Scenario& sc) {
   app::FlightConfig fcfg;
   fcfg.vehicle = sc.vehicle;
@@ -32,6 +54,7 @@ app::FlightConfig flight_config(const Scenario& sc) {
   b.batch_schedule.factor_macs = es.batch_factor_macs.value_or(b.batch_schedule.factor_macs);
   b.batch_schedule.tick_budget = es.batch_tick_budget.value_or(b.batch_schedule.tick_budget);
   b.online_trials_per_tick = es.online_trials_per_tick.value_or(b.online_trials_per_tick);
+  fcfg.nav = nav_config(sc);
   return fcfg;
 }
 

@@ -59,6 +59,10 @@ sitl::Airframe airframe_of(const control::VehicleParams& vehicle) noexcept;
 /// Sets both vehicles' ESC kind: reversible (3D) or forward-only.
 void set_reversible_escs(Scenario& scenario, bool reversible) noexcept;
 
+/// The flight task's navigation on real sensors for a scenario (enabled unless the sensor
+/// profile is ideal); part of flight_config.
+app::NavConfig nav_config(const Scenario& scenario);
+
 /// The flight task's configuration for a scenario (the firmware side; windhover-fc uses it too).
 app::FlightConfig flight_config(const Scenario& scenario);
 

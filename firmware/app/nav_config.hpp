@@ -1,0 +1,36 @@
+// What the flight task needs to fly on real sensors through the onboard EKF (nav_input.hpp):
+// whether it does, the initial estimate, and the facts of the site a real vehicle would be
+// configured with (the earth's field there, the GNSS tangent plane's origin, the barometer's
+// reference atmosphere). Light: no Eigen, no EKF.
+#pragma once
+
+#include <array>
+
+#include "firmware/can/geodetic.hpp"
+#include "firmware/math/real.hpp"
+
+namespace windhover::app {
+
+struct NavConfig {
+  /// false (the ideal profile): the task flies on the snapshot frames, as the paper's tables.
+  /// true: it reassembles the sensor messages, runs nav::Ekf and flies on its estimate.
+  bool enabled = false;
+  /// The initial estimate: where the vehicle is armed, at rest, in the plant's angles
+  /// (phi, theta, psi; docs/model.md "Frames"), with its 1-sigma uncertainties.
+  std::array<Real, 3> init_pos_m{Real(0), Real(0), Real(20)};
+  std::array<Real, 3> init_att_rad{};
+  Real init_pos_sigma_m = Real(0.5);
+  Real init_vel_sigma_mps = Real(0.5);
+  Real init_att_sigma_rad = Real(0.05);
+  /// The earth's magnetic field at the site, world frame (X east, Y north, Z up) [gauss]: 0.5 G,
+  /// inclination 60 deg, declination 2 deg (the plant's default, docs/model.md "Magnetometer").
+  std::array<Real, 3> earth_field_gauss{Real(0.0087248741756252), Real(0.24984770675477395),
+                                        Real(-0.4330127018922193)};
+  can::GeodeticOrigin origin{};          ///< Fix2's tangent plane (firmware/can/geodetic.hpp)
+  Real baro_reference_pa = Real(101325); ///< ISA pressure at Z = 0
+  Real baro_reference_k = Real(288.15);  ///< ISA temperature at Z = 0
+  /// Delayed horizon of the EKF [periods]: at least the largest latency (GNSS 120 ms: 12).
+  int horizon_periods = 12;
+};
+
+}  // namespace windhover::app

@@ -1,0 +1,213 @@
+// Flying on real sensors through the onboard EKF (firmware/app/nav_input.*): the frame
+// convention between the plant's angles and the EKF's quaternion, and whole flights of the
+// paper's payload step with noise-free sensors on the bus, the EKF's estimate checked against
+// the plant's truth at every tick.
+#include "firmware/app/nav_input.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "firmware/control/period.hpp"
+#include "sitl/sensors/aiding.hpp"
+#include "sitl/sensors/rotation.hpp"
+#include "tools/lib/runner/lockstep_flight.hpp"
+
+namespace windhover {
+namespace {
+
+sitl::Mat3 dcm_of(const nav::Quat& q) {
+  const nav::Mat3 r = nav::rotation(q);
+  sitl::Mat3 m{};
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 3; ++j) m[i][j] = static_cast<double>(r[i][j]);
+  return m;
+}
+
+/// Angle of the rotation between two DCMs [rad].
+double angle_between(const sitl::Mat3& a, const sitl::Mat3& b) {
+  const sitl::Vec3 v = sitl::log_so3(sitl::mul(sitl::transpose(a), b));
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+TEST(NavFrames, QuaternionOfThePlantAnglesIsThePlantsBodyRotation) {
+  // The plant's R = Rz(pi) Ry(theta) Rx(phi) Rz(psi) (sitl/sensors/rotation.cpp), over a grid of
+  // angles up to 60 deg of tilt and any yaw; and back to the same angles.
+  int n = 0;
+  for (double phi = -1.0; phi <= 1.0; phi += 0.25) {
+    for (double theta = -1.0; theta <= 1.0; theta += 0.25) {
+      for (double psi = -3.0; psi <= 3.0; psi += 0.5) {
+        const std::array<Real, 3> att{Real(phi), Real(theta), Real(psi)};
+        const nav::Quat q = app::quat_of_plant_attitude(att);
+        EXPECT_LT(angle_between(dcm_of(q), sitl::attitude_dcm({phi, theta, psi})), 1e-12);
+        const std::array<Real, 3> back = app::plant_attitude_rad(q);
+        EXPECT_NEAR(back[0], phi, 1e-12);
+        EXPECT_NEAR(back[1], theta, 1e-12);
+        EXPECT_NEAR(back[2], psi, 1e-12);
+        ++n;
+      }
+    }
+  }
+  EXPECT_EQ(n, 9 * 9 * 13);
+}
+
+TEST(NavFrames, BodyRatesBecomeThePlantsEulerRates) {
+  // Euler angles moving at given rates; the body rate of R(t) over a short step (the gyro's
+  // view) must come back as those rates.
+  const double h = 1e-6;
+  for (const std::array<double, 6>& c : {std::array<double, 6>{0.3, -0.2, 0.7, 0.5, -0.4, 0.9},
+                                         std::array<double, 6>{-0.6, 0.5, -2.0, -1.2, 0.8, -0.3},
+                                         std::array<double, 6>{0.0, 0.0, 0.0, 0.1, 0.2, 0.3}}) {
+    const sitl::Vec3 a0{c[0], c[1], c[2]}, rates{c[3], c[4], c[5]};
+    const sitl::Vec3 am{c[0] + 0.5 * h * c[3], c[1] + 0.5 * h * c[4], c[2] + 0.5 * h * c[5]};
+    const sitl::Vec3 a1{c[0] + h * c[3], c[1] + h * c[4], c[2] + h * c[5]};
+    const sitl::Vec3 v = sitl::log_so3(sitl::mul(sitl::transpose(sitl::attitude_dcm(a0)), sitl::attitude_dcm(a1)));
+    // The body rate at the middle of the step, in the body frame there.
+    const sitl::Vec3 w_start{v[0] / h, v[1] / h, v[2] / h};
+    const sitl::Mat3 half = sitl::mul(sitl::transpose(sitl::attitude_dcm(am)), sitl::attitude_dcm(a0));
+    const sitl::Vec3 w = sitl::mul(half, w_start);
+    const std::array<Real, 3> e = app::plant_euler_rates_radps(
+        {Real(am[0]), Real(am[1]), Real(am[2])}, {Real(w[0]), Real(w[1]), Real(w[2])});
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(e[i], rates[i], 1e-6) << i;
+  }
+}
+
+TEST(NavFrames, BarometricHeightInvertsThePlantsIsaPressure) {
+  for (double h = -200.0; h <= 3000.0; h += 50.0) {
+    const double p = sitl::isa_pressure_pa(101325.0, 288.15, h);
+    EXPECT_NEAR(app::isa_height_m(Real(p), Real(101325), Real(288.15)), h, 1e-7) << h;
+  }
+  EXPECT_TRUE(std::isnan(app::isa_height_m(Real(20000), Real(101325), Real(288.15))));
+  EXPECT_TRUE(std::isnan(app::isa_height_m(Real(NAN), Real(101325), Real(288.15))));
+}
+
+/// Every tick after the start: the EKF's state against the plant's at the same instant.
+class NavErrors final : public tools::RunObserver {
+ public:
+  explicit NavErrors(const app::FlightTask& task, double from_s) : task_(task), from_s_(from_s) {}
+  void on_tick(const tools::TickRecord& r) override {
+    const bool had_prev = have_prev_;
+    const sitl::Vec3 prev = prev_att_;
+    have_prev_ = true;
+    prev_att_ = r.state.att_rad;
+    if (r.fc == nullptr || r.t_s < from_s_ || !task_.nav().initialised()) return;
+    const nav::NavState& s = task_.nav().ekf().state();
+    ASSERT_EQ(s.time_us, r.tick * control::kTs_us) << "the estimate is of this tick";
+    double dp = 0.0, dv = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      dp += std::pow(static_cast<double>(s.pos_m[i]) - r.state.pos_m[i], 2);
+      dv += std::pow(static_cast<double>(s.vel_mps[i]) - r.state.vel_mps[i], 2);
+    }
+    max_pos_m = std::fmax(max_pos_m, std::sqrt(dp));
+    max_vel_mps = std::fmax(max_vel_mps, std::sqrt(dv));
+    max_att_rad = std::fmax(max_att_rad, angle_between(dcm_of(s.att), sitl::attitude_dcm(r.state.att_rad)));
+    // What the controller flies on: the plant's own angles, and Euler rates. The gyro gives
+    // the period's mean rate, so the truth to hold them against is the period's mean Euler
+    // rate, (angles_k - angles_k-1) / Ts (the attitude loop moves the rates by several rad/s
+    // within one period at the start).
+    const std::array<Real, 3> att = app::plant_attitude_rad(s.att);
+    const std::array<Real, 3> rates = app::plant_euler_rates_radps(att, s.rate_radps);
+    for (std::size_t i = 0; i < 3; ++i) {
+      max_angle_rad = std::fmax(max_angle_rad, std::fabs(static_cast<double>(att[i]) - r.state.att_rad[i]));
+      // The negative control: the EKF's own right-handed Z-Y-X angles are not the plant's.
+      max_naive_angle_rad = std::fmax(max_naive_angle_rad,
+                                      std::fabs(static_cast<double>(s.roll_rad) - r.state.att_rad[0]) +
+                                          std::fabs(static_cast<double>(s.pitch_rad) - r.state.att_rad[1]) +
+                                          std::fabs(static_cast<double>(s.yaw_rad) - r.state.att_rad[2]));
+      if (had_prev) {
+        const double mean_rate = (r.state.att_rad[i] - prev[i]) / static_cast<double>(control::kTs_s);
+        max_rate_radps = std::fmax(max_rate_radps, std::fabs(static_cast<double>(rates[i]) - mean_rate));
+      }
+    }
+    ++ticks;
+  }
+  double max_pos_m = 0.0, max_vel_mps = 0.0, max_att_rad = 0.0, max_angle_rad = 0.0, max_rate_radps = 0.0;
+  double max_naive_angle_rad = 0.0;
+  int ticks = 0;
+
+ private:
+  const app::FlightTask& task_;
+  double from_s_;
+  bool have_prev_ = false;
+  sitl::Vec3 prev_att_{};
+};
+
+sitl::SensorSuiteParams noise_free(sitl::SensorProfile p) {
+  sitl::SensorSuiteParams s = sitl::sensor_profile_params(p);
+  s.imu.gyro_noise_density_radps_rthz = 0.0;
+  s.imu.gyro_random_walk_radps2_rthz = 0.0;
+  s.imu.gyro_turn_on_bias_radps = 0.0;
+  s.imu.accel_noise_density_mps2_rthz = 0.0;
+  s.imu.accel_random_walk_mps3_rthz = 0.0;
+  s.imu.accel_turn_on_bias_mps2 = 0.0;
+  s.mocap.pos_noise_m = 0.0;
+  s.mocap.att_noise_rad = 0.0;
+  s.gnss.pos_noise_h_m = s.gnss.pos_noise_v_m = 0.0;
+  s.gnss.vel_noise_h_mps = s.gnss.vel_noise_v_mps = 0.0;
+  s.gnss.pos_bias_h_m = s.gnss.pos_bias_v_m = 0.0;
+  s.baro.noise_m = s.baro.drift_m = 0.0;
+  s.mag.noise_density_gauss_rthz = 0.0;
+  return s;
+}
+
+struct Flown {
+  tools::RunResult result;
+  double max_pos_m, max_vel_mps, max_att_rad, max_angle_rad, max_rate_radps;
+  int ticks;
+  double max_naive_angle_rad;
+};
+
+Flown fly(sitl::SensorProfile profile, estimation::Mode mode) {
+  tools::Scenario sc;  // the paper's payload step on the helical lemniscate, 15 s
+  sc.estimator = mode;
+  sc.sensors = noise_free(profile);
+  auto f = std::make_unique<tools::LockstepFlight>(sc);
+  NavErrors err(f->task(), 0.5);  // after the initial estimate's first half second
+  Flown out{f->run(&err), err.max_pos_m, err.max_vel_mps, err.max_att_rad, err.max_angle_rad,
+            err.max_rate_radps, err.ticks, err.max_naive_angle_rad};
+  EXPECT_TRUE(f->task().nav().initialised());
+  return out;
+}
+
+void print(const char* what, const Flown& f) {
+  std::printf("%s: max |pos err| %.3g m, |vel err| %.3g m/s, att err %.3g rad, angle err %.3g rad, "
+              "Euler-rate err %.3g rad/s over %d ticks; MSE_T %.4f, failsafe transitions %u\n",
+              what, f.max_pos_m, f.max_vel_mps, f.max_att_rad, f.max_angle_rad, f.max_rate_radps,
+              f.ticks, f.result.metrics.mse_t, static_cast<unsigned>(f.result.failsafe.transitions()));
+}
+
+// The bounds. A wrong convention (a roll sign, the missing Rz(pi), Euler rates taken for body
+// rates) shows as errors of the size of the motion itself: metres, tenths of a radian, the
+// yaw's pi (the negative control below). What is left with noise-free sensors is the filter's
+// own lag through the start's transient (its process noise is the real IMU's, so it does not
+// follow mocap or GNSS exactly): measured 4.5 mm / 3.2 cm/s / 1.3 mrad / 5.6 mrad/s on mocap and
+// 5.5 mm / 3.0 cm/s / 3.4 mrad / 4.7 mrad/s on gnss (the printed line); the bounds are about
+// twice that.
+void expect_truth(const Flown& f) {
+  EXPECT_EQ(f.ticks, 1450);
+  EXPECT_EQ(f.result.failsafe.transitions(), 0u);
+  EXPECT_EQ(f.result.fc.missed_snapshots, 1u) << "only tick 0, before the first IMU interval";
+  EXPECT_LT(f.max_pos_m, 1e-2);
+  EXPECT_LT(f.max_vel_mps, 6e-2);
+  EXPECT_LT(f.max_att_rad, 7e-3);
+  EXPECT_LT(f.max_angle_rad, 7e-3);
+  EXPECT_LT(f.max_rate_radps, 1e-2);
+  EXPECT_GT(f.max_naive_angle_rad, 3.0) << "the EKF's Z-Y-X angles would have flown the wrong attitude";
+}
+
+TEST(NavFlight, NoiseFreeMocapThroughTheEkfMatchesTheTruth) {
+  const Flown f = fly(sitl::SensorProfile::kMocap, estimation::Mode::kNominal);
+  print("mocap", f);
+  expect_truth(f);
+}
+
+TEST(NavFlight, NoiseFreeGnssThroughTheEkfMatchesTheTruth) {
+  const Flown f = fly(sitl::SensorProfile::kGnss, estimation::Mode::kNominal);
+  print("gnss", f);
+  expect_truth(f);
+}
+
+}  // namespace
+}  // namespace windhover
