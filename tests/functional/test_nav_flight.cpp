@@ -14,6 +14,9 @@
 #include "sitl/sensors/aiding.hpp"
 #include "sitl/sensors/rotation.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
+#include "tools/lib/runner/summary.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace windhover {
 namespace {
@@ -207,6 +210,60 @@ TEST(NavFlight, NoiseFreeGnssThroughTheEkfMatchesTheTruth) {
   const Flown f = fly(sitl::SensorProfile::kGnss, estimation::Mode::kNominal);
   print("gnss", f);
   expect_truth(f);
+}
+
+// The gate of tools/lib/cli/sensor_gate.hpp opens on this: windhover-sim's flight (LockstepFlight,
+// the same object) of the paper's payload step on the default noisy sensors of both profiles,
+// nominal and neuro, seeds 1-3: no failsafe, the EKF healthy throughout, its errors against the
+// truth within stated bounds, and neuro ahead of nominal in every seed. The bounds: mocap,
+// whose samples are millimetre-exact, within 1 cm and 0.2 deg RMS (measured 1.7-2.1 mm,
+// 0.032-0.042 deg); gnss within 2 m and 3 deg RMS, the GNSS's own unmodelled 0.5 m / 0.8 m
+// Gauss-Markov bias and the barometer's drift being what the EKF cannot remove (measured
+// 0.90-1.08 m, 0.87-1.98 deg). `windhover-sim --sensors gnss --json` prints the same numbers
+// under "nav".
+TEST(NavFlight, PayloadStepOnRealSensorsWithoutFailsafe) {
+  for (const sitl::SensorProfile profile : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      double mse_t[2] = {0.0, 0.0};
+      int k = 0;
+      for (const estimation::Mode mode : {estimation::Mode::kNominal, estimation::Mode::kNeuro}) {
+        tools::Scenario sc;
+        sc.estimator = mode;
+        sc.seed = seed;
+        sc.sensors = sitl::sensor_profile_params(profile);
+        const tools::RunResult r = tools::run_scenario(sc);
+        const nlohmann::json j = tools::run_json(sc, r);
+        SCOPED_TRACE(std::string(sitl::name(profile)) + " " + std::string(estimation::name(mode)) +
+                     " seed " + std::to_string(seed));
+        std::printf("%s %s seed %llu: MSE_T %.4f, nav pos_rms %.4f m, att_rms %.3f deg, failsafe %s\n",
+                    std::string(sitl::name(profile)).c_str(), std::string(estimation::name(mode)).c_str(),
+                    static_cast<unsigned long long>(seed), r.metrics.mse_t, r.nav.pos_rms_m,
+                    r.nav.att_rms_deg, j["failsafe"]["level"].get<std::string>().c_str());
+        EXPECT_EQ(r.failsafe.transitions(), 0u);
+        EXPECT_EQ(j["failsafe"]["engaged"], false);
+        ASSERT_TRUE(j.contains("nav"));
+        EXPECT_EQ(j["nav"]["healthy"], true);
+        EXPECT_EQ(j["nav"]["unhealthy_ticks"], 0);
+        EXPECT_EQ(j["nav"]["samples"], 1499);
+        EXPECT_EQ(r.fc.missed_snapshots, 1u);
+        const double pos_bound = profile == sitl::SensorProfile::kMocap ? 0.01 : 2.0;
+        const double att_bound = profile == sitl::SensorProfile::kMocap ? 0.2 : 3.0;
+        EXPECT_LT(j["nav"]["pos_rms_m"].get<double>(), pos_bound);
+        EXPECT_LT(j["nav"]["att_rms_deg"].get<double>(), att_bound);
+        EXPECT_GT(j["nav"]["pos_rms_m"].get<double>(), 0.0) << "noisy sensors leave an error";
+        mse_t[k++] = r.metrics.mse_t;
+      }
+      EXPECT_LT(mse_t[1], mse_t[0]) << "neuro beats nominal on the payload step";
+    }
+  }
+}
+
+TEST(NavFlight, IdealFlightsHaveNoNavSummary) {
+  tools::Scenario sc;
+  sc.duration_s = 1.0;
+  const tools::RunResult r = tools::run_scenario(sc);
+  EXPECT_FALSE(r.nav.enabled);
+  EXPECT_FALSE(tools::run_json(sc, r).contains("nav"));
 }
 
 }  // namespace

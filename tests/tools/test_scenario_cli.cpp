@@ -146,3 +146,17 @@ TEST(ScenarioCli, SensorsFlagAndTheEstimatorGate) {
     }
   }
 }
+
+// Programs that do not fly in process (windhover-fc, -plant, -pil, -replay, -wcet) keep
+// refusing real sensors, with the reason, and still take ideal.
+TEST(ScenarioCli, RealSensorsAreRefusedOutsideTheInProcessFlight) {
+  for (const char* p : {"mocap", "gnss"}) {
+    wt::ScenarioFlags f;
+    f.sensor_flight = wt::SensorFlight::kOther;
+    const std::string msg = parse({"--sensors", p}, f);
+    EXPECT_NE(msg.find(std::string("sensor profile \"") + p + "\" is refused"), std::string::npos) << msg;
+  }
+  wt::ScenarioFlags ideal;
+  ideal.sensor_flight = wt::SensorFlight::kOther;
+  EXPECT_EQ(parse({"--sensors", "ideal"}, ideal), "");
+}

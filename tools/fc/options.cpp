@@ -14,6 +14,7 @@ CliParse parse_fc_options(int argc, const char* const* argv, FcOptions& s) {
                "--estimator, --esc and --seed (the networks' initial weights); the other scenario "
                "flags are accepted so one flag set can be given to both processes."};
   ScenarioFlags sflags;
+  sflags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, sflags);
   add_process_flags(app, s.proc);
   app.add_option("--start-timeout", s.drive.start_timeout_s,

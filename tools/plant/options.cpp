@@ -13,6 +13,7 @@ CliParse parse_plant_options(int argc, const char* const* argv, PlantOptions& s)
                "same scenario flags as windhover-sim and prints the same summary; start "
                "windhover-fc with the same flags on the same interface."};
   ScenarioFlags sflags;
+  sflags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, sflags);
   add_process_flags(app, s.proc);
   app.add_option("--start-timeout", s.drive.start_timeout_s,

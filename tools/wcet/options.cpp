@@ -39,6 +39,7 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   std::string episodes = "plain,stuck,reset";
   WorkSchedule sched;  // the flags' values; only the flags given override the scenario's schedule
 
+  flags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, flags);
   app.add_option("--target", o.target, "host (monotonic clock) or cortex-m7 (the image in QEMU -icount)")
       ->check(CLI::IsMember({"host", "cortex-m7"}))

@@ -25,7 +25,8 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
           // A bad file is bad input (exit 2, docs/cli.md), not a refused command line.
           throw InputFileError("--scenario " + std::string(e.what()));
         }
-        if (const std::string why = sensor_profile_refusal(f.from_file->sensors.profile); !why.empty()) {
+        if (const std::string why = sensor_profile_refusal(f.from_file->sensors.profile, f.sensor_flight);
+            !why.empty()) {
           throw InputFileError("--scenario " + path + ": [sensors] " + why);
         }
         return std::string();
@@ -74,7 +75,7 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
                      "; docs/timing.md")
       ->check(CLI::IsMember(names_of(estimation::kScheduleNames)))
       ->capture_default_str();
-  add_sensors_flag(app, f.sensors);
+  add_sensors_flag(app, f.sensors, &f.sensor_flight);
   add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
                            "--mass-handover", "--schedule", "--sensors", "--fault"}) {
@@ -87,17 +88,20 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   }
 }
 
-void add_sensors_flag(CLI::App& app, std::string& profile) {
+void add_sensors_flag(CLI::App& app, std::string& profile, const SensorFlight* how) {
   std::vector<std::string> names;
   std::string help = "the plant's sensors (docs/model.md, \"Sensors\"):";
   for (const sitl::SensorProfileName& p : sitl::kSensorProfiles) {
     names.emplace_back(p.name);
     help += " " + std::string(p.name) + " (" + std::string(p.summary) + ")";
   }
-  app.add_option("--sensors", profile, help + "; only ideal until the onboard estimator is wired")
+  app.add_option("--sensors", profile, help + "; mocap and gnss fly on the onboard EKF, in process only (docs/estimator.md)")
       ->check(CLI::IsMember(names))
       ->check(CLI::Validator(
-          [](std::string& name) { return sensor_profile_refusal(*sitl::sensor_profile_from_name(name)); },
+          [how](std::string& name) {
+            return sensor_profile_refusal(*sitl::sensor_profile_from_name(name),
+                                          how != nullptr ? *how : SensorFlight::kLockstep);
+          },
           "", "sensor profile"))
       ->capture_default_str();
 }

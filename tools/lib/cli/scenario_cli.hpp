@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "tools/lib/cli/checks.hpp"
+#include "tools/lib/cli/sensor_gate.hpp"
 #include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools {
@@ -34,6 +35,8 @@ struct ScenarioFlags {
   std::map<std::string, const CLI::Option*> options{};
   sitl::AirframeScale plant_scale{};  ///< the true plant against the firmware's belief
   std::vector<std::string> faults;  ///< --fault SPEC, repeatable (sitl/fault_spec.hpp)
+  /// How the program flies (sensor_gate.hpp): set before parsing; kOther refuses real sensors.
+  SensorFlight sensor_flight = SensorFlight::kLockstep;
 };
 
 /// --plant-mass-scale --plant-inertia-scale --plant-thrust-scale --plant-drag-scale
@@ -41,7 +44,8 @@ struct ScenarioFlags {
 void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
 
 /// --sensors PROFILE: the plant's sensor models, refused while sensor_gate.hpp says so.
-void add_sensors_flag(CLI::App& app, std::string& profile);
+/// how: read when the flags are parsed (null: in process).
+void add_sensors_flag(CLI::App& app, std::string& profile, const SensorFlight* how = nullptr);
 
 /// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration
 /// --mass-handover --schedule --sensors --fault and

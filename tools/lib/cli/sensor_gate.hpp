@@ -1,21 +1,40 @@
 // The one place that decides whether a flight may use the plant's sensor models
 // (sitl/sensors/): every flying program asks it, for --sensors and for a scenario file's
-// [sensors] profile. Until the firmware's onboard estimator consumes the sensors (issue 22), a
-// flight on any profile but `ideal` would still fly on the perfect state while saying it used
-// real sensors, so it is refused. Wiring the estimator in means setting kOnboardEstimatorWired.
+// [sensors] profile. The onboard estimator is wired (issue 22: firmware/app/nav_input.*): the
+// in-process lockstep flight (LockstepFlight: windhover-sim, -campaign, -faults) sends the
+// sensors as DroneCAN messages and flies the controller on nav::Ekf. The other programs still
+// need the perfect-state snapshot: the two-process drivers (windhover-fc, -plant) step on its
+// frames and filter its IDs, the flight image's start-up configuration (windhover-pil) has no
+// navigation fields yet, and windhover-replay and windhover-wcet were not checked with it. They
+// refuse any profile but `ideal` rather than fly something else while claiming real sensors.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "sitl/sensors/sensor_params.hpp"
 
 namespace windhover::tools {
 
-inline constexpr bool kOnboardEstimatorWired = false;
+inline constexpr bool kOnboardEstimatorWired = true;
+
+/// How a program flies its scenario.
+enum class SensorFlight : std::uint8_t {
+  kLockstep,  ///< in one process, LockstepFlight on the in-memory bus: real sensors fly
+  kOther,     ///< two processes, the image, a replay or the timing runs: ideal only
+};
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
-inline std::string sensor_profile_refusal(sitl::SensorProfile p) {
-  if (kOnboardEstimatorWired || p == sitl::SensorProfile::kIdeal) return {};
+inline std::string sensor_profile_refusal(sitl::SensorProfile p,
+                                          SensorFlight how = SensorFlight::kLockstep) {
+  if (p == sitl::SensorProfile::kIdeal) return {};
+  if (kOnboardEstimatorWired && how == SensorFlight::kLockstep) return {};
+  if (kOnboardEstimatorWired) {
+    return "sensor profile \"" + std::string(sitl::name(p)) +
+           "\" is refused by this program: real sensors fly only in process (windhover-sim, "
+           "windhover-campaign, windhover-faults; the two-process drivers, the image and the "
+           "replay still need the snapshot frames, docs/estimator.md)";
+  }
   return "sensor profile \"" + std::string(sitl::name(p)) +
          "\" is refused: the onboard estimator that would fuse its sensors is not wired yet "
          "(only \"ideal\" flies)";

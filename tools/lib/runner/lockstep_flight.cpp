@@ -7,8 +7,61 @@
 #include "firmware/can/dronecan.hpp"
 #include "firmware/can/status_frame.hpp"
 #include "firmware/control/period.hpp"
+#include "sitl/sensors/rotation.hpp"
 
 namespace windhover::tools {
+
+namespace {
+/// The EKF's estimate of each tick against the plant's state at that tick.
+class NavErrorAccumulator {
+ public:
+  void add(const app::NavInput& in, const sitl::State& truth) noexcept {
+    if (!in.enabled() || !in.initialised()) return;
+    const nav::NavState& s = in.ekf().state();
+    double dp = 0.0, dv = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double ep = static_cast<double>(s.pos_m[i]) - truth.pos_m[i];
+      const double ev = static_cast<double>(s.vel_mps[i]) - truth.vel_mps[i];
+      dp += ep * ep;
+      dv += ev * ev;
+    }
+    // The rotation between the estimate and the plant's body frame (docs/model.md "Frames").
+    const nav::Mat3 r = nav::rotation(s.att);
+    sitl::Mat3 est{};
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j) est[i][j] = static_cast<double>(r[i][j]);
+    const sitl::Vec3 e = sitl::log_so3(sitl::mul(sitl::transpose(sitl::attitude_dcm(truth.att_rad)), est));
+    const double att_deg = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]) * 57.29577951308232;
+    sum_p2_ += dp;
+    sum_v2_ += dv;
+    sum_a2_ += att_deg * att_deg;
+    max_p_ = std::fmax(max_p_, std::sqrt(dp));
+    max_a_ = std::fmax(max_a_, att_deg);
+    ++n_;
+  }
+  [[nodiscard]] NavMetrics result(const app::NavInput& in) const noexcept {
+    NavMetrics m;
+    m.enabled = in.enabled();
+    m.samples = n_;
+    if (n_ > 0) {
+      const auto n = static_cast<double>(n_);
+      m.pos_rms_m = std::sqrt(sum_p2_ / n);
+      m.vel_rms_mps = std::sqrt(sum_v2_ / n);
+      m.att_rms_deg = std::sqrt(sum_a2_ / n);
+    }
+    m.pos_max_m = max_p_;
+    m.att_max_deg = max_a_;
+    m.health_flags = in.ekf().health().flags;
+    m.input = in.counters();
+    m.ekf = in.ekf().counters();
+    return m;
+  }
+
+ private:
+  double sum_p2_ = 0.0, sum_v2_ = 0.0, sum_a2_ = 0.0, max_p_ = 0.0, max_a_ = 0.0;
+  std::uint64_t n_ = 0;
+};
+}  // namespace
 
 // Same construction order as run_scenario: the plant's port is attached first, then the flight
 // task's (port order decides delivery order on the bus, hence the trace).
@@ -62,6 +115,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
   sitl::Plant& plant = rig_.plant();
   const std::uint64_t last = last_tick(sc_);
   MetricsAccumulator acc;
+  NavErrorAccumulator nav;
   for (std::uint64_t k = 0;; ++k) {
     clock_.set_us(k * control::kTs_us);
     node_.publish();
@@ -77,6 +131,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
       break;
     }
     fc_.step();
+    nav.add(fc_.nav(), rec.state);
     rec.fc = &fc_.telemetry();
     if (observer != nullptr) observer->on_tick(rec);
     fc_link_.flush();  // delayed commands whose time has come
@@ -96,6 +151,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
        {&result_.estimators.mass, &result_.estimators.dist_x, &result_.estimators.dist_y}) {
     result_.estimator_resets += c->resets_non_finite + c->resets_divergence + c->resets_mu_limit;
   }
+  result_.nav = nav.result(fc_.nav());
   result_.failsafe = fc_.guard().failsafe();
   result_.guard = fc_.guard().counters();
   result_.faults = injector_.counters();

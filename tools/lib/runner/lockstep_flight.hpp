@@ -47,6 +47,18 @@ struct CommandAudit {
   std::uint64_t non_finite_outputs = 0;  ///< control outputs the firmware replaced (never sent)
 };
 
+/// The onboard EKF against the plant's truth, every tick it flew on real sensors (from the
+/// EKF's initialisation on; FlightConfig::nav).
+struct NavMetrics {
+  bool enabled = false;
+  std::uint64_t samples = 0;
+  double pos_rms_m = 0.0, vel_rms_mps = 0.0, att_rms_deg = 0.0;
+  double pos_max_m = 0.0, att_max_deg = 0.0;
+  std::uint32_t health_flags = 0;  ///< nav::HealthFlag bits at the end
+  app::NavInputCounters input{};
+  nav::EkfCounters ekf{};
+};
+
 struct RunResult {
   Metrics metrics{};
   app::FlightCounters fc{};
@@ -62,6 +74,7 @@ struct RunResult {
   safety::GuardCounters guard{};          ///< fresh / late / predicted ticks
   sitl::FaultCounters faults{};
   CommandAudit audit{};                   ///< what the flight task put on the bus
+  NavMetrics nav{};                       ///< the EKF's errors (real sensors only)
 };
 
 /// The flight task's port, audited: every frame it sends is checked before anything (faults,

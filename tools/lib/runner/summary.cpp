@@ -92,6 +92,34 @@ nlohmann::json baseline_json(const estimation::BaselineCounters& b) {
                         {"held_ticks", b.held_ticks}};
 }
 
+nlohmann::json nav_json(const NavMetrics& n) {
+  nlohmann::json sensors = nlohmann::json::object();
+  static constexpr const char* kNames[nav::kSensors] = {"gnss", "mocap", "baro", "mag"};
+  for (std::size_t i = 0; i < static_cast<std::size_t>(nav::kSensors); ++i) {
+    const nav::SensorCounters& c = n.ekf.sensor[i];
+    if (c.received == 0) continue;
+    sensors[kNames[i]] = {{"received", c.received},
+                          {"fused", c.fused},
+                          {"rejected_gate", c.rejected_gate},
+                          {"rejected_late", c.rejected_late},
+                          {"rejected_input", c.rejected_input}};
+  }
+  return {{"samples", n.samples},
+          {"pos_rms_m", n.pos_rms_m},
+          {"vel_rms_mps", n.vel_rms_mps},
+          {"att_rms_deg", n.att_rms_deg},
+          {"pos_max_m", n.pos_max_m},
+          {"att_max_deg", n.att_max_deg},
+          {"healthy", n.health_flags == 0},
+          {"health_flags", n.health_flags},
+          {"unhealthy_ticks", n.input.unhealthy_ticks},
+          {"imu_intervals", n.input.imu},
+          {"refused_imu", n.input.refused_imu},
+          {"bad_messages", n.input.bad_messages},
+          {"dropped_samples", n.input.dropped_samples},
+          {"sensors", sensors}};
+}
+
 nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
   nlohmann::json j = scenario_json(sc);
   j.update(metrics_json(r.metrics));
@@ -114,6 +142,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
                         {"status_frames", r.audit.status_frames},
                         {"non_finite_outputs", r.audit.non_finite_outputs}};
   if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
+  if (r.nav.enabled) j["nav"] = nav_json(r.nav);
   return j;
 }
 

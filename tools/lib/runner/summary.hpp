@@ -21,6 +21,8 @@ nlohmann::json metrics_json(const Metrics& metrics);
 nlohmann::json estimators_json(const estimation::BankCounters& counters);
 nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
 /// scenario_json + metrics_json + "counters" (flight task, plant, bus) + "estimators" (neuro).
+/// The onboard EKF's errors against the truth and its counters (real sensors only).
+nlohmann::json nav_json(const NavMetrics& nav);
 nlohmann::json run_json(const Scenario& scenario, const RunResult& result);
 
 /// The human-readable table (title line, MSE and MAX rows).
