@@ -57,7 +57,10 @@ CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& 
   app.add_option("--payload", o.payload, "payload profile: none, step, sine")
       ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)))
       ->capture_default_str();
-  add_sensors_flag(app, o.sensors);
+  // The fault layer's freeze and sensor-bias act on the snapshot frames, which real sensors do
+  // not send, and its frame loss has not been studied on multi-frame transfers: refused.
+  static constexpr SensorFlight kFaultCampaign = SensorFlight::kOther;
+  add_sensors_flag(app, o.sensors, &kFaultCampaign);
   app.add_option("--duration", o.duration_s, "flight time [s]")
       ->check(finite_range(0.01, 3600.0))
       ->capture_default_str();

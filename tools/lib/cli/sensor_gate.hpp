@@ -1,12 +1,13 @@
 // The one place that decides whether a flight may use the plant's sensor models
 // (sitl/sensors/): every flying program asks it, for --sensors and for a scenario file's
 // [sensors] profile. The onboard estimator is wired (issue 22: firmware/app/nav_input.*): the
-// in-process lockstep flight (LockstepFlight: windhover-sim, -campaign, -faults) sends the
-// sensors as DroneCAN messages and flies the controller on nav::Ekf. The other programs still
-// need the perfect-state snapshot: the two-process drivers (windhover-fc, -plant) step on its
-// frames and filter its IDs, the flight image's start-up configuration (windhover-pil) has no
-// navigation fields yet, and windhover-replay and windhover-wcet were not checked with it. They
-// refuse any profile but `ideal` rather than fly something else while claiming real sensors.
+// in-process lockstep flight (LockstepFlight: windhover-sim, -campaign) sends the sensors as
+// DroneCAN messages and flies the controller on nav::Ekf. The other programs still need the
+// perfect-state snapshot: the two-process drivers (windhover-fc, -plant) step on its frames and
+// filter its IDs, the flight image's start-up configuration (windhover-pil) has no navigation
+// fields yet, the fault campaign's freeze and sensor-bias act on the snapshot's frames, and
+// windhover-replay and windhover-wcet were not checked with it. They refuse any profile but
+// `ideal` rather than fly something else while claiming real sensors.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +22,7 @@ inline constexpr bool kOnboardEstimatorWired = true;
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
   kLockstep,  ///< in one process, LockstepFlight on the in-memory bus: real sensors fly
-  kOther,     ///< two processes, the image, a replay or the timing runs: ideal only
+  kOther,     ///< two processes, the image, a replay, the timing runs, the fault campaign: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
@@ -31,9 +32,9 @@ inline std::string sensor_profile_refusal(sitl::SensorProfile p,
   if (kOnboardEstimatorWired && how == SensorFlight::kLockstep) return {};
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
-           "\" is refused by this program: real sensors fly only in process (windhover-sim, "
-           "windhover-campaign, windhover-faults; the two-process drivers, the image and the "
-           "replay still need the snapshot frames, docs/estimator.md)";
+           "\" is refused by this program: real sensors fly only in windhover-sim and "
+           "windhover-campaign (the two-process drivers, the image, the replay and the fault "
+           "campaign still need the snapshot frames, docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +
          "\" is refused: the onboard estimator that would fuse its sensors is not wired yet "
