@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "firmware/can/signal_table.hpp"
 #include "firmware/control/period.hpp"
+#include "hal/bus_observer.hpp"
 #include "sitl/sensors/aiding.hpp"
 #include "sitl/sensors/rotation.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
@@ -256,6 +258,68 @@ TEST(NavFlight, PayloadStepOnRealSensorsWithoutFailsafe) {
       EXPECT_LT(mse_t[1], mse_t[0]) << "neuro beats nominal on the payload step";
     }
   }
+}
+
+/// Worst-case stuffed length of a classic CAN frame with n data bytes (Davis et al. 2007, as
+/// tests/firmware/can/test_bus_load.cpp): 34 (11-bit) or 54 (29-bit) bits of header, 13 of
+/// tail and the stuff bits.
+unsigned frame_bits(const hal::CanFrame& f) {
+  const unsigned g = f.extended ? 54u : 34u;
+  const unsigned n = 8u * f.len;
+  return g + n + 13u + (g + n - 1u) / 4u;
+}
+
+/// Every frame on the in-memory bus, by sender (port 0 the plant, port 1 the flight task) and
+/// kind.
+class BusLoad final : public hal::BusObserver {
+ public:
+  void on_frame(const hal::ReceivedFrame& rf, std::size_t sender_port) noexcept override {
+    const unsigned bits = frame_bits(rf.frame);
+    if (sender_port != 0) {
+      fc_bits += bits;
+      return;
+    }
+    const bool truth = !rf.frame.extended && (rf.frame.id == can::kIdSimTruthMass || rf.frame.id == can::kIdSimTruthDist);
+    (truth ? truth_bits : sensor_bits) += bits;
+    if (!truth) ++sensor_frames;
+  }
+  std::uint64_t sensor_bits = 0, truth_bits = 0, fc_bits = 0, sensor_frames = 0;
+};
+
+// The bus load of each profile, measured on the in-memory bus over the paper's payload step
+// (15 s, nominal): the sensor traffic (snapshot, or the sensor messages and mocap frames), the
+// SITL truth pair, the flight task's commands and status, at 1 Mbit/s. Printed; the checks are
+// what the traffic must be (ideal: 8 snapshot frames a tick; mocap: 7-frame RawIMU and 4 mocap
+// frames a tick; gnss: RawIMU, mag every tick, baro every other, Fix2 8 frames at 5 Hz).
+TEST(NavFlight, BusLoadPerProfile) {
+  double sensor_kbps[3] = {};
+  int k = 0;
+  for (const sitl::SensorProfile profile :
+       {sitl::SensorProfile::kIdeal, sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
+    tools::Scenario sc;
+    sc.sensors = sitl::sensor_profile_params(profile);
+    BusLoad load;
+    const tools::RunResult r = tools::run_scenario(sc, nullptr, &load);
+    const double seconds = static_cast<double>(r.ticks) * static_cast<double>(control::kTs_s);
+    const auto kbps = [&](std::uint64_t bits) { return static_cast<double>(bits) / seconds / 1e3; };
+    std::printf("bus load %s: sensors %.1f kbit/s (%.2f %% of 1 Mbit/s, %.2f frames/tick), truth %.1f, "
+                "flight task %.1f, all %.1f kbit/s (%.2f %%)\n",
+                std::string(sitl::name(profile)).c_str(), kbps(load.sensor_bits), kbps(load.sensor_bits) / 10.0,
+                static_cast<double>(load.sensor_frames) / static_cast<double>(r.ticks), kbps(load.truth_bits),
+                kbps(load.fc_bits), kbps(load.sensor_bits + load.truth_bits + load.fc_bits),
+                kbps(load.sensor_bits + load.truth_bits + load.fc_bits) / 10.0);
+    sensor_kbps[k++] = kbps(load.sensor_bits);
+    const double frames_per_tick = static_cast<double>(load.sensor_frames) / static_cast<double>(r.ticks);
+    if (profile == sitl::SensorProfile::kIdeal) {
+      EXPECT_DOUBLE_EQ(frames_per_tick, 8.0);
+    } else if (profile == sitl::SensorProfile::kMocap) {
+      EXPECT_NEAR(frames_per_tick, 11.0, 0.02);
+    } else {
+      EXPECT_NEAR(frames_per_tick, 7.0 + 1.0 + 0.5 + 8.0 / 20.0, 0.02);
+    }
+  }
+  EXPECT_GT(sensor_kbps[1], sensor_kbps[0]);
+  EXPECT_GT(sensor_kbps[2], sensor_kbps[0]);
 }
 
 TEST(NavFlight, IdealFlightsHaveNoNavSummary) {
