@@ -92,6 +92,25 @@ ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) 
     cfg.vehicle.*f.member = static_cast<Real>(v);
     return ConfigStatus::kOk;
   }
+  if (key == "nav") {
+    if (value != "0" && value != "1") return ConfigStatus::kBadValue;
+    cfg.nav.enabled = value == "1";
+    return ConfigStatus::kOk;
+  }
+  if (key == "nav_horizon") {
+    std::uint64_t v = 0;
+    if (!parse_decimal(value, v) || v > 32u) return ConfigStatus::kBadValue;  // nav::kMaxHorizonPeriods
+    cfg.nav.horizon_periods = static_cast<int>(v);
+    return ConfigStatus::kOk;
+  }
+  for (const NavField& f : kNavFields) {
+    if (key != f.key) continue;
+    double v = 0.0;
+    if (!parse_double_bits(value, v)) return ConfigStatus::kBadValue;
+    if (f.origin != nullptr) *f.origin(cfg.nav) = v;
+    if (f.value != nullptr) *f.value(cfg.nav) = static_cast<Real>(v);
+    return ConfigStatus::kOk;
+  }
   return ConfigStatus::kUnknownKey;
 }
 

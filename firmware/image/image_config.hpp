@@ -8,6 +8,9 @@
 //   online_trials=     decimal: the schedule's fields one by one (after schedule=, they override it)
 //   mass= arm= drag= thrust= ixx= iyy= izz= omega_max=   16 hex digits: the IEEE-754 bits of
 //                                                        the double (exact, no float parsing)
+//   nav=<0|1>   nav_horizon=<decimal>                    real sensors through the EKF (NavConfig)
+//   nav_pos_x.. nav_att_x.. nav_field_x.. nav_baro_pa= nav_baro_k= nav_pos_sigma=
+//   nav_vel_sigma= nav_att_sigma= nav_lat= nav_lon= nav_height=   hex bits as above
 //
 // The PIL host writes it from the same flight_config() the SITL runner uses, so both fly the
 // same firmware configuration. Pure code (no I/O): the image and the host share it.
@@ -60,6 +63,32 @@ inline constexpr VehicleField kVehicleFields[] = {
     {"iyy", &control::VehicleParams::iyy_kgm2},
     {"izz", &control::VehicleParams::izz_kgm2},
     {"omega_max", &control::VehicleParams::omega_max_radps},
+};
+
+/// The navigation fields in hex-bits form (app::NavConfig): key and where it goes.
+struct NavField {
+  std::string_view key;
+  double* (*origin)(app::NavConfig&) noexcept;  ///< a double of the origin, or null
+  Real* (*value)(app::NavConfig&) noexcept;     ///< a Real field, or null
+};
+inline constexpr NavField kNavFields[] = {
+    {"nav_pos_x", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[0]; }},
+    {"nav_pos_y", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[1]; }},
+    {"nav_pos_z", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[2]; }},
+    {"nav_att_x", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[0]; }},
+    {"nav_att_y", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[1]; }},
+    {"nav_att_z", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[2]; }},
+    {"nav_field_x", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[0]; }},
+    {"nav_field_y", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[1]; }},
+    {"nav_field_z", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[2]; }},
+    {"nav_baro_pa", nullptr, [](app::NavConfig& n) noexcept { return &n.baro_reference_pa; }},
+    {"nav_baro_k", nullptr, [](app::NavConfig& n) noexcept { return &n.baro_reference_k; }},
+    {"nav_pos_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_sigma_m; }},
+    {"nav_vel_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_vel_sigma_mps; }},
+    {"nav_att_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_sigma_rad; }},
+    {"nav_lat", [](app::NavConfig& n) noexcept { return &n.origin.latitude_deg; }, nullptr},
+    {"nav_lon", [](app::NavConfig& n) noexcept { return &n.origin.longitude_deg; }, nullptr},
+    {"nav_height", [](app::NavConfig& n) noexcept { return &n.origin.height_m; }, nullptr},
 };
 
 }  // namespace windhover::board

@@ -55,6 +55,35 @@ TEST(ImageConfig, CarriesDoublesBitExactly) {
   EXPECT_EQ(cfg.vehicle.thrust_coeff_Ns2, static_cast<windhover::Real>(v));
 }
 
+TEST(ImageConfig, CarriesTheNavigationConfig) {
+  // Every NavConfig field the host writes (tools/lib/pil/pil_flight.cpp, image_args) arrives
+  // bit-exactly; nav= and nav_horizon= are checked.
+  FlightConfig cfg;
+  EXPECT_FALSE(cfg.nav.enabled);
+  ASSERT_EQ(wb::apply_config_token("nav=1", cfg), wb::ConfigStatus::kOk);
+  ASSERT_EQ(wb::apply_config_token("nav_horizon=3", cfg), wb::ConfigStatus::kOk);
+  double v = 0.125;
+  for (const wb::NavField& f : wb::kNavFields) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    char token[64];
+    std::snprintf(token, sizeof token, "%s=%016llX", std::string(f.key).c_str(), static_cast<unsigned long long>(bits));
+    ASSERT_EQ(wb::apply_config_token(token, cfg), wb::ConfigStatus::kOk) << token;
+    const double got = f.origin != nullptr ? *f.origin(cfg.nav) : static_cast<double>(*f.value(cfg.nav));
+    EXPECT_EQ(got, v) << f.key;
+    v += 1.0;
+  }
+  EXPECT_TRUE(cfg.nav.enabled);
+  EXPECT_EQ(cfg.nav.horizon_periods, 3);
+  EXPECT_EQ(cfg.nav.init_pos_m[2], windhover::Real(2.125));
+  EXPECT_EQ(cfg.nav.origin.height_m, 16.125);
+  for (const char* bad : {"nav=yes", "nav_horizon=33", "nav_pos_x=1.0"}) {
+    FlightConfig c;
+    EXPECT_EQ(wb::apply_config_token(bad, c), wb::ConfigStatus::kBadValue) << bad;
+    EXPECT_FALSE(c.nav.enabled);
+  }
+}
+
 TEST(ImageConfig, RefusesBadTokensAndNamesThem) {
   const char* lines[] = {"fw estimator=psychic", "fw seed=-1", "fw seed=12x", "fw mass=1.5",
                          "fw mass=3FF800000000000", "fw reversible=2", "fw colour=blue",

@@ -48,6 +48,15 @@ std::vector<std::string> image_args(const app::FlightConfig& cfg) {
     a.push_back(std::string(f.key) + "=" + hex_bits(static_cast<double>(cfg.vehicle.*f.member)));
   }
   a.push_back(std::string("mass_handover=") + (cfg.mass_handover ? "1" : "0"));
+  if (cfg.nav.enabled) {  // real sensors (the ideal command line stays as it was)
+    a.push_back("nav=1");
+    a.push_back("nav_horizon=" + std::to_string(cfg.nav.horizon_periods));
+    app::NavConfig n = cfg.nav;
+    for (const board::NavField& f : board::kNavFields) {
+      const double v = f.origin != nullptr ? *f.origin(n) : static_cast<double>(*f.value(n));
+      a.push_back(std::string(f.key) + "=" + hex_bits(v));
+    }
+  }
   // The learning's schedule field by field, so any scenario's cut reaches the image exactly.
   const estimation::BankConfig& b = cfg.estimators;
   for (const board::ScheduleField& f : board::kScheduleFields) {
