@@ -107,11 +107,46 @@ ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) 
     if (key != f.key) continue;
     double v = 0.0;
     if (!parse_double_bits(value, v)) return ConfigStatus::kBadValue;
-    if (f.origin != nullptr) *f.origin(cfg.nav) = v;
-    if (f.value != nullptr) *f.value(cfg.nav) = static_cast<Real>(v);
+    set_nav_field(cfg.nav, f.slot, v);
     return ConfigStatus::kOk;
   }
   return ConfigStatus::kUnknownKey;
+}
+
+namespace {
+Real* nav_real(app::NavConfig& n, std::uint8_t slot) noexcept {
+  if (slot < 3) return &n.init_pos_m[slot];
+  if (slot < 6) return &n.init_att_rad[slot - 3u];
+  if (slot < 9) return &n.earth_field_gauss[slot - 6u];
+  switch (slot) {
+    case 9: return &n.baro_reference_pa;
+    case 10: return &n.baro_reference_k;
+    case 11: return &n.init_pos_sigma_m;
+    case 12: return &n.init_vel_sigma_mps;
+    case 13: return &n.init_att_sigma_rad;
+    default: return nullptr;
+  }
+}
+double* nav_origin(app::NavConfig& n, std::uint8_t slot) noexcept {
+  switch (slot) {
+    case 14: return &n.origin.latitude_deg;
+    case 15: return &n.origin.longitude_deg;
+    case 16: return &n.origin.height_m;
+    default: return nullptr;
+  }
+}
+}  // namespace
+
+double nav_field(const app::NavConfig& n, std::uint8_t slot) noexcept {
+  app::NavConfig c = n;
+  if (const Real* r = nav_real(c, slot)) return static_cast<double>(*r);
+  if (const double* d = nav_origin(c, slot)) return *d;
+  return 0.0;
+}
+
+void set_nav_field(app::NavConfig& n, std::uint8_t slot, double v) noexcept {
+  if (Real* r = nav_real(n, slot)) *r = static_cast<Real>(v);
+  if (double* d = nav_origin(n, slot)) *d = v;
 }
 
 ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg,

@@ -65,30 +65,21 @@ inline constexpr VehicleField kVehicleFields[] = {
     {"omega_max", &control::VehicleParams::omega_max_radps},
 };
 
-/// The navigation fields in hex-bits form (app::NavConfig): key and where it goes.
+/// The navigation fields in hex-bits form (app::NavConfig), by slot (a switch, not function
+/// pointers: the image's stack analysis resolves no indirect call here).
 struct NavField {
   std::string_view key;
-  double* (*origin)(app::NavConfig&) noexcept;  ///< a double of the origin, or null
-  Real* (*value)(app::NavConfig&) noexcept;     ///< a Real field, or null
+  std::uint8_t slot;
 };
 inline constexpr NavField kNavFields[] = {
-    {"nav_pos_x", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[0]; }},
-    {"nav_pos_y", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[1]; }},
-    {"nav_pos_z", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_m[2]; }},
-    {"nav_att_x", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[0]; }},
-    {"nav_att_y", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[1]; }},
-    {"nav_att_z", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_rad[2]; }},
-    {"nav_field_x", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[0]; }},
-    {"nav_field_y", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[1]; }},
-    {"nav_field_z", nullptr, [](app::NavConfig& n) noexcept { return &n.earth_field_gauss[2]; }},
-    {"nav_baro_pa", nullptr, [](app::NavConfig& n) noexcept { return &n.baro_reference_pa; }},
-    {"nav_baro_k", nullptr, [](app::NavConfig& n) noexcept { return &n.baro_reference_k; }},
-    {"nav_pos_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_pos_sigma_m; }},
-    {"nav_vel_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_vel_sigma_mps; }},
-    {"nav_att_sigma", nullptr, [](app::NavConfig& n) noexcept { return &n.init_att_sigma_rad; }},
-    {"nav_lat", [](app::NavConfig& n) noexcept { return &n.origin.latitude_deg; }, nullptr},
-    {"nav_lon", [](app::NavConfig& n) noexcept { return &n.origin.longitude_deg; }, nullptr},
-    {"nav_height", [](app::NavConfig& n) noexcept { return &n.origin.height_m; }, nullptr},
+    {"nav_pos_x", 0},      {"nav_pos_y", 1},      {"nav_pos_z", 2},       {"nav_att_x", 3},
+    {"nav_att_y", 4},      {"nav_att_z", 5},      {"nav_field_x", 6},     {"nav_field_y", 7},
+    {"nav_field_z", 8},    {"nav_baro_pa", 9},    {"nav_baro_k", 10},     {"nav_pos_sigma", 11},
+    {"nav_vel_sigma", 12}, {"nav_att_sigma", 13}, {"nav_lat", 14},        {"nav_lon", 15},
+    {"nav_height", 16},
 };
+/// The value in a slot (the origin's are doubles, the rest Real) and its setter.
+double nav_field(const app::NavConfig& n, std::uint8_t slot) noexcept;
+void set_nav_field(app::NavConfig& n, std::uint8_t slot, double v) noexcept;
 
 }  // namespace windhover::board

@@ -69,7 +69,7 @@ TEST(ImageConfig, CarriesTheNavigationConfig) {
     char token[64];
     std::snprintf(token, sizeof token, "%s=%016llX", std::string(f.key).c_str(), static_cast<unsigned long long>(bits));
     ASSERT_EQ(wb::apply_config_token(token, cfg), wb::ConfigStatus::kOk) << token;
-    const double got = f.origin != nullptr ? *f.origin(cfg.nav) : static_cast<double>(*f.value(cfg.nav));
+    const double got = wb::nav_field(cfg.nav, f.slot);
     EXPECT_EQ(got, v) << f.key;
     v += 1.0;
   }

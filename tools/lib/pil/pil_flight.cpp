@@ -51,10 +51,8 @@ std::vector<std::string> image_args(const app::FlightConfig& cfg) {
   if (cfg.nav.enabled) {  // real sensors (the ideal command line stays as it was)
     a.push_back("nav=1");
     a.push_back("nav_horizon=" + std::to_string(cfg.nav.horizon_periods));
-    app::NavConfig n = cfg.nav;
     for (const board::NavField& f : board::kNavFields) {
-      const double v = f.origin != nullptr ? *f.origin(n) : static_cast<double>(*f.value(n));
-      a.push_back(std::string(f.key) + "=" + hex_bits(v));
+      a.push_back(std::string(f.key) + "=" + hex_bits(board::nav_field(cfg.nav, f.slot)));
     }
   }
   // The learning's schedule field by field, so any scenario's cut reaches the image exactly.
