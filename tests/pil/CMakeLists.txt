@@ -5,6 +5,14 @@ add_test(NAME pil.default_scenario_matches_sitl
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pil.py $<TARGET_FILE:windhover-pil>
           --estimator nominal --duration 15)
 set_tests_properties(pil.default_scenario_matches_sitl PROPERTIES LABELS "pil" TIMEOUT 300)
+# The same on real sensors: the image reassembles the DroneCAN sensor messages and runs the EKF
+# (firmware/app/nav_input.*; docs/estimator.md). About 30 s of QEMU each.
+foreach(profile mocap gnss)
+  add_test(NAME pil.sensors_${profile}_matches_sitl
+    COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pil.py $<TARGET_FILE:windhover-pil>
+            --estimator neuro --sensors ${profile} --duration 15)
+  set_tests_properties(pil.sensors_${profile}_matches_sitl PROPERTIES LABELS "pil" TIMEOUT 300)
+endforeach()
 
 # windhover-replay --target cortex-m7: a golden trace (3 s, neuro 5 s) replayed open loop through the
 # Cortex-M7 image in QEMU; every RawCommand as recorded and as the host replay sends it. And

@@ -12,7 +12,6 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
   CLI::App app{"windhover-pil: processor-in-the-loop flight (plant here, firmware image in QEMU, "
                "CAN frames as SLCAN over the emulated UART, lockstep)"};
   ScenarioFlags flags;
-  flags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, flags);
   QemuOptions& qemu = o.qemu;
   qemu.image = default_image;

@@ -1,11 +1,11 @@
 // The one place that decides whether a flight may use the plant's sensor models
 // (sitl/sensors/): every flying program asks it, for --sensors and for a scenario file's
 // [sensors] profile. The onboard estimator is wired (issue 22: firmware/app/nav_input.*): the
-// in-process lockstep flight (LockstepFlight: windhover-sim, -campaign) sends the sensors as
-// DroneCAN messages and flies the controller on nav::Ekf. The other programs still need the
-// perfect-state snapshot: the two-process drivers (windhover-fc, -plant) step on its frames and
-// filter its IDs, the flight image's start-up configuration (windhover-pil) has no navigation
-// fields yet, the fault campaign's freeze and sensor-bias act on the snapshot's frames, and
+// lockstep flights (LockstepFlight: windhover-sim, -campaign; and windhover-pil, whose plant is
+// the same PlantNode and whose image takes FlightConfig::nav) send the sensors as DroneCAN
+// messages and fly the controller on nav::Ekf. The other programs still need the perfect-state
+// snapshot: the two-process drivers (windhover-fc, -plant) step on its frames and filter its
+// IDs, the fault campaign's freeze and sensor-bias act on the snapshot's frames, and
 // windhover-replay and windhover-wcet were not checked with it. They refuse any profile but
 // `ideal` rather than fly something else while claiming real sensors.
 #pragma once
@@ -21,8 +21,8 @@ inline constexpr bool kOnboardEstimatorWired = true;
 
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
-  kLockstep,  ///< in one process, LockstepFlight on the in-memory bus: real sensors fly
-  kOther,     ///< two processes, the image, a replay, the timing runs, the fault campaign: ideal only
+  kLockstep,  ///< lockstep with the plant's PlantNode (in process, or the image in PIL): real sensors fly
+  kOther,     ///< two processes, a replay, the timing runs, the fault campaign: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
@@ -32,9 +32,9 @@ inline std::string sensor_profile_refusal(sitl::SensorProfile p,
   if (kOnboardEstimatorWired && how == SensorFlight::kLockstep) return {};
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
-           "\" is refused by this program: real sensors fly only in windhover-sim and "
-           "windhover-campaign (the two-process drivers, the image, the replay and the fault "
-           "campaign still need the snapshot frames, docs/estimator.md)";
+           "\" is refused by this program: real sensors fly only in windhover-sim, "
+           "windhover-campaign and windhover-pil (the two-process drivers, the replay, the timing "
+           "runs and the fault campaign still need the snapshot frames, docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +
          "\" is refused: the onboard estimator that would fuse its sensors is not wired yet "
