@@ -72,4 +72,36 @@ TEST(NoHeapInFlight, TenThousandTicksOfOnlineLearningAllocateNothing) {
   EXPECT_EQ(fc->counters().snapshots, kTicks);
 }
 
+// The same on real sensors (gnss: RawIMU, Fix2, StaticPressure, MagneticFieldStrength2 over the
+// bus, reassembled and fused by the flight task's EKF; firmware/app/nav_input.*): nothing
+// allocated after init, on either side of the bus.
+TEST(NoHeapInFlight, RealSensorsThroughTheEkfAllocateNothing) {
+  tools::Scenario sc;
+  sc.estimator = estimation::Mode::kNeuro;
+  sc.sensors = sitl::sensor_profile_params(sitl::SensorProfile::kGnss);
+  hal::SimClock clock;
+  hal::MemoryBus bus(clock);
+  hal::MemoryBus::Port* plant_port = bus.attach();
+  hal::MemoryBus::Port* fc_port = bus.attach();
+  tools::PlantRig rig(sc);
+  sitl::PlantNode node(rig.plant(), *plant_port, /*publish_truth=*/true);
+  auto fc = std::make_unique<app::FlightTask>(tools::flight_config(sc), *fc_port);
+
+  constexpr std::uint64_t kTicks = 3'000;
+  test::arm_allocation_counter();
+  for (std::uint64_t k = 0; k < kTicks; ++k) {
+    clock.set_us(k * 10'000u);
+    node.publish();
+    fc->step();
+    node.receive();
+    node.advance(clock.now_us());
+  }
+  test::disarm_allocation_counter();
+
+  EXPECT_EQ(test::counted_allocations(), 0u);
+  EXPECT_EQ(fc->counters().snapshots, kTicks - 1u) << "every tick but the first on the EKF";
+  EXPECT_TRUE(fc->nav().ekf().health().healthy());
+  EXPECT_GT(fc->nav().ekf().counters().sensor[static_cast<int>(nav::Sensor::gnss)].fused, 100u);
+}
+
 }  // namespace
