@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "sitl/airframe.hpp"
+#include "sitl/ground.hpp"
 #include "sitl/payload.hpp"
 #include "sitl/rigid_body.hpp"
 #include "sitl/rotor_map.hpp"
@@ -37,6 +38,7 @@ struct PlantConfig {
   State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
   SensorNoise sensor_noise{};
   SensorSuiteParams sensors{};  ///< the sensor models (sitl/sensors/); ideal: none
+  GroundParams ground{};  ///< the ground at z = 0 (its rim radius is the airframe's arm)
 };
 
 /// What the flight controller's sensors report (noise-free): the state and the inertial
@@ -76,6 +78,8 @@ class Plant {
   [[nodiscard]] const PlantConfig& config() const noexcept { return cfg_; }
   /// What the sensor models produced in the period that ended last (sitl/sensors/).
   [[nodiscard]] const SensorSuite& sensors() const noexcept { return sensors_; }
+  /// Contact with the ground so far (sitl/ground.hpp).
+  [[nodiscard]] const GroundContact& ground() const noexcept { return ground_.contact(); }
 
  private:
   Forces forces_at(double t_s, const State& x) const noexcept;
@@ -88,6 +92,7 @@ class Plant {
   std::array<double, 3> mean_acc_mps2_{};
   bool have_mean_acc_ = false;
   std::uint64_t tick_ = 0;
+  Ground ground_;
   GaussianNoise sensor_rng_;
   std::array<double, 15> sensor_error_{};  ///< this period's draw: pos, vel, acc, att, rate
   void draw_sensor_error() noexcept;

@@ -18,6 +18,7 @@
 
 #include "firmware/control/vehicle.hpp"
 #include "firmware/estimation/bank_config.hpp"
+#include "firmware/estimation/estimator_counters.hpp"
 #include "firmware/estimation/neural_estimator.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/nn/batch_trainer.hpp"
@@ -30,14 +31,6 @@ using MassEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kMassWindow, kOf
 using DistEstimator = NeuralEstimator<kNetInputs, kHiddenUnits, kDistWindow, kOfflineSamples>;
 using EstimatorNet = MassEstimator::Net;
 static_assert(EstimatorNet::kParams == 121, "P = Hidden (In + 2) + 1");
-
-struct BankCounters {
-  EstimatorCounters mass{};
-  EstimatorCounters dist_x{};
-  EstimatorCounters dist_y{};
-  std::uint32_t batch_units = 0;  ///< offline work units done
-  std::uint32_t held_ticks = 0;   ///< ticks without period data (estimates held)
-};
 
 /// The tapped delay lines that make the three networks' inputs (physical units; the layout in
 /// this file's header). Public so that host tools (windhover-train) build exactly these inputs.
@@ -90,8 +83,9 @@ class EstimatorBank {
   /// so the split changes no result. An estimate() with a period still unlearnt learns it first.
   BankEstimates estimate(const PeriodData& period) noexcept;
   /// The second half of step(): the online LM iterations and the offline training units of
-  /// the period estimate() kept; nothing when none is kept.
-  void learn() noexcept;
+  /// the period estimate() kept. After hold() (no period) the offline training under way still
+  /// gets its units for the tick, unless offline_on_hold is false (the failsafe sheds learning).
+  void learn(bool offline_on_hold = true) noexcept;
   /// A tick without period data (a missed snapshot): the estimates are held.
   BankEstimates hold() noexcept;
 
@@ -125,6 +119,8 @@ class EstimatorBank {
   InputTaps taps_{};
   PeriodData pending_{};        ///< the period estimate() kept for learn()
   bool have_pending_ = false;
+  bool held_ = false;           ///< hold() this tick: learn() runs only offline units
+  bool have_period_ = false;    ///< a period has been given (tick_ counts every tick from then)
   std::uint32_t tick_ = 0;
   BankEstimates last_{};
   BankCounters cnt_{};

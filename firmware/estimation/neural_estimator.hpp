@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "firmware/estimation/estimator_counters.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/math/guarded.hpp"
 #include "firmware/nn/lm_config.hpp"
@@ -41,25 +42,6 @@ struct NeuralEstimatorConfig {
   int diverge_ticks = 50;        ///< ... for this many ticks in a row
   std::uint64_t seed = 1;
 };
-
-struct EstimatorCounters {
-  std::uint32_t samples = 0;          ///< valid targets learnt from
-  std::uint32_t singular = 0;         ///< targets dropped: singular model (section 3.3)
-  std::uint32_t implausible = 0;      ///< targets dropped: outside the physical range
-  std::uint32_t non_finite_targets = 0;
-  std::uint32_t offline_trainings = 0;
-  std::uint32_t online_steps = 0;     ///< online LM iterations
-  std::uint32_t online_improved = 0;  ///< ... that took a step
-  std::uint32_t online_trials = 0;    ///< mu trials those iterations made (each a solve)
-  std::uint32_t clamped = 0;          ///< estimates bounded
-  std::uint32_t rate_limited = 0;     ///< estimates rate-limited
-  std::uint32_t nominal_ticks = 0;    ///< ticks the controller got the nominal value
-  std::uint32_t resets_non_finite = 0;
-  std::uint32_t resets_divergence = 0;
-  std::uint32_t resets_mu_limit = 0;
-};
-
-enum class EstimatorPhase : std::uint8_t { kCollect, kAwaitBatch, kBatch, kOnline };
 
 template <int In, int Hidden, int Window, int Dataset>
 class NeuralEstimator {
@@ -85,6 +67,7 @@ class NeuralEstimator {
     if (!w.allFinite()) return false;
     net_.params() = w;
     phase_ = EstimatorPhase::kOnline;
+    from_weights_ = true;
     return true;
   }
 
@@ -179,6 +162,18 @@ class NeuralEstimator {
   }
 
   [[nodiscard]] EstimatorPhase phase() const noexcept { return phase_; }
+  [[nodiscard]] TrainingStatus training_status() const noexcept {
+    TrainingStatus t;
+    t.phase = phase_;
+    t.from_weights = from_weights_;
+    t.data_samples = n_data_;
+    t.min_samples = cfg_.min_samples;
+    t.collected_ticks = phase_ == EstimatorPhase::kCollect && n_data_ > 0
+                            ? static_cast<int>(tick_ - collect_start_) + 1
+                            : 0;
+    t.collect_ticks = cfg_.collect_ticks;
+    return t;
+  }
   [[nodiscard]] bool ready() const noexcept { return phase_ == EstimatorPhase::kOnline; }
   [[nodiscard]] const EstimatorCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] const Net& net() const noexcept { return net_; }
@@ -219,6 +214,7 @@ class NeuralEstimator {
   std::uint32_t collect_start_ = 0;
   std::uint32_t resets_ = 0;
   EstimatorPhase phase_ = EstimatorPhase::kCollect;
+  bool from_weights_ = false;
   Real last_ = 0.0;
   EstimatorCounters cnt_{};
 };

@@ -3,6 +3,7 @@
 // paper's payload step with noise-free sensors on the bus, the EKF's estimate checked against
 // the plant's truth at every tick.
 #include "firmware/app/nav_input.hpp"
+#include "firmware/app/flight_task.hpp"
 
 #include <gtest/gtest.h>
 

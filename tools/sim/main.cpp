@@ -1,6 +1,4 @@
 // windhover-sim: one SITL flight in-process (firmware + plant on the in-memory CAN bus).
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include <system_error>
 #include <vector>
 
+#include "firmware/app/flight_task.hpp"
 #include "tools/lib/io/csv_log.hpp"
 #include "tools/lib/io/input_file.hpp"
 #include "tools/lib/io/output_file.hpp"
@@ -98,14 +97,12 @@ int main(int argc, char** argv) {
         }
       }
       end_weights = wt::weights_of(bank);
-      end_weights.provenance = {{"tool", "windhover-sim"},
-                                {"scenario", wt::scenario_json(sc)},
-                                {"started_from", weights_path}};
+      end_weights.provenance = wt::sim_weights_provenance(sc, weights_path);
     }
   }
   // The report first: a failing standard output leaves no file (the partials are discarded).
   if (json) {
-    std::printf("%s\n", wt::run_json(sc, r).dump().c_str());
+    wt::print_run_json(stdout, sc, r);
   } else {
     wt::print_metrics_table(stdout, "windhover-sim", sc, r.metrics);
     std::printf("  guards: tilt %llu, roll %llu, pitch %llu; saturated rotor-samples %llu; "
@@ -115,6 +112,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(r.fc.pitch_guarded),
                 static_cast<unsigned long long>(r.fc.saturated_rotors),
                 static_cast<unsigned long long>(r.esc_timeouts));
+    wt::print_estimator_training(stdout, sc, r);
   }
   if (!wt::stdout_ok("windhover-sim")) return 2;
   // The files appear under their names only now, each complete (output_file.hpp); if one of

@@ -99,6 +99,7 @@ nlohmann::json summary_json(const Summary& s) {
       row["runs"] = r.stats.runs;
       row["non_finite_commands"] = r.stats.non_finite_commands;
       row["estimator_resets"] = r.stats.estimator_resets;
+      row["untrained_networks"] = r.stats.untrained_networks;  // summed over the row's runs
       for (std::size_t i = 0; i < kMetricKeys.size(); ++i) {
         row["mean"][kMetricKeys[i]] = r.stats.mean[i];
         row["sd"][kMetricKeys[i]] = r.stats.sd[i];
@@ -155,6 +156,10 @@ bool write_summary_files(const std::string& dir, const Summary& s, std::string& 
     if (!publish_file(partial, path, err)) return false;
   }
   return true;
+}
+
+void print_summary_json(std::FILE* out, const Summary& s) {
+  std::fprintf(out, "%s\n", summary_json(s).dump().c_str());
 }
 
 }  // namespace windhover::tools

@@ -1,11 +1,6 @@
 #include "tools/lib/canproc/bus_setup.hpp"
 
-#include <CLI/CLI.hpp>
-
-#include <nlohmann/json.hpp>
-
 #include "tools/lib/canproc/tick_done.hpp"
-#include "tools/lib/cli/checks.hpp"
 
 #include <cstdio>
 
@@ -35,21 +30,6 @@ void add_sensor_and_truth(std::vector<Filter>& f) {
 
 }  // namespace
 
-void add_process_flags(CLI::App& app, ProcessFlags& fl) {
-  app.add_option("--iface", fl.iface, "CAN interface (SocketCAN), e.g. vcan0 or can0")
-      ->check(iface_name())
-      ->capture_default_str();
-  app.add_option("--mode", fl.mode,
-                 "lockstep: one tick per sensor snapshot/rotor command exchange, deterministic; "
-                 "realtime: fixed 10 ms periods on the wall clock")
-      ->check(CLI::IsMember({"lockstep", "realtime"}))
-      ->capture_default_str();
-  app.add_option("--log", fl.log_path,
-                 "write every frame this process sees or sends to FILE, candump -l format, "
-                 "kernel timestamps");
-  app.add_flag("--json", fl.json, "print one JSON summary object on stdout");
-}
-
 std::vector<Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames) {
   std::vector<Filter> f;
   add_sensor_and_truth(f);
@@ -67,25 +47,6 @@ std::vector<Filter> plant_filters(bool own_frames) {
   f.push_back({kTickDoneId, 0x7FF, false});  // from windhover-faultproxy, lockstep
   if (own_frames) add_sensor_and_truth(f);
   return f;
-}
-
-nlohmann::json port_json(const hal::socketcan::PortStats& s) {
-  return {{"frames_sent", s.frames_sent},
-          {"frames_received", s.frames_received},
-          {"own_frames_seen", s.own_frames_seen},
-          {"send_queue_full", s.send_queue_full},
-          {"send_errors", s.send_errors},
-          {"send_refused_bus_off", s.send_refused_bus_off},
-          {"error_frames", s.error_frames},
-          {"bus_off_events", s.bus_off_events},
-          {"bus_off", s.bus_off},
-          {"restarts", s.restarts},
-          {"controller_problems", s.controller_problems},
-          {"protocol_errors", s.protocol_errors},
-          {"other_errors", s.other_errors},
-          {"kernel_drops", s.kernel_drops},
-          {"malformed", s.malformed},
-          {"receive_errors", s.receive_errors}};
 }
 
 }  // namespace windhover::tools

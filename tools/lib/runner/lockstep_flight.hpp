@@ -6,11 +6,16 @@
 // command; the ESCs take it; the plant integrates [t_k, t_k+1]. Samples k = 0 .. duration/Ts.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 
-#include "firmware/app/flight_task.hpp"
+#include "firmware/app/flight_telemetry.hpp"
+#include "firmware/estimation/baseline_common.hpp"
+#include "firmware/estimation/estimator_counters.hpp"
+#include "firmware/safety/failsafe.hpp"
+#include "firmware/safety/tick_guard.hpp"
 #include "hal/mem/memory_bus.hpp"
 #include "hal/mem/sim_clock.hpp"
 #include "sitl/fault_injector.hpp"
@@ -19,6 +24,10 @@
 #include "tools/lib/runner/metrics.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
 #include "tools/lib/scenario/scenario.hpp"
+
+namespace windhover::app {
+class FlightTask;
+}  // namespace windhover::app
 
 namespace windhover::tools {
 
@@ -55,8 +64,15 @@ struct NavMetrics {
   double pos_rms_m = 0.0, vel_rms_mps = 0.0, att_rms_deg = 0.0;
   double pos_max_m = 0.0, att_max_deg = 0.0;
   std::uint32_t health_flags = 0;  ///< nav::HealthFlag bits at the end
-  app::NavInputCounters input{};
-  nav::EkfCounters ekf{};
+  // The flight task's input counters (app::NavInputCounters) and the EKF's per sensor
+  // (nav::SensorCounters, in nav::Sensor order: gnss, mocap, baro, mag), copied so this header
+  // stays free of the EKF's.
+  std::uint32_t unhealthy_ticks = 0, imu_intervals = 0, refused_imu = 0, bad_messages = 0,
+                dropped_samples = 0;
+  struct SensorCounts {
+    std::uint32_t received = 0, fused = 0, rejected_gate = 0, rejected_late = 0, rejected_input = 0;
+  };
+  std::array<SensorCounts, 4> sensors{};
 };
 
 struct RunResult {
@@ -74,6 +90,7 @@ struct RunResult {
   safety::GuardCounters guard{};          ///< fresh / late / predicted ticks
   sitl::FaultCounters faults{};
   CommandAudit audit{};                   ///< what the flight task put on the bus
+  sitl::GroundContact ground{};           ///< the plant's contact with the ground
   NavMetrics nav{};                       ///< the EKF's errors (real sensors only)
 };
 
@@ -101,10 +118,11 @@ class LockstepFlight {
   explicit LockstepFlight(const Scenario& scenario);
   LockstepFlight(const LockstepFlight&) = delete;
   LockstepFlight& operator=(const LockstepFlight&) = delete;
+  ~LockstepFlight();
 
   /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
-  [[nodiscard]] app::FlightTask& task() noexcept { return fc_; }
-  [[nodiscard]] const app::FlightTask& task() const noexcept { return fc_; }
+  [[nodiscard]] app::FlightTask& task() noexcept { return *fc_; }
+  [[nodiscard]] const app::FlightTask& task() const noexcept { return *fc_; }
 
   /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
   /// and the result of the first run is returned): the plant and the task have moved on.
@@ -122,7 +140,9 @@ class LockstepFlight {
   CommandAuditor auditor_;
   PlantRig rig_;
   sitl::PlantNode node_;
-  app::FlightTask fc_;
+  /// On the heap, so that this header does not need the task's (and the estimators', Eigen's)
+  /// headers; a program that reaches into the task includes firmware/app/flight_task.hpp.
+  std::unique_ptr<app::FlightTask> fc_;
   bool ran_ = false;
   RunResult result_{};
 };

@@ -52,9 +52,29 @@ nlohmann::json metrics_json(const Metrics& m) {
   return j;
 }
 
+std::string untrained_reason(const estimation::EstimatorCounters& c,
+                             const estimation::TrainingStatus& t) {
+  if (c.offline_trainings > 0 || t.from_weights) return {};
+  using estimation::EstimatorPhase;
+  switch (t.phase) {
+    case EstimatorPhase::kCollect:
+      if (t.data_samples < t.min_samples) {
+        return "too few samples (" + std::to_string(t.data_samples) + " of " +
+               std::to_string(t.min_samples) + ")";
+      }
+      return "collection not finished (" + std::to_string(t.collected_ticks) + " of " +
+             std::to_string(t.collect_ticks) + " ticks)";
+    case EstimatorPhase::kAwaitBatch: return "offline training waiting for the shared trainer";
+    case EstimatorPhase::kBatch: return "offline training not finished";
+    case EstimatorPhase::kOnline: break;
+  }
+  return "not trained";
+}
+
 nlohmann::json estimators_json(const estimation::BankCounters& b) {
-  auto one = [](const estimation::EstimatorCounters& c) {
-    return nlohmann::json{{"samples", c.samples},
+  auto one = [](const estimation::EstimatorCounters& c, const estimation::TrainingStatus& t) {
+    const std::string why = untrained_reason(c, t);
+    nlohmann::json j{{"samples", c.samples},
                           {"dropped_singular", c.singular},
                           {"dropped_implausible", c.implausible},
                           {"dropped_non_finite", c.non_finite_targets},
@@ -67,10 +87,16 @@ nlohmann::json estimators_json(const estimation::BankCounters& b) {
                           {"resets_non_finite", c.resets_non_finite},
                           {"resets_divergence", c.resets_divergence},
                           {"resets_mu_limit", c.resets_mu_limit}};
+    // Trained: an offline training finished (or the flight started from weights); reason says
+    // why not otherwise; ready: the network gave the estimates at the flight's end.
+    j["trained"] = why.empty();
+    j["reason"] = why.empty() ? nlohmann::json(nullptr) : nlohmann::json(why);
+    j["ready"] = t.phase == estimation::EstimatorPhase::kOnline;
+    return j;
   };
-  return nlohmann::json{{"mass", one(b.mass)},
-                        {"dist_x", one(b.dist_x)},
-                        {"dist_y", one(b.dist_y)},
+  return nlohmann::json{{"mass", one(b.mass, b.mass_training)},
+                        {"dist_x", one(b.dist_x, b.dist_x_training)},
+                        {"dist_y", one(b.dist_y, b.dist_y_training)},
                         {"batch_units", b.batch_units},
                         {"held_ticks", b.held_ticks}};
 }
@@ -94,9 +120,9 @@ nlohmann::json baseline_json(const estimation::BaselineCounters& b) {
 
 nlohmann::json nav_json(const NavMetrics& n) {
   nlohmann::json sensors = nlohmann::json::object();
-  static constexpr const char* kNames[nav::kSensors] = {"gnss", "mocap", "baro", "mag"};
-  for (std::size_t i = 0; i < static_cast<std::size_t>(nav::kSensors); ++i) {
-    const nav::SensorCounters& c = n.ekf.sensor[i];
+  static constexpr const char* kNames[4] = {"gnss", "mocap", "baro", "mag"};  // nav::Sensor
+  for (std::size_t i = 0; i < n.sensors.size(); ++i) {
+    const NavMetrics::SensorCounts& c = n.sensors[i];
     if (c.received == 0) continue;
     sensors[kNames[i]] = {{"received", c.received},
                           {"fused", c.fused},
@@ -112,12 +138,21 @@ nlohmann::json nav_json(const NavMetrics& n) {
           {"att_max_deg", n.att_max_deg},
           {"healthy", n.health_flags == 0},
           {"health_flags", n.health_flags},
-          {"unhealthy_ticks", n.input.unhealthy_ticks},
-          {"imu_intervals", n.input.imu},
-          {"refused_imu", n.input.refused_imu},
-          {"bad_messages", n.input.bad_messages},
-          {"dropped_samples", n.input.dropped_samples},
+          {"unhealthy_ticks", n.unhealthy_ticks},
+          {"imu_intervals", n.imu_intervals},
+          {"refused_imu", n.refused_imu},
+          {"bad_messages", n.bad_messages},
+          {"dropped_samples", n.dropped_samples},
           {"sensors", sensors}};
+}
+
+nlohmann::json ground_json(const sitl::GroundContact& g) {
+  nlohmann::json j;
+  j["contact"] = g.contact;
+  j["landed"] = g.landed;
+  j["first_contact_s"] = g.touched ? nlohmann::json(g.first_contact_s) : nlohmann::json(nullptr);
+  j["impact_speed_mps"] = g.touched ? nlohmann::json(g.impact_speed_mps) : nlohmann::json(nullptr);
+  return j;
 }
 
 nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
@@ -142,8 +177,28 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
                         {"status_frames", r.audit.status_frames},
                         {"non_finite_outputs", r.audit.non_finite_outputs}};
   if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
+  j["ground"] = ground_json(r.ground);
   if (r.nav.enabled) j["nav"] = nav_json(r.nav);
   return j;
+}
+
+void print_estimator_training(std::FILE* out, const Scenario& sc, const RunResult& r) {
+  if (sc.estimator != estimation::Mode::kNeuro) return;
+  const estimation::BankCounters& b = r.estimators;
+  const struct {
+    const char* name;
+    const estimation::EstimatorCounters& c;
+    const estimation::TrainingStatus& t;
+  } nets[] = {{"mass", b.mass, b.mass_training},
+              {"dist_x", b.dist_x, b.dist_x_training},
+              {"dist_y", b.dist_y, b.dist_y_training}};
+  std::string line = "  networks:";
+  for (const auto& n : nets) {
+    const std::string why = untrained_reason(n.c, n.t);
+    line += std::string(n.name == nets[0].name ? " " : ", ") + n.name +
+            (why.empty() ? " trained" : " never trained: " + why);
+  }
+  std::fprintf(out, "%s\n", line.c_str());
 }
 
 void print_metrics_table(std::FILE* out, const char* program, const Scenario& sc,
@@ -159,6 +214,17 @@ void print_metrics_table(std::FILE* out, const char* program, const Scenario& sc
   std::fprintf(out, "  %-6s %12.4f %12.4f %12.4f %12.4f\n", "MAX", m.max_x, m.max_y, m.max_z,
                m.max_t);
   std::fprintf(out, "  (MSE_T is the mean Euclidean error (24); see docs/results.md)\n");
+}
+
+void print_run_json(std::FILE* out, const Scenario& scenario, const RunResult& result) {
+  std::fprintf(out, "%s\n", run_json(scenario, result).dump().c_str());
+}
+
+std::string sim_weights_provenance(const Scenario& scenario, const std::string& started_from) {
+  const nlohmann::json j = {{"tool", "windhover-sim"},
+                            {"scenario", scenario_json(scenario)},
+                            {"started_from", started_from}};
+  return j.dump();
 }
 
 }  // namespace windhover::tools
