@@ -188,8 +188,8 @@ void print(const char* what, const Flown& f) {
 // rates) shows as errors of the size of the motion itself: metres, tenths of a radian, the
 // yaw's pi (the negative control below). What is left with noise-free sensors is the filter's
 // own lag through the start's transient (its process noise is the real IMU's, so it does not
-// follow mocap or GNSS exactly): measured 4.5 mm / 3.2 cm/s / 1.3 mrad / 5.6 mrad/s on mocap and
-// 5.5 mm / 3.0 cm/s / 3.4 mrad / 4.7 mrad/s on gnss (the printed line); the bounds are about
+// follow mocap or GNSS exactly): measured 4.1 mm / 2.9 cm/s / 1.2 mrad / 4.0 mrad/s on mocap and
+// 5.1 mm / 2.8 cm/s / 3.3 mrad / 3.4 mrad/s on gnss (the printed line); the bounds are about
 // twice that.
 void expect_truth(const Flown& f) {
   EXPECT_EQ(f.ticks, 1450);
@@ -219,10 +219,10 @@ TEST(NavFlight, NoiseFreeGnssThroughTheEkfMatchesTheTruth) {
 // the same object) of the paper's payload step on the default noisy sensors of both profiles,
 // nominal and neuro, seeds 1-3: no failsafe, the EKF healthy throughout, its errors against the
 // truth within stated bounds, and neuro ahead of nominal in every seed. The bounds: mocap,
-// whose samples are millimetre-exact, within 1 cm and 0.2 deg RMS (measured 1.7-2.1 mm,
-// 0.032-0.042 deg); gnss within 2 m and 3 deg RMS, the GNSS's own unmodelled 0.5 m / 0.8 m
+// whose samples are millimetre-exact, within 1 cm and 0.2 deg RMS (measured 1.8-2.1 mm,
+// 0.032-0.041 deg); gnss within 2 m and 3 deg RMS, the GNSS's own unmodelled 0.5 m / 0.8 m
 // Gauss-Markov bias and the barometer's drift being what the EKF cannot remove (measured
-// 0.90-1.08 m, 0.87-1.98 deg). `windhover-sim --sensors gnss --json` prints the same numbers
+// 0.90-1.08 m, 0.94-2.75 deg). `windhover-sim --sensors gnss --json` prints the same numbers
 // under "nav".
 TEST(NavFlight, PayloadStepOnRealSensorsWithoutFailsafe) {
   for (const sitl::SensorProfile profile : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
