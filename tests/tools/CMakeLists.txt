@@ -68,6 +68,16 @@ foreach(golden nominal neuro oracle payload-step wind-step)
   set_tests_properties(replay_golden_${golden} PROPERTIES LABELS "tools;golden")
 endforeach()
 
+# A flight on real sensors (the trace header's sensors=PROFILE; the flight task on the EKF)
+# replays bit-exactly too: recorded now (6 s, neuro), replayed through the current firmware.
+foreach(profile mocap gnss)
+  add_test(NAME replay_sensors_${profile}
+    COMMAND sh -c "\"$1\" --sensors ${profile} --estimator neuro --duration 6 --trace \"$3\" > /dev/null && \"$2\" \"$3\""
+            sh $<TARGET_FILE:windhover-sim> $<TARGET_FILE:windhover-replay>
+            ${CMAKE_CURRENT_BINARY_DIR}/replay_sensors_${profile}.log)
+  set_tests_properties(replay_sensors_${profile} PROPERTIES LABELS "tools;replay")
+endforeach()
+
 # Bad input to every program: unknown flags, non-numeric, NaN, empty and out-of-range values,
 # missing/empty/binary/truncated files, output paths in missing directories, full disks; each
 # refused with one error line naming it, exit 1..127, no hang, no file left behind.

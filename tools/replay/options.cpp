@@ -73,7 +73,6 @@ CliParse parse_replay_options(int argc, const char* const* argv, ReplayToolOptio
   app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
       ->check(finite_range(0.1, 600.0))
       ->capture_default_str();
-  o.flags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, o.flags);
   for (const char* flag : {"--weights", "--plant-side", "--image", "--qemu"}) app.get_option(flag)->check(file_name());
   app.get_option("--iface")->check(iface_name());

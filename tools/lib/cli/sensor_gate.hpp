@@ -3,10 +3,11 @@
 // [sensors] profile. The onboard estimator is wired (issue 22: firmware/app/nav_input.*): the
 // lockstep flights (LockstepFlight: windhover-sim, -campaign; and windhover-pil, whose plant is
 // the same PlantNode and whose image takes FlightConfig::nav) send the sensors as DroneCAN
-// messages and fly the controller on nav::Ekf. The other programs still need the perfect-state
-// snapshot: the two-process drivers (windhover-fc, -plant) step on its frames and filter its
-// IDs, the fault campaign's freeze and sensor-bias act on the snapshot's frames, and
-// windhover-replay and windhover-wcet were not checked with it. They refuse any profile but
+// messages and fly the controller on nav::Ekf, and windhover-replay replays their traces (the
+// header's sensors=PROFILE). The other programs still need the perfect-state snapshot: the
+// two-process drivers (windhover-fc, -plant) step on its frames and filter its IDs, the fault
+// campaign's freeze and sensor-bias act on the snapshot's frames, and windhover-wcet was not
+// checked with it. They refuse any profile but
 // `ideal` rather than fly something else while claiming real sensors.
 #pragma once
 
@@ -22,7 +23,7 @@ inline constexpr bool kOnboardEstimatorWired = true;
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
   kLockstep,  ///< lockstep with the plant's PlantNode (in process, or the image in PIL): real sensors fly
-  kOther,     ///< two processes, a replay, the timing runs, the fault campaign: ideal only
+  kOther,     ///< two processes, the timing runs, the fault campaign: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
@@ -33,8 +34,9 @@ inline std::string sensor_profile_refusal(sitl::SensorProfile p,
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
            "\" is refused by this program: real sensors fly only in windhover-sim, "
-           "windhover-campaign and windhover-pil (the two-process drivers, the replay, the timing "
-           "runs and the fault campaign still need the snapshot frames, docs/estimator.md)";
+           "windhover-campaign and windhover-pil, and replay in windhover-replay (the two-process "
+           "drivers, the timing runs and the fault campaign still need the snapshot frames, "
+           "docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +
          "\" is refused: the onboard estimator that would fuse its sensors is not wired yet "

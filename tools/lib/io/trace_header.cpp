@@ -29,6 +29,11 @@ std::string trace_header(const Scenario& sc) {
   // The schedule's name; a scenario file's own cut keys are not recorded (docs/replay.md).
   s += " schedule=" +
        std::string(estimation::name(sc.estimator_settings.schedule.value_or(estimation::kDefaultSchedule.schedule)));
+  // Real sensors change what the flight task is configured with (FlightConfig::nav); ideal
+  // traces keep the header they always had.
+  if (sc.sensors.profile != sitl::SensorProfile::kIdeal) {
+    s += " sensors=" + std::string(sitl::name(sc.sensors.profile));
+  }
   return s;
 }
 
@@ -94,6 +99,9 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
       } else if (key == "schedule" && version != kTraceHeaderVersion1) {
         ok = estimation::schedule_from_name(value).has_value();
         f.schedule = value;
+      } else if (key == "sensors" && version != kTraceHeaderVersion1) {
+        ok = sitl::sensor_profile_from_name(value).has_value();
+        f.sensors = value;
       } else {
         error = "trace header key '" + key + "' is unknown";
         return false;
