@@ -80,6 +80,19 @@ TEST(NavFrames, BodyRatesBecomeThePlantsEulerRates) {
   }
 }
 
+TEST(NavFrames, EulerRatesStayFiniteAtTheRollSingularity) {
+  // cos(phi) = 0: thetadot is undefined; the guard gives 0 (and psidot = w_z) instead of inf.
+  const Real half_pi = nav::kPi / Real(2);
+  const std::array<Real, 3> e = app::plant_euler_rates_radps({half_pi, Real(0.1), Real(0)},
+                                                             {Real(0.3), Real(0.2), Real(0.1)});
+  for (const Real v : e) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(e[0], Real(0.3));
+  // Just off it the formula holds: thetadot = w_y / cos(phi).
+  const std::array<Real, 3> near = app::plant_euler_rates_radps({Real(1.5), Real(0), Real(0)},
+                                                                {Real(0), Real(0.2), Real(0)});
+  EXPECT_NEAR(near[1], 0.2 / std::cos(1.5), 1e-12);
+}
+
 TEST(NavFrames, BarometricHeightInvertsThePlantsIsaPressure) {
   for (double h = -200.0; h <= 3000.0; h += 50.0) {
     const double p = sitl::isa_pressure_pa(101325.0, 288.15, h);
