@@ -64,6 +64,7 @@ FlightTask::FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept
       // docs/can-protocol.md, "Frames lost from a snapshot").
       sensors_(2, can::FrameSetReceiver::kDefaultMaxSetSpan_us,
                can::SignalHold{static_cast<double>(control::kTs_s)}),
+      nav_(config.nav),
       estimator_(config.estimator, bank_config(config), dob_config(config)),
       guard_(config.failsafe, static_cast<double>(control::kTs_s)),
       pid_x_(config.gains.x, control::kTs_s),
@@ -81,6 +82,7 @@ void FlightTask::drain_port() noexcept {
   while (port_.receive(rf)) {
     can::RxStatus st = sensors_.on_frame(rf);
     if (st == can::RxStatus::kUnknownId) st = truth_.on_frame(rf);
+    if (st == can::RxStatus::kUnknownId && nav_.on_frame(rf)) continue;  // sensor messages
     if (st == can::RxStatus::kUnknownId) {
       ++cnt_.foreign_frames;
     } else if (!can::accepted(st)) {
@@ -104,7 +106,8 @@ void FlightTask::step() noexcept {
   tel_.priming = false;
 
   can::SensorSample sample;
-  const bool got = sensors_.take(sample);
+  // Real sensors: the EKF's estimate in the snapshot's place (nav_input.hpp).
+  const bool got = nav_.enabled() ? nav_.take(sample) : sensors_.take(sample);
   if (got) {
     ++cnt_.snapshots;
   } else {
@@ -137,6 +140,7 @@ void FlightTask::step() noexcept {
   // to here (docs/timing.md, "Learning after the command").
   // Above nominal the failsafe has stopped the learning: no offline units on held ticks either.
   estimator_.learn(plan.level == safety::Level::kNominal);
+  nav_.update();  // the EKF's horizon and covariance, after the command as the learning
   ++tick_;
   if (probe_ != nullptr) probe_->end_tick();
 }

@@ -8,6 +8,9 @@
 //   online_trials=     decimal: the schedule's fields one by one (after schedule=, they override it)
 //   mass= arm= drag= thrust= ixx= iyy= izz= omega_max=   16 hex digits: the IEEE-754 bits of
 //                                                        the double (exact, no float parsing)
+//   nav=<0|1>   nav_horizon=<decimal>                    real sensors through the EKF (NavConfig)
+//   nav_pos_x.. nav_att_x.. nav_field_x.. nav_baro_pa= nav_baro_k= nav_pos_sigma=
+//   nav_vel_sigma= nav_att_sigma= nav_lat= nav_lon= nav_height=   hex bits as above
 //
 // The PIL host writes it from the same flight_config() the SITL runner uses, so both fly the
 // same firmware configuration. Pure code (no I/O): the image and the host share it.
@@ -61,5 +64,22 @@ inline constexpr VehicleField kVehicleFields[] = {
     {"izz", &control::VehicleParams::izz_kgm2},
     {"omega_max", &control::VehicleParams::omega_max_radps},
 };
+
+/// The navigation fields in hex-bits form (app::NavConfig), by slot (a switch, not function
+/// pointers: the image's stack analysis resolves no indirect call here).
+struct NavField {
+  std::string_view key;
+  std::uint8_t slot;
+};
+inline constexpr NavField kNavFields[] = {
+    {"nav_pos_x", 0},      {"nav_pos_y", 1},      {"nav_pos_z", 2},       {"nav_att_x", 3},
+    {"nav_att_y", 4},      {"nav_att_z", 5},      {"nav_field_x", 6},     {"nav_field_y", 7},
+    {"nav_field_z", 8},    {"nav_baro_pa", 9},    {"nav_baro_k", 10},     {"nav_pos_sigma", 11},
+    {"nav_vel_sigma", 12}, {"nav_att_sigma", 13}, {"nav_lat", 14},        {"nav_lon", 15},
+    {"nav_height", 16},
+};
+/// The value in a slot (the origin's are doubles, the rest Real) and its setter.
+double nav_field(const app::NavConfig& n, std::uint8_t slot) noexcept;
+void set_nav_field(app::NavConfig& n, std::uint8_t slot, double v) noexcept;
 
 }  // namespace windhover::board

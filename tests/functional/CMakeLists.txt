@@ -23,3 +23,10 @@ add_test(NAME functional_sensor_noise
           --bin $<TARGET_FILE_DIR:windhover-sim> --seeds 2 --jobs 2
           --trajectories helical-lemniscate,cyclic-helical --bound 1.30 --check)
 set_tests_properties(functional_sensor_noise PROPERTIES LABELS "functional" TIMEOUT 120)
+
+# Flying on real sensors through the onboard EKF (firmware/app/nav_input.*, issue 22): the frame
+# convention and noise-free flights checked against the plant's truth.
+windhover_test(windhover_nav_flight_tests
+  SOURCES test_nav_flight.cpp
+  LIBS windhover_runner
+  LABELS functional)

@@ -6,6 +6,7 @@
 // command; the ESCs take it; the plant integrates [t_k, t_k+1]. Samples k = 0 .. duration/Ts.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -55,6 +56,25 @@ struct CommandAudit {
   std::uint64_t non_finite_outputs = 0;  ///< control outputs the firmware replaced (never sent)
 };
 
+/// The onboard EKF against the plant's truth, every tick it flew on real sensors (from the
+/// EKF's initialisation on; FlightConfig::nav).
+struct NavMetrics {
+  bool enabled = false;
+  std::uint64_t samples = 0;
+  double pos_rms_m = 0.0, vel_rms_mps = 0.0, att_rms_deg = 0.0;
+  double pos_max_m = 0.0, att_max_deg = 0.0;
+  std::uint32_t health_flags = 0;  ///< nav::HealthFlag bits at the end
+  // The flight task's input counters (app::NavInputCounters) and the EKF's per sensor
+  // (nav::SensorCounters, in nav::Sensor order: gnss, mocap, baro, mag), copied so this header
+  // stays free of the EKF's.
+  std::uint32_t unhealthy_ticks = 0, imu_intervals = 0, refused_imu = 0, bad_messages = 0,
+                dropped_samples = 0;
+  struct SensorCounts {
+    std::uint32_t received = 0, fused = 0, rejected_gate = 0, rejected_late = 0, rejected_input = 0;
+  };
+  std::array<SensorCounts, 4> sensors{};
+};
+
 struct RunResult {
   Metrics metrics{};
   app::FlightCounters fc{};
@@ -71,6 +91,7 @@ struct RunResult {
   sitl::FaultCounters faults{};
   CommandAudit audit{};                   ///< what the flight task put on the bus
   sitl::GroundContact ground{};           ///< the plant's contact with the ground
+  NavMetrics nav{};                       ///< the EKF's errors (real sensors only)
 };
 
 /// The flight task's port, audited: every frame it sends is checked before anything (faults,

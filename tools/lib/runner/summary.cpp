@@ -118,6 +118,34 @@ nlohmann::json baseline_json(const estimation::BaselineCounters& b) {
                         {"held_ticks", b.held_ticks}};
 }
 
+nlohmann::json nav_json(const NavMetrics& n) {
+  nlohmann::json sensors = nlohmann::json::object();
+  static constexpr const char* kNames[4] = {"gnss", "mocap", "baro", "mag"};  // nav::Sensor
+  for (std::size_t i = 0; i < n.sensors.size(); ++i) {
+    const NavMetrics::SensorCounts& c = n.sensors[i];
+    if (c.received == 0) continue;
+    sensors[kNames[i]] = {{"received", c.received},
+                          {"fused", c.fused},
+                          {"rejected_gate", c.rejected_gate},
+                          {"rejected_late", c.rejected_late},
+                          {"rejected_input", c.rejected_input}};
+  }
+  return {{"samples", n.samples},
+          {"pos_rms_m", n.pos_rms_m},
+          {"vel_rms_mps", n.vel_rms_mps},
+          {"att_rms_deg", n.att_rms_deg},
+          {"pos_max_m", n.pos_max_m},
+          {"att_max_deg", n.att_max_deg},
+          {"healthy", n.health_flags == 0},
+          {"health_flags", n.health_flags},
+          {"unhealthy_ticks", n.unhealthy_ticks},
+          {"imu_intervals", n.imu_intervals},
+          {"refused_imu", n.refused_imu},
+          {"bad_messages", n.bad_messages},
+          {"dropped_samples", n.dropped_samples},
+          {"sensors", sensors}};
+}
+
 nlohmann::json ground_json(const sitl::GroundContact& g) {
   nlohmann::json j;
   j["contact"] = g.contact;
@@ -150,6 +178,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
                         {"non_finite_outputs", r.audit.non_finite_outputs}};
   if (!sc.faults.empty()) j["fault_counters"] = faults_json(r.faults);
   j["ground"] = ground_json(r.ground);
+  if (r.nav.enabled) j["nav"] = nav_json(r.nav);
   return j;
 }
 

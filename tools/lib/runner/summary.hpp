@@ -28,6 +28,8 @@ nlohmann::json estimators_json(const estimation::BankCounters& counters);
 /// Neuro only: one line saying which networks trained, and why not the others.
 void print_estimator_training(std::FILE* out, const Scenario& scenario, const RunResult& result);
 nlohmann::json baseline_json(const estimation::BaselineCounters& counters);
+/// The onboard EKF's errors against the truth and its counters (real sensors only).
+nlohmann::json nav_json(const NavMetrics& nav);
 /// contact, first_contact_s (null when never touched), impact_speed_mps (null likewise),
 /// landed: the plant's contact with the ground at z = 0 (sitl/ground.hpp).
 nlohmann::json ground_json(const sitl::GroundContact& ground);
