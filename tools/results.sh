@@ -20,6 +20,7 @@ campaign=build/bin/windhover-campaign
 "$campaign" "${jobs[@]}" tools/scenarios/examples/heavy-quad-survey.toml --out "$out/example" --stats >/dev/null
 /usr/bin/python3 tools/scripts/campaign/plant_mismatch.py "$campaign" "${jobs[@]}" >"$out/plant-mismatch.md"
 /usr/bin/python3 tools/scripts/campaign/frame_loss.py build/bin/windhover-sim "${jobs[@]}" >"$out/frame-loss.md"
+/usr/bin/python3 tools/scripts/campaign/sensors_table.py --bin build/bin "${jobs[@]}" >"$out/sensors.md"
 tools/scripts/wcet/cost_table.sh "$out/cost" >/dev/null
 tools/plot/paper_figures.sh docs/figures
 /usr/bin/python3 tools/results/make_results.py tools/results/results.md.in docs/results.md "$out"
