@@ -23,9 +23,8 @@ import statistics
 import subprocess
 import sys
 
-TRAJECTORIES = ["linear", "circular", "helical", "cyclic-helical", "lemniscate", "helical-lemniscate"]
-ESTIMATORS = ["nominal", "neuro", "dob", "rls", "oracle"]
-FILES = {"payload-step": "2-payload-step.toml", "wind-step": "4-wind-step.toml"}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from noise_sweep import ESTIMATORS, FILES, TRAJECTORIES, mean_sd  # noqa: E402  (the same grid and statistics)
 
 
 def fly(sim, scenario, profile, traj, est, seed):
@@ -37,12 +36,6 @@ def fly(sim, scenario, profile, traj, est, seed):
     num = lambda v: v if isinstance(v, (int, float)) else math.inf
     return {"mse_t": num(j["mse_t"]), "max_t": num(j["max_t"]), "failsafe": bool(j["failsafe"]["engaged"]),
             "pos_rms": num(nav["pos_rms_m"]) if nav else None, "att_rms": num(nav["att_rms_deg"]) if nav else None}
-
-
-def mean_sd(xs):
-    if not all(math.isfinite(x) for x in xs):
-        return math.inf, math.inf
-    return statistics.fmean(xs), (statistics.stdev(xs) if len(xs) > 1 else 0.0)
 
 
 def main():
