@@ -32,10 +32,18 @@ struct ProxyFlight {
   nlohmann::json sim, fc, proxy, plant;
 };
 
+// A flight that loses no frame must stay in lockstep: the plant waits up to 10 s for each
+// command (its default, 1 s, was once exceeded by a host stall of the fc inside user-mode Linux
+// on a loaded machine: "no rotor command for tick 289 within 1000 ms", one tick lost, the
+// failsafe a tick early). Flights that lose frames keep the default, which they rely on.
+const std::vector<std::string> kNoLossPlantFlags = {"--step-timeout-ms", "10000"};
+
 // fc on vcan0, the proxy between vcan0 and vcan1, the plant on vcan1, in that order, each
 // waiting for the one before to say it is ready; and the in-process flight with the same flags.
+// plant_extra: more flags for windhover-plant only.
 ProxyFlight fly_through_proxy(const fs::path& dir, const std::vector<std::string>& flight,
-                              const std::vector<std::string>& faults, const std::string& mode = "lockstep") {
+                              const std::vector<std::string>& faults, const std::string& mode = "lockstep",
+                              const std::vector<std::string>& plant_extra = {}) {
   ProxyFlight r;
   std::vector<std::string> sim = {bin("windhover-sim"), "--json"};
   sim.insert(sim.end(), flight.begin(), flight.end());
@@ -51,6 +59,7 @@ ProxyFlight fly_through_proxy(const fs::path& dir, const std::vector<std::string
   std::vector<std::string> plant = {bin("windhover-plant"), "--iface", "vcan1", "--mode", mode, "--json",
                                     "--start-timeout", "60"};
   plant.insert(plant.end(), flight.begin(), flight.end());
+  plant.insert(plant.end(), plant_extra.begin(), plant_extra.end());
   if (mode == "realtime") {
     fc.insert(fc.end(), {"--rt-priority", "50"});
     plant.insert(plant.end(), {"--rt-priority", "60"});
@@ -126,7 +135,7 @@ void expect_consistent(const nlohmann::json& proxy, const nlohmann::json& plant,
 
 TEST(FaultProxy, WithoutFaultsALockstepFlightThroughTheProxyIsTheInProcessFlight) {
   const fs::path dir = testing::test_dir("proxy-clean");
-  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "6"}, {});
+  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "6"}, {}, "lockstep", kNoLossPlantFlags);
   ASSERT_EQ(r.plant_rc, 0);
   testing::Report() << "fault-free lockstep flight through windhover-faultproxy: mse_t " << r.plant["mse_t"]
                     << " max_t " << r.plant["max_t"] << " (in-process " << r.sim["mse_t"] << ", "
@@ -149,7 +158,7 @@ TEST(FaultProxy, WithoutFaultsALockstepFlightThroughTheProxyIsTheInProcessFlight
 
 TEST(FaultProxy, FrozenSensorValuesOnTheProxyEngageTheFcsFailsafeAsInProcess) {
   const fs::path dir = testing::test_dir("proxy-freeze");
-  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "7.5"}, {"freeze@6-15"});
+  const ProxyFlight r = fly_through_proxy(dir, {"--duration", "7.5"}, {"freeze@6-15"}, "lockstep", kNoLossPlantFlags);
   ASSERT_EQ(r.plant_rc, 0);
   testing::Report() << "freeze@6-15 on windhover-faultproxy: fc failsafe " << r.fc["failsafe"]["reason"] << " at "
                     << r.fc["failsafe"]["engaged_at_s"] << " s (in-process " << r.sim["failsafe"]["reason"]
