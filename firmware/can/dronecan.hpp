@@ -141,14 +141,4 @@ Status decode_node_status(const hal::CanFrame& frame, NodeStatus& out,
 Status check_single_frame(const hal::CanFrame& frame, std::uint16_t type_id,
                           TransferInfo& info) noexcept;
 
-/// DSDL bit packing: writes the low `bits` bits of value at bit offset `bit_offset` of buf
-/// (bit 0 = MSB of buf[0]). A value wider than 8 bits is split into little-endian bytes and
-/// each byte (the last one holding the bits % 8 remaining bits) is written MSB first, as
-/// libcanard's canardEncodeScalar does. The caller checks that buf is large enough.
-void write_bits(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits,
-                std::uint32_t value) noexcept;
-/// Inverse of write_bits (no sign extension).
-std::uint32_t read_bits(std::span<const std::uint8_t> buf, std::size_t bit_offset,
-                        unsigned bits) noexcept;
-
 }  // namespace windhover::can::dronecan

@@ -1,10 +1,10 @@
 // DSDL (UAVCAN v0 / DroneCAN) serialization primitives for messages wider than one frame:
 // scalars up to 64 bits, float16 and float32, written into and read from a caller's buffer.
 //
-// Bit order is the one of dronecan::write_bits (libcanard's canardEncodeScalar): a field is cut
+// Bit order (libcanard's canardEncodeScalar): a field is cut
 // into little-endian bytes, the last one holding the bits % 8 remaining bits, and each byte is
-// written MSB first, fields back to back from bit 0 = MSB of byte 0. write_bits64 agrees with
-// write_bits for every width up to 32 (tests/firmware/can/test_dsdl_bits.cpp).
+// written MSB first, fields back to back from bit 0 = MSB of byte 0.
+// The one bit packer of the codec: the single-frame RawCommand and NodeStatus use it too.
 //
 // float16 (IEEE 754 binary16), DSDL's default saturated cast as pydronecan applies it: values
 // beyond +-65504 and +-Inf encode as +-65504, NaN as 0x7FFF with the sign, everything else

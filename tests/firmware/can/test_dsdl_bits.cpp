@@ -1,5 +1,5 @@
-// DSDL primitives (firmware/can/dsdl_bits.hpp): 64-bit fields agree with dronecan::write_bits
-// up to 32 bits and round-trip at every width and offset; float16 against libcanard's test
+// DSDL primitives (firmware/can/dsdl_bits.hpp): fields pack to the reference vectors and
+// round-trip at every width and offset; float16 against libcanard's test
 // vectors (tests/test_float16.cpp) and against an oracle built here from the 65536 binary16
 // values (nearest, ties away from zero, saturated); the writer's and reader's bounds.
 #include <gtest/gtest.h>
@@ -17,21 +17,29 @@
 
 namespace dc = windhover::can::dronecan;
 
-TEST(DsdlBits, Write64AgreesWithWriteBitsUpTo32Bits) {
-  std::mt19937_64 rng(64);
-  for (unsigned bits = 1; bits <= 32; ++bits) {
-    for (std::size_t offset = 0; offset < 16; ++offset) {
-      const std::uint64_t v = rng();
-      std::array<std::uint8_t, 8> a{};
-      std::array<std::uint8_t, 8> b{};
-      a.fill(0x5A);
-      b.fill(0x5A);
-      dc::write_bits(a, offset, bits, static_cast<std::uint32_t>(v));
-      dc::write_bits64(b, offset, bits, v);
-      ASSERT_EQ(a, b) << bits << "@" << offset;
-      ASSERT_EQ(dc::read_bits64(b, offset, bits), dc::read_bits(a, offset, bits));
-    }
+TEST(DsdlBits, Write64PacksTheReferenceVectors) {
+  // The one bit packer of the codec (RawCommand and NodeStatus use it too): the ESC RawCommand
+  // vector of tests/firmware/can/test_dronecan.cpp (int14 0, 4096, 8191, -8192 back to back)
+  // and NodeStatus's 32+2+3+3+16 bits, each field written by write_bits64 on its own.
+  std::array<std::uint8_t, 7> cmd{};
+  cmd.fill(0xA5);  // write_bits64 sets and clears bits: no stale bit may survive
+  std::size_t bit = 0;
+  for (const std::int32_t c : {0, 4096, 8191, -8192}) {
+    dc::write_bits64(cmd, bit, 14, static_cast<std::uint32_t>(c) & 0x3FFFu);
+    bit += 14;
   }
+  for (std::size_t i = bit; i < cmd.size() * 8; ++i) dc::write_bits64(cmd, i, 1, 0);
+  EXPECT_EQ(cmd, (std::array<std::uint8_t, 7>{0x00, 0x00, 0x01, 0x0F, 0xF7, 0xC0, 0x20}));
+  EXPECT_EQ(dc::read_bits64(cmd, 28, 14), 8191u);
+  EXPECT_EQ(dc::read_bits64(cmd, 42, 14), 0x2000u);
+
+  std::array<std::uint8_t, 7> ns{};
+  dc::write_bits64(ns, 0, 32, 0xDEADBEEF);
+  dc::write_bits64(ns, 32, 2, 3);
+  dc::write_bits64(ns, 34, 3, 2);
+  dc::write_bits64(ns, 37, 3, 5);
+  dc::write_bits64(ns, 40, 16, 0xA55A);
+  EXPECT_EQ(ns, (std::array<std::uint8_t, 7>{0xEF, 0xBE, 0xAD, 0xDE, 0b11'010'101, 0x5A, 0xA5}));
 }
 
 TEST(DsdlBits, Write64RoundTripsEveryWidthAndOffsetWithoutTouchingNeighbours) {
