@@ -219,6 +219,42 @@ mass_max_kg = 5
   EXPECT_EQ(sc.estimator_settings.mass_max_kg, 5.0);
 }
 
+// [[payload.breakpoints]] and [[wind.breakpoints]]: one reader for both (times strictly
+// increasing, the value key required), read into the profiles' tables.
+TEST(ScenarioFile, BreakpointsOfPayloadAndWindAreRead) {
+  const tools::Scenario sc = tools::parse_scenario_text(R"(windhover_scenario = 1
+[payload]
+profile = "breakpoints"
+breakpoints = [ { t_s = 1, added_kg = 0.2 }, { t_s = 3, added_kg = 0.6 } ]
+[wind]
+profile = "breakpoints"
+breakpoints = [ { t_s = 0, v20_mps = 1 }, { t_s = 2, v20_mps = 4 }, { t_s = 5, v20_mps = -2 } ]
+)", "bp.toml").scenario;
+  ASSERT_EQ(sc.payload.breakpoint_count, 2u);
+  EXPECT_EQ(sc.payload.breakpoints[1].t_s, 3.0);
+  EXPECT_EQ(sc.payload.breakpoints[1].added_kg, 0.6);
+  ASSERT_EQ(sc.wind.breakpoint_count, 3u);
+  EXPECT_EQ(sc.wind.breakpoints[2].t_s, 5.0);
+  EXPECT_EQ(sc.wind.breakpoints[2].v20_mps, -2.0);
+  const struct {
+    const char* body;
+    const char* what;
+  } bad[] = {
+      {"[payload]\nprofile = \"breakpoints\"\nbreakpoints = [ { t_s = 2, added_kg = 1 }, { t_s = 2, added_kg = 2 } ]\n",
+       "payload.breakpoints[1].t_s"},
+      {"[wind]\nprofile = \"breakpoints\"\nbreakpoints = [ { t_s = 1 } ]\n", "wind.breakpoints[0].v20_mps"},
+      {"[wind]\nprofile = \"breakpoints\"\nbreakpoints = [ { t_s = 1, v20_mps = 500 } ]\n", "out of range"},
+  };
+  for (const auto& b : bad) {
+    try {
+      (void)tools::parse_scenario_text(std::string("windhover_scenario = 1\n") + b.body, "bad.toml");
+      ADD_FAILURE() << b.body << " was accepted";
+    } catch (const ScenarioFileError& e) {
+      EXPECT_NE(std::string(e.what()).find(b.what), std::string::npos) << e.what();
+    }
+  }
+}
+
 // faults: the fault-injection issue's specs, flown on the flight task's link (docs/faults.md).
 TEST(ScenarioFile, FaultsAreReadAndFlown) {
   const std::string text = R"(windhover_scenario = 1

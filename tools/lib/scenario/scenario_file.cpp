@@ -303,6 +303,24 @@ void read_trajectory(Reader& r, trajectory::Path& p) {
   }
 }
 
+/// [[SECTION.breakpoints]]: { t_s = ..., VALUE_KEY = ... } entries, times strictly increasing.
+template <class Breakpoint, std::size_t N>
+void read_breakpoints(Reader& r, const char* value_key, double Breakpoint::*value, double lo, double hi,
+                      std::array<Breakpoint, N>& out, std::uint8_t& count) {
+  double last_t = -1.0;
+  each_table(r, "breakpoints", N, [&](Reader& b, std::size_t i) {
+    b.require("t_s");
+    b.require(value_key);
+    Breakpoint bp;
+    bp.t_s = *b.number("t_s", 0.0, kMaxTime_s);
+    if (!(bp.t_s > last_t)) b.fail("t_s", "breakpoint times must increase (previous " + fmt_num(last_t) + ")");
+    last_t = bp.t_s;
+    bp.*value = *b.number(value_key, lo, hi);
+    out[i] = bp;
+    count = static_cast<std::uint8_t>(i + 1);
+  });
+}
+
 void read_payload(Reader& r, sitl::PayloadParams& p) {
   r.require("profile");
   p = sitl::PayloadParams{
@@ -316,18 +334,8 @@ void read_payload(Reader& r, sitl::PayloadParams& p) {
   r.set("sine_period_s", p.sine_period_s, 0.01, kMaxTime_s);
   r.set("ramp_s", p.ramp_s, 0.01, kMaxTime_s);
   r.set("drop_s", p.drop_s, 0.0, kMaxTime_s);
-  double last_t = -1.0;
-  each_table(r, "breakpoints", sitl::kMaxMassBreakpoints, [&](Reader& b, std::size_t i) {
-    b.require("t_s");
-    b.require("added_kg");
-    sitl::MassBreakpoint bp;
-    bp.t_s = *b.number("t_s", 0.0, kMaxTime_s);
-    if (!(bp.t_s > last_t)) b.fail("t_s", "breakpoint times must increase (previous " + fmt_num(last_t) + ")");
-    last_t = bp.t_s;
-    bp.added_kg = *b.number("added_kg", -1000.0, 1000.0);
-    p.breakpoints[i] = bp;
-    p.breakpoint_count = static_cast<std::uint8_t>(i + 1);
-  });
+  read_breakpoints(r, "added_kg", &sitl::MassBreakpoint::added_kg, -1000.0, 1000.0, p.breakpoints,
+                   p.breakpoint_count);
   if (p.profile == sitl::PayloadProfile::kBreakpoints && p.breakpoint_count == 0) r.require("breakpoints");
 }
 
@@ -362,18 +370,8 @@ void read_wind(Reader& r, sitl::WindParams& w) {
     w.gust_count = static_cast<std::uint8_t>(i + 1);
   });
   if (w.profile == sitl::WindProfile::kGusts && w.gust_count == 0) r.require("gusts");
-  double last_t = -1.0;
-  each_table(r, "breakpoints", sitl::kMaxWindBreakpoints, [&](Reader& b, std::size_t i) {
-    b.require("t_s");
-    b.require("v20_mps");
-    sitl::WindBreakpoint bp;
-    bp.t_s = *b.number("t_s", 0.0, kMaxTime_s);
-    if (!(bp.t_s > last_t)) b.fail("t_s", "breakpoint times must increase (previous " + fmt_num(last_t) + ")");
-    last_t = bp.t_s;
-    bp.v20_mps = *b.number("v20_mps", -100.0, 100.0);
-    w.breakpoints[i] = bp;
-    w.breakpoint_count = static_cast<std::uint8_t>(i + 1);
-  });
+  read_breakpoints(r, "v20_mps", &sitl::WindBreakpoint::v20_mps, -100.0, 100.0, w.breakpoints,
+                   w.breakpoint_count);
   if (w.profile == sitl::WindProfile::kBreakpoints && w.breakpoint_count == 0) r.require("breakpoints");
 }
 
