@@ -89,7 +89,10 @@ foreach(_p sim fc plant pil replay wcet campaign train faults qformat canbench f
 endforeach()
 add_test(NAME tools_bad_input
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py ${_bad_input_programs})
-set_tests_properties(tools_bad_input PROPERTIES LABELS "tools" TIMEOUT 600)
+# Every case has its own 60 s hang bound (bad_input_test.py); the whole run takes 14 s in the
+# default tree and 126 s under the sanitizers on an idle machine, and went past 600 s under the
+# sanitizers with six other builds on the two cores (load 12): the suite's bound is 1500 s.
+set_tests_properties(tools_bad_input PROPERTIES LABELS "tools" TIMEOUT 1500)
 
 # A flight killed with SIGKILL: its trace and CSV are whole up to their last complete line, kept
 # under their partial names, and their readers (windhover-replay, windhover-train) say they were cut.
