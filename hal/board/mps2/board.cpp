@@ -210,6 +210,37 @@ void close(std::int32_t handle) noexcept {
   semihost(kSysClose, block);
 }
 
+std::uint32_t read_file(const char* path, void* buf, std::uint32_t capacity, std::uint32_t unit,
+                        const char*& what) noexcept {
+  const std::int32_t in = open(path, kOpenReadBinary);
+  if (in < 0) {
+    what = "cannot open the input file";
+    return 0;
+  }
+  const std::int32_t len = length(in);
+  const bool fits = len > 0 && static_cast<std::uint32_t>(len) <= capacity &&
+                    static_cast<std::uint32_t>(len) % unit == 0;
+  const bool read = fits && read_all(in, buf, static_cast<std::uint32_t>(len));
+  close(in);
+  if (!read) {
+    what = fits ? "cannot read the input file" : "bad input file length";
+    return 0;
+  }
+  return static_cast<std::uint32_t>(len);
+}
+
+bool write_file(const char* path, const void* buf, std::uint32_t n, const char*& what) noexcept {
+  const std::int32_t out = open(path, kOpenWriteBinary);
+  if (out < 0) {
+    what = "cannot open the output file";
+    return false;
+  }
+  const bool ok = write(out, buf, n);
+  close(out);
+  if (!ok) what = "cannot write the output file";
+  return ok;
+}
+
 }  // namespace semihosting
 
 }  // namespace windhover::board

@@ -73,6 +73,13 @@ bool write(std::int32_t handle, const void* buf, std::uint32_t n) noexcept;
 /// The file's length in bytes, or -1.
 std::int32_t length(std::int32_t handle) noexcept;
 void close(std::int32_t handle) noexcept;
+/// The whole host file at path into buf: its length must be a positive multiple of unit and at
+/// most capacity bytes. Returns the length, or 0 with what set to the reason ("cannot open the
+/// input file", ...).
+std::uint32_t read_file(const char* path, void* buf, std::uint32_t capacity, std::uint32_t unit,
+                        const char*& what) noexcept;
+/// n bytes of buf as the host file at path (created or truncated); false with what set.
+bool write_file(const char* path, const void* buf, std::uint32_t n, const char*& what) noexcept;
 }  // namespace semihosting
 
 }  // namespace windhover::board

@@ -58,13 +58,10 @@ extern "C" int app_main() {
   const char* args_path = nullptr;
   const char* results_path = nullptr;
   if (!sh::command_line_paths(args_path, results_path)) return fail("usage: ARGS_FILE RESULTS_FILE");
-  const std::int32_t in = sh::open(args_path, sh::kOpenReadBinary);
-  if (in < 0) return fail("cannot open the argument file");
-  const std::int32_t len = sh::length(in);
-  if (len <= 0 || static_cast<std::size_t>(len) > sizeof g_args || len % 8 != 0) return fail("bad argument file");
-  if (!sh::read_all(in, g_args, static_cast<std::uint32_t>(len))) return fail("cannot read the argument file");
-  sh::close(in);
-  const std::size_t n = static_cast<std::size_t>(len) / 8;
+  const char* what = nullptr;
+  const std::uint32_t len = sh::read_file(args_path, g_args, sizeof g_args, 8, what);
+  if (len == 0) return fail(what);
+  const std::size_t n = len / 8;
   unsigned char* p = g_results;
   for (std::size_t i = 0; i < n; ++i) {
     const double x = g_args[i];
@@ -122,11 +119,6 @@ extern "C" int app_main() {
   *c++ = cost(fu, n, [](float x) { return std::acos(x); }, g_fsink);
   *c++ = cost(g_args, n, [](double x) { return identity(x); }, g_sink);
   for (std::uint64_t v : g_cost) put(p, v);
-  const std::int32_t out = sh::open(results_path, sh::kOpenWriteBinary);
-  if (out < 0) return fail("cannot open the results file");
-  if (!sh::write(out, g_results, static_cast<std::uint32_t>(p - g_results))) {
-    return fail("cannot write the results file");
-  }
-  sh::close(out);
+  if (!sh::write_file(results_path, g_results, static_cast<std::uint32_t>(p - g_results), what)) return fail(what);
   return 0;
 }
