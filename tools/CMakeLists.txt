@@ -14,6 +14,7 @@ add_subdirectory(replay)      # windhover-replay: offline trace replay through t
 add_subdirectory(wcet)        # windhover-wcet: worst-case timing of the flight task
 add_subdirectory(qformat)     # windhover-qformat: prints the fixed-point format table
 add_subdirectory(faultproxy)  # windhover-faultproxy: seeded faults between two interfaces
+add_subdirectory(navlog)      # windhover-navlog: the onboard EKF against the truth on real sensors
 if(TARGET windhover_hal_socketcan)
   add_subdirectory(fc)        # windhover-fc: the firmware on SocketCAN
   add_subdirectory(plant)     # windhover-plant: the plant process on SocketCAN

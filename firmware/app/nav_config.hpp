@@ -31,6 +31,13 @@ struct NavConfig {
   Real baro_reference_k = Real(288.15);  ///< ISA temperature at Z = 0
   /// Delayed horizon of the EKF [periods]: at least the largest latency (GNSS 120 ms: 12).
   int horizon_periods = 12;
+  /// false: every sample fused on arrival as if valid then (no horizon; the comparison of
+  /// docs/estimator.md, "On the plant's sensors").
+  bool delay_compensation = true;
+  /// The GNSS position error the EKF assumes per fix (1 sigma) [m]: the receiver's white noise
+  /// and its slowly varying bias together (docs/estimator.md, "GNSS bias").
+  Real gnss_pos_h_m = Real(0.3);
+  Real gnss_pos_v_m = Real(0.5);
 };
 
 }  // namespace windhover::app

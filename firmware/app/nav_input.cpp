@@ -80,6 +80,9 @@ Real isa_height_m(Real pressure_pa, Real reference_pa, Real reference_k) noexcep
 NavInput::NavInput(const NavConfig& config) noexcept : cfg_(config) {
   ekf_cfg_.earth_field = {cfg_.earth_field_gauss[0], cfg_.earth_field_gauss[1], cfg_.earth_field_gauss[2]};
   ekf_cfg_.horizon_periods = cfg_.horizon_periods;
+  ekf_cfg_.delay_compensation = cfg_.delay_compensation;
+  ekf_cfg_.gnss_pos_xy_m = cfg_.gnss_pos_h_m;
+  ekf_cfg_.gnss_pos_z_m = cfg_.gnss_pos_v_m;
   cos_lat0_ = math::cos(static_cast<Real>(cfg_.origin.latitude_deg) * kDegToRad);
   lat0_1e8_ = std::llround(cfg_.origin.latitude_deg * 1e8);
   lon0_1e8_ = std::llround(cfg_.origin.longitude_deg * 1e8);
@@ -214,6 +217,16 @@ bool NavInput::take(can::SensorSample& out) noexcept {
       last_dt_s_ = d.dt_s;
     } else {
       ++cnt_.refused_imu;
+    }
+  }
+  if (!advanced && initialised_ && last_imu_us_ > 0) {
+    // This period's RawIMU was lost: predict with the last interval (age-bounded in the EKF,
+    // kImuLost beyond it), so one lost transfer is not a lost tick.
+    const auto interval_us = static_cast<std::uint64_t>(last_dt_s_ * Real(1e6) + Real(0.5));
+    if (ekf_.hold_imu(last_imu_us_ + interval_us)) {
+      advanced = true;
+      last_imu_us_ += interval_us;
+      ++cnt_.held_imu;
     }
   }
   if (!initialised_) {

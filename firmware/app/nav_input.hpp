@@ -53,6 +53,7 @@ struct NavInputCounters {
   std::uint32_t bad_messages = 0;      ///< transfers of the accepted types that failed to decode
   std::uint32_t dropped_samples = 0;   ///< a buffer full (more than a tick's worth arrived)
   std::uint32_t refused_imu = 0;       ///< intervals the EKF refused
+  std::uint32_t held_imu = 0;          ///< ticks without a RawIMU, predicted with the last interval
   std::uint32_t refused_samples = 0;   ///< aiding samples the EKF refused at once (counted there too)
   std::uint32_t unhealthy_ticks = 0;   ///< ticks the EKF's health withheld the state from the controller
   std::uint32_t init_failures = 0;

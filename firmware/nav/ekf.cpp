@@ -97,6 +97,9 @@ bool Ekf::init(const EkfConfig& config, const EkfInit& in) noexcept {
   variance_at_max_ = false;
   pending_reset_rad_ = Vec3{};
   update_pending_ = false;
+  have_imu_ = false;
+  held_run_ = 0;
+  innovations_ = {};
   initialised_ = true;
   update_output();
   return true;
@@ -118,12 +121,28 @@ bool Ekf::predict_output(const ImuDelta& imu) noexcept {
   update();  // a previous interval's, if it was not run
   now_us_ = imu.time_us;
   last_imu_ = imu;
+  if (!imu.held) {
+    have_imu_ = true;
+    held_run_ = 0;
+  }
   (void)imu_.push(imu);  // never full: one slot more than the longest horizon, popped in update()
   // The replay of the queue from the horizon ends where the previous output was, so one step
   // brings it to the present: the same arithmetic as update()'s full replay, the same bits.
   advance_nominal(out_x_, imu, cfg_.gravity_mps2);
   write_output();
   update_pending_ = true;
+  return true;
+}
+
+bool Ekf::hold_imu(std::uint64_t time_us) noexcept {
+  if (!initialised_ || !have_imu_ || time_us <= now_us_) return false;
+  ImuDelta d = last_imu_;
+  d.time_us = time_us;
+  d.held = true;
+  if (!predict_output(d)) return false;
+  ++held_run_;
+  ++counters_.held_imu;
+  if (held_run_ > counters_.longest_hold) counters_.longest_hold = held_run_;
   return true;
 }
 
@@ -189,8 +208,14 @@ void Ekf::propagate(const ImuDelta& imu) noexcept {
 
   // Process noise: white rate and specific-force noise integrated over the interval, bias
   // random walks (variance density times dt).
-  const Real q_att = cfg_.gyro_noise_radps_rthz * cfg_.gyro_noise_radps_rthz * dt;
-  const Real q_vel = cfg_.accel_noise_mps2_rthz * cfg_.accel_noise_mps2_rthz * dt;
+  Real q_att = cfg_.gyro_noise_radps_rthz * cfg_.gyro_noise_radps_rthz * dt;
+  Real q_vel = cfg_.accel_noise_mps2_rthz * cfg_.accel_noise_mps2_rthz * dt;
+  if (imu.held) {  // the interval is a copy of the previous one: what changed since is unknown
+    const Real da = cfg_.held_imu_rate_sigma_radps * dt;
+    const Real dv = cfg_.held_imu_accel_sigma_mps2 * dt;
+    q_att += da * da;
+    q_vel += dv * dv;
+  }
   const Real q_bg = cfg_.gyro_bias_walk_radps2_rthz * cfg_.gyro_bias_walk_radps2_rthz * dt;
   const Real q_ba = cfg_.accel_bias_walk_mps3_rthz * cfg_.accel_bias_walk_mps3_rthz * dt;
   for (Idx i = 0; i < 3; ++i) {
@@ -355,6 +380,47 @@ bool Ekf::gate(Sensor s, Real worst_ratio) noexcept {
   return false;
 }
 
+bool Ekf::reset_due(Sensor s, std::uint32_t limit) const noexcept {
+  return limit > 0 && counters_.sensor[u(static_cast<int>(s))].consecutive_rejections >= limit;
+}
+
+void Ekf::reset_state_variance(int i, Real variance) noexcept {
+  for (Idx j = 0; j < u(kStates); ++j) {
+    P_[u(i)][j] = Real(0);
+    P_[j][u(i)] = Real(0);
+  }
+  P_[u(i)][u(i)] = variance;
+}
+
+void Ekf::reset_to_gnss(const GnssSample& s) noexcept {
+  const std::array<Real, 3> var_pos{cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
+                                    cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
+                                    cfg_.gnss_pos_z_m * cfg_.gnss_pos_z_m};
+  for (int i = 0; i < 3; ++i) {
+    x_.pos_m[u(i)] = s.pos_m[u(i)];
+    x_.vel_mps[u(i)] = s.vel_mps[u(i)];
+    reset_state_variance(kPos + i, var_pos[u(i)]);
+    reset_state_variance(kVel + i, cfg_.gnss_vel_mps * cfg_.gnss_vel_mps);
+  }
+  SensorCounters& c = counters_.sensor[u(static_cast<int>(Sensor::gnss))];
+  ++c.resets;
+  c.consecutive_rejections = 0;
+  last_position_us_ = s.time_us;
+}
+
+void Ekf::reset_to_mocap(const MocapSample& s, const Quat& q_meas) noexcept {
+  x_.att = q_meas;
+  for (int i = 0; i < 3; ++i) {
+    x_.pos_m[u(i)] = s.pos_m[u(i)];
+    reset_state_variance(kPos + i, cfg_.mocap_pos_m * cfg_.mocap_pos_m);
+    reset_state_variance(kAtt + i, cfg_.mocap_att_rad * cfg_.mocap_att_rad);
+  }
+  SensorCounters& c = counters_.sensor[u(static_cast<int>(Sensor::mocap))];
+  ++c.resets;
+  c.consecutive_rejections = 0;
+  last_position_us_ = s.time_us;
+}
+
 namespace {
 template <class Queue, class Sample>
 bool queue_sample(Queue& q, const Sample& s, std::uint32_t& rejected_input) noexcept {
@@ -463,15 +529,23 @@ void Ekf::fuse_gnss_now(const GnssSample& s) noexcept {
                                     cfg_.gnss_pos_z_m * cfg_.gnss_pos_z_m};
   const Real var_vel = cfg_.gnss_vel_mps * cfg_.gnss_vel_mps;
   Real worst = Real(0);
+  Innovation& in = innovations_[u(static_cast<int>(Sensor::gnss))];
+  in.time_us = s.time_us;
+  in.n = 6;
   for (int i = 0; i < 3; ++i) {
     const Row hp{1, {kPos + i, 0, 0}, {Real(1), Real(0), Real(0)}};
     const Row hv{1, {kVel + i, 0, 0}, {Real(1), Real(0), Real(0)}};
-    worst = max_of(worst, test_ratio(s.pos_m[u(i)] - x_.pos_m[u(i)],
-                                     innovation_variance(hp, var_pos[u(i)]), cfg_.gnss_gate_sigma));
-    worst = max_of(worst, test_ratio(s.vel_mps[u(i)] - x_.vel_mps[u(i)],
-                                     innovation_variance(hv, var_vel), cfg_.gnss_gate_sigma));
+    in.value[u(i)] = s.pos_m[u(i)] - x_.pos_m[u(i)];
+    in.variance[u(i)] = innovation_variance(hp, var_pos[u(i)]);
+    in.value[u(i) + 3] = s.vel_mps[u(i)] - x_.vel_mps[u(i)];
+    in.variance[u(i) + 3] = innovation_variance(hv, var_vel);
+    worst = max_of(worst, test_ratio(in.value[u(i)], in.variance[u(i)], cfg_.gnss_gate_sigma));
+    worst = max_of(worst, test_ratio(in.value[u(i) + 3], in.variance[u(i) + 3], cfg_.gnss_gate_sigma));
   }
-  if (!gate(Sensor::gnss, worst)) return;
+  if (!gate(Sensor::gnss, worst)) {
+    if (reset_due(Sensor::gnss, cfg_.gnss_reset_rejections)) reset_to_gnss(s);
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     scalar_update(Row{1, {kPos + i, 0, 0}, {Real(1), Real(0), Real(0)}},
                   s.pos_m[u(i)] - x_.pos_m[u(i)], var_pos[u(i)]);
@@ -492,15 +566,23 @@ void Ekf::fuse_mocap_now(const MocapSample& s) noexcept {
   // is the error state itself (H = I on the attitude block).
   Vec3 att_innov = quat_log(multiply(conjugate(x_.att), q_meas));
   Real worst = Real(0);
+  Innovation& in = innovations_[u(static_cast<int>(Sensor::mocap))];
+  in.time_us = s.time_us;
+  in.n = 6;
   for (int i = 0; i < 3; ++i) {
     const Row hp{1, {kPos + i, 0, 0}, {Real(1), Real(0), Real(0)}};
     const Row ha{1, {kAtt + i, 0, 0}, {Real(1), Real(0), Real(0)}};
-    worst = max_of(worst, test_ratio(s.pos_m[u(i)] - x_.pos_m[u(i)],
-                                     innovation_variance(hp, var_pos), cfg_.mocap_gate_sigma));
-    worst = max_of(worst, test_ratio(att_innov[u(i)], innovation_variance(ha, var_att),
-                                     cfg_.mocap_gate_sigma));
+    in.value[u(i)] = s.pos_m[u(i)] - x_.pos_m[u(i)];
+    in.variance[u(i)] = innovation_variance(hp, var_pos);
+    in.value[u(i) + 3] = att_innov[u(i)];
+    in.variance[u(i) + 3] = innovation_variance(ha, var_att);
+    worst = max_of(worst, test_ratio(in.value[u(i)], in.variance[u(i)], cfg_.mocap_gate_sigma));
+    worst = max_of(worst, test_ratio(in.value[u(i) + 3], in.variance[u(i) + 3], cfg_.mocap_gate_sigma));
   }
-  if (!gate(Sensor::mocap, worst)) return;
+  if (!gate(Sensor::mocap, worst)) {
+    if (reset_due(Sensor::mocap, cfg_.mocap_reset_rejections)) reset_to_mocap(s, q_meas);
+    return;
+  }
   for (int i = 0; i < 3; ++i) {
     scalar_update(Row{1, {kPos + i, 0, 0}, {Real(1), Real(0), Real(0)}},
                   s.pos_m[u(i)] - x_.pos_m[u(i)], var_pos);
@@ -518,6 +600,11 @@ void Ekf::fuse_baro_now(const BaroSample& s) noexcept {
   const Row h{2, {kPos + 2, kBaroBias, 0}, {Real(1), Real(1), Real(0)}};
   const Real var = cfg_.baro_m * cfg_.baro_m;
   const Real innov = s.height_m - (x_.pos_m[2] + x_.baro_bias_m);
+  Innovation& in = innovations_[u(static_cast<int>(Sensor::baro))];
+  in.time_us = s.time_us;
+  in.n = 1;
+  in.value[0] = innov;
+  in.variance[0] = innovation_variance(h, var);
   if (!gate(Sensor::baro, test_ratio(innov, innovation_variance(h, var), cfg_.baro_gate_sigma))) return;
   scalar_update(h, innov, var);
   reset_attitude_error();
@@ -532,9 +619,13 @@ void Ekf::fuse_mag_now(const MagSample& s) noexcept {
   };
   Vec3 predicted = mul_transposed(rotation(x_.att), cfg_.earth_field);
   Real worst = Real(0);
+  Innovation& in = innovations_[u(static_cast<int>(Sensor::mag))];
+  in.time_us = s.time_us;
+  in.n = 3;
   for (int i = 0; i < 3; ++i) {
-    worst = max_of(worst, test_ratio(s.field_body[u(i)] - predicted[u(i)],
-                                     innovation_variance(row(predicted, i), var), cfg_.mag_gate_sigma));
+    in.value[u(i)] = s.field_body[u(i)] - predicted[u(i)];
+    in.variance[u(i)] = innovation_variance(row(predicted, i), var);
+    worst = max_of(worst, test_ratio(in.value[u(i)], in.variance[u(i)], cfg_.mag_gate_sigma));
   }
   if (!gate(Sensor::mag, worst)) return;
   for (int i = 0; i < 3; ++i) {
@@ -566,6 +657,7 @@ EkfHealth Ekf::health() const noexcept {
       P_[u(kPos) + 1][u(kPos) + 1] > max_pos_var || P_[u(kPos) + 2][u(kPos) + 2] > max_pos_var)
     h.flags |= kCovarianceBlowup;
   if (numerical_fault_) h.flags |= kNumerical;
+  if (held_run_ > cfg_.max_held_imu_periods) h.flags |= kImuLost;
   return h;
 }
 

@@ -43,6 +43,9 @@ struct ImuDelta {
   Real dt_s = Real(0);        ///< integration interval
   Vec3 dangle_rad{};          ///< integral of the body rate over the interval
   Vec3 dvel_mps{};            ///< integral of the specific force (body) over the interval
+  /// A lost interval replaced by the last one received (Ekf::hold_imu): predicted with the
+  /// extra process noise of EkfConfig::held_imu_*.
+  bool held = false;
 };
 
 struct GnssSample {
@@ -107,6 +110,21 @@ struct EkfConfig {
   std::uint32_t rejection_limit = 10;             ///< consecutive rejections of one sensor: flag
   Real max_tilt_sigma_rad = Real(0.1);            ///< attitude not aligned above this
   Real max_pos_sigma_m = Real(10);                ///< covariance blowing up above this
+
+  // A sustained run of gate rejections of a position sensor ends in a reset of the states it
+  // measures to the measurement (EKF2 resets position and velocity to GNSS after a timeout):
+  // after this many consecutive rejected samples (0: never). GNSS: 25 samples (5 s at 5 Hz);
+  // mocap: 15 samples (150 ms at 100 Hz, before the tick guard's 250 ms hold).
+  std::uint32_t gnss_reset_rejections = 0;  // TMP 25
+  std::uint32_t mocap_reset_rejections = 0;  // TMP 15
+
+  // Lost IMU intervals (a RawIMU transfer that never arrived): predicted with the last interval
+  // received, at most this many in a row before kImuLost (20 x 10 ms), with extra process noise
+  // for what the vehicle may have done meanwhile: a specific-force and a rate change of these
+  // sizes (1 sigma) over each held interval.
+  std::uint32_t max_held_imu_periods = 20;
+  Real held_imu_accel_sigma_mps2 = Real(2);
+  Real held_imu_rate_sigma_radps = Real(0.5);
 };
 
 /// The initial estimate and its uncertainty (1 sigma per axis).
@@ -157,13 +175,26 @@ struct SensorCounters {
   std::uint32_t rejected_late = 0;   ///< time of validity already behind the horizon
   std::uint32_t rejected_input = 0;  ///< non-finite, from the future, or the buffer full
   std::uint32_t consecutive_rejections = 0;
+  std::uint32_t resets = 0;          ///< states reset to the measurement after a run of rejections
   Real last_test_ratio = Real(0);    ///< largest (innovation / its sigma)^2 / gate^2 of the last sample
+};
+
+/// The innovations of a sensor's last gated sample, before its update: measurement minus
+/// prediction and the prior innovation variance H P H^T + R, per component (GNSS: p x y z,
+/// v x y z; mocap: p x y z, attitude x y z; baro: 1; mag: 3) [SI units, squared].
+struct Innovation {
+  std::uint64_t time_us = 0;  ///< time of validity
+  int n = 0;
+  std::array<Real, 6> value{};
+  std::array<Real, 6> variance{};
 };
 
 struct EkfCounters {
   std::uint32_t predictions = 0;     ///< covariance propagations on the horizon
   std::uint32_t bad_imu = 0;         ///< IMU deltas refused (non-finite, dt out of range, time not increasing)
   std::uint32_t variance_clamps = 0; ///< diagonal entries brought back into their bounds
+  std::uint32_t held_imu = 0;        ///< lost intervals predicted with the last one (hold_imu)
+  std::uint32_t longest_hold = 0;    ///< the longest run of them
   std::array<SensorCounters, kSensors> sensor{};
 };
 
@@ -178,6 +209,7 @@ enum HealthFlag : std::uint32_t {
   kRejectingMag = 1u << 6,
   kCovarianceBlowup = 1u << 7,  ///< position sigma above max_pos_sigma_m, or a variance at max
   kNumerical = 1u << 8,         ///< a non-finite value reached the state (latched until init)
+  kImuLost = 1u << 9,           ///< more than max_held_imu_periods intervals in a row held
 };
 
 struct EkfHealth {
@@ -201,6 +233,11 @@ class Ekf {
   /// interval (covariance included), fuses the measurements valid at the new horizon time and
   /// replays the output from it. Does nothing unless predict_output() queued an interval.
   void update() noexcept;
+  /// A lost IMU interval ending at time_us: predict_output() with the last interval received
+  /// (its delta angle and velocity, marked held). Beyond max_held_imu_periods in a row the
+  /// prediction goes on and kImuLost is raised until a real interval arrives. false when
+  /// there is no interval to hold yet or time_us does not advance.
+  bool hold_imu(std::uint64_t time_us) noexcept;
 
   /// Queue a measurement for fusion at its time of validity (or, without delay compensation,
   /// fuse it now). false when it is refused at once (counted; the state is unchanged).
@@ -218,6 +255,9 @@ class Ekf {
   [[nodiscard]] std::uint64_t horizon_time_us() const noexcept { return horizon_time_us_; }
   [[nodiscard]] EkfHealth health() const noexcept;
   [[nodiscard]] const EkfCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const Innovation& innovation(Sensor s) const noexcept {
+    return innovations_[static_cast<std::size_t>(s)];
+  }
   [[nodiscard]] const EkfConfig& config() const noexcept { return cfg_; }
 
  private:
@@ -244,6 +284,14 @@ class Ekf {
   void fuse_mag_now(const MagSample& s) noexcept;
   /// Counts a sample's gate verdict; true when it passed.
   bool gate(Sensor s, Real worst_ratio) noexcept;
+  /// After a rejection: whether the run of rejections calls for a reset to the measurement.
+  [[nodiscard]] bool reset_due(Sensor s, std::uint32_t limit) const noexcept;
+  /// The states a sample measures set to it, their covariance rows and columns to the
+  /// measurement's variance alone (counted in resets).
+  void reset_to_gnss(const GnssSample& s) noexcept;
+  void reset_to_mocap(const MocapSample& s, const Quat& q_meas) noexcept;
+  /// Zeroes row and column i of P and sets P[i][i] = variance.
+  void reset_state_variance(int i, Real variance) noexcept;
   /// Fuses every queued sample the horizon has reached; true when any was processed.
   bool fuse_due() noexcept;
   /// After a fusion: hygiene() and the output's replay.
@@ -278,7 +326,10 @@ class Ekf {
   Nominal out_x_{};  ///< the output predictor's nominal state (the present)
   NavState out_{};
   bool update_pending_ = false;
+  bool have_imu_ = false;          ///< a real interval was received since init
+  std::uint32_t held_run_ = 0;     ///< lost intervals held in a row
   EkfCounters counters_{};
+  std::array<Innovation, kSensors> innovations_{};
 };
 
 }  // namespace windhover::nav

@@ -30,3 +30,12 @@ windhover_test(windhover_nav_flight_tests
   SOURCES test_nav_flight.cpp
   LIBS windhover_runner
   LABELS functional)
+
+# Issue 22: the onboard EKF's consistency on the plant's own sensors, payload step, neuro,
+# --sensors gnss, seeds 1..20 (windhover-navlog, tools/scripts/campaign/nav_consistency.py):
+# the bounds are the script's BOUNDS, the measured values docs/estimator.md, "On the plant's
+# sensors".
+add_test(NAME nav_consistency
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/campaign/nav_consistency.py
+          --bin $<TARGET_FILE_DIR:windhover-navlog> --seeds 20 --jobs 2 --check)
+set_tests_properties(nav_consistency PROPERTIES LABELS "functional" TIMEOUT 600)

@@ -14,6 +14,7 @@
 #include "firmware/can/signal_table.hpp"
 #include "firmware/control/period.hpp"
 #include "hal/bus_observer.hpp"
+#include "sitl/fault_spec.hpp"
 #include "sitl/sensors/aiding.hpp"
 #include "sitl/sensors/rotation.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
@@ -271,6 +272,38 @@ TEST(NavFlight, PayloadStepOnRealSensorsWithoutFailsafe) {
       }
       EXPECT_LT(mse_t[1], mse_t[0]) << "neuro beats nominal on the payload step";
     }
+  }
+}
+
+// Issue 22: 10 % of frames lost (windhover-sim --sensors mocap --fault drop:0.1) loses about half
+// of the 7-frame RawIMU transfers. A lost interval is predicted with the last one received
+// (Ekf::hold_imu, counted in held_imu), so it is not a lost tick: no failsafe, the EKF healthy at
+// the end, every tick flown on a state, and the flight close to the loss-free one. Seeds 1-3,
+// nominal.
+TEST(NavFlight, LostRawImuTransfersAreHeldNotFatal) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    tools::Scenario sc;
+    sc.seed = seed;
+    sc.sensors = sitl::sensor_profile_params(sitl::SensorProfile::kMocap);
+    const tools::RunResult clean = tools::run_scenario(sc);
+    std::string err;
+    const auto f = sitl::parse_fault_spec("drop:0.1", err);
+    ASSERT_TRUE(f) << err;
+    sc.faults.push_back(*f);
+    const tools::RunResult r = tools::run_scenario(sc);
+    const nlohmann::json j = tools::run_json(sc, r);
+    SCOPED_TRACE(seed);
+    std::printf("[ measured ] mocap, drop:0.1, seed %llu: %u of 1499 RawIMU decoded, %u held, %u unhealthy ticks, "
+                "MSE_T %.4f (loss-free %.4f), nav pos_rms %.4f m, failsafe %s\n",
+                static_cast<unsigned long long>(seed), r.nav.imu_intervals, r.nav.held_imu, r.nav.unhealthy_ticks,
+                r.metrics.mse_t, clean.metrics.mse_t, r.nav.pos_rms_m, j["failsafe"]["level"].get<std::string>().c_str());
+    EXPECT_EQ(j["failsafe"]["engaged"], false);
+    EXPECT_LT(r.nav.imu_intervals, 1000u) << "the fault does lose RawIMU transfers";
+    EXPECT_GT(r.nav.held_imu, 400u);
+    EXPECT_EQ(r.nav.imu_intervals + r.nav.held_imu, 1499u) << "every tick after the first predicted";
+    EXPECT_EQ(j["nav"]["healthy"], true);
+    EXPECT_LT(r.nav.pos_rms_m, 0.01);
+    EXPECT_LT(r.metrics.mse_t, 1.05 * clean.metrics.mse_t);
   }
 }
 

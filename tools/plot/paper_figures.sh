@@ -13,6 +13,8 @@ cmake --build --preset default -j "$(nproc)" --target windhover-sim >&2
 mkdir -p "$out"
 # Figs. 14, 16, 19: the estimator figures (their own script, kept as it was).
 tools/plot/figures.sh "$out"
+# The onboard EKF through the payload step on real sensors (its own script, issue 22).
+tools/plot/nav_figure.sh "$out"
 
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

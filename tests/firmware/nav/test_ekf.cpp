@@ -507,6 +507,111 @@ TEST(NavEkf, GateRejectsOutliersAndCountsThem) {
   EXPECT_NE(ekf.health().flags & kRejectingGnss, 0u);
 }
 
+// A run of rejections of GNSS ends in a reset to it (EkfConfig::gnss_reset_rejections, EKF2's
+// reset after a timeout): a receiver whose fixes jumped by 50 m is refused sample by sample
+// (kRejectingGnss raised after rejection_limit), then, at the limit, the position and velocity
+// are set to the fix with the fix's variance, counted; the fixes that follow are fused again
+// and the flag clears. Without the reset (limit 0) the filter refuses them for good.
+TEST(NavEkf, SustainedRejectionEndsInAResetToTheMeasurement) {
+  for (const std::uint32_t limit : {25u, 0u}) {
+    Ekf ekf;
+    {
+      EkfInit init;
+      const Kinematics k0 = kinematics(0);
+      init.att = to_quat(k0.att);
+      init.vel_mps = to_vec3(k0.vel);
+      init.pos_m = to_vec3(k0.pos);
+      EkfConfig cfg;
+      cfg.gnss_reset_rejections = limit;
+      ASSERT_TRUE(ekf.init(cfg, init));
+    }
+    Truth truth(11, TruthNoise{});
+    std::uint32_t flagged_at = 0, reset_at = 0;
+    const Vec3 offset{50, 0, 0};
+    for (int k = 1; k <= 1500; ++k) {
+      const ImuIntegrals m = truth.imu((k - 1) * kPeriod_s);
+      const auto t_us = static_cast<std::uint64_t>(k) * 10'000u;
+      ASSERT_TRUE(ekf.predict(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)}));
+      const Kinematics kin = kinematics(k * kPeriod_s);
+      ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin))});
+      if (k % 20 != 0) continue;  // 5 Hz, valid now (the horizon waits for it)
+      Vec3 p = to_vec3(kin.pos);
+      if (k > 400) p = add(p, offset);  // from 4 s on the fixes are 50 m off
+      ASSERT_TRUE(ekf.fuse_gnss(GnssSample{t_us, p, to_vec3(kin.vel)}));
+      const SensorCounters& c = ekf.counters().sensor[0];
+      if (flagged_at == 0 && (ekf.health().flags & kRejectingGnss) != 0) flagged_at = c.rejected_gate;
+      if (reset_at == 0 && c.resets > 0) reset_at = c.rejected_gate;
+    }
+    const SensorCounters& c = ekf.counters().sensor[0];
+    SCOPED_TRACE(limit);
+    EXPECT_EQ(flagged_at, ekf.config().rejection_limit);
+    if (limit == 0) {
+      EXPECT_EQ(c.resets, 0u);
+      EXPECT_EQ(c.rejected_gate, (1500u - 400u) / 20u) << "every fix after the jump refused";
+      EXPECT_NE(ekf.health().flags & kRejectingGnss, 0u);
+      continue;
+    }
+    std::printf("[ measured ] 50 m GNSS jump at 4 s: kRejectingGnss after %u rejections, a reset after %u; "
+                "%u of %u fixes fused in all; x error against the shifted fixes at the end %.3f m\n",
+                flagged_at, reset_at, c.fused, c.received,
+                ekf.state().pos_m[0] - (kinematics(15.0).pos.x() + 50));
+    EXPECT_EQ(c.resets, 1u);
+    EXPECT_EQ(reset_at, limit);
+    EXPECT_EQ(c.rejected_gate, limit) << "after the reset every fix passes the gate";
+    EXPECT_EQ(ekf.health().flags & kRejectingGnss, 0u);
+    EXPECT_LT(std::fabs(ekf.state().pos_m[0] - (kinematics(15.0).pos.x() + 50)), 1.0) << "on the new fixes";
+  }
+}
+
+// A lost RawIMU period (Ekf::hold_imu): the interval is predicted with the last one received,
+// counted, with the extra process noise of a held interval, and the filter stays healthy up to
+// max_held_imu_periods in a row; one more raises kImuLost, which the next real interval clears.
+TEST(NavEkf, LostImuIntervalsAreHeldThenFlagged) {
+  Ekf ekf;
+  {
+    EkfInit init;
+    const Kinematics k0 = kinematics(0);
+    init.att = to_quat(k0.att);
+    init.vel_mps = to_vec3(k0.vel);
+    init.pos_m = to_vec3(k0.pos);
+    ASSERT_TRUE(ekf.init(EkfConfig{}, init));
+  }
+  EXPECT_FALSE(ekf.hold_imu(10'000u)) << "nothing to hold before the first interval";
+  Truth truth(12, TruthNoise{});
+  const std::uint32_t limit = ekf.config().max_held_imu_periods;
+  double worst_held_err = 0, worst_real_err = 0;
+  for (int k = 1; k <= 3000; ++k) {
+    const ImuIntegrals m = truth.imu((k - 1) * kPeriod_s);
+    const auto t_us = static_cast<std::uint64_t>(k) * 10'000u;
+    // Lost: every 7th period from 5 s on, 5 in a row at 20 s, limit + 1 in a row from 25 s.
+    const bool lost = (k > 500 && k % 7 == 0) || (k > 2000 && k <= 2005) ||
+                      (k > 2500 && k <= 2500 + static_cast<int>(limit) + 1);
+    if (lost) {
+      ASSERT_TRUE(ekf.hold_imu(t_us));
+    } else {
+      ASSERT_TRUE(ekf.predict(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)}));
+    }
+    const Kinematics kin = kinematics(k * kPeriod_s);
+    ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin))});
+    if (k % 20 == 0) ekf.fuse_gnss(GnssSample{t_us, to_vec3(truth.gnss_pos(kin)), to_vec3(truth.gnss_vel(kin))});
+    EXPECT_EQ(ekf.state().time_us, t_us);
+    const double err = (kin.pos - to_eigen(ekf.state().pos_m)).norm();
+    if (k > 500 && k <= 2400) (lost ? worst_held_err : worst_real_err) = std::fmax(lost ? worst_held_err : worst_real_err, err);
+    const bool flagged = (ekf.health().flags & kImuLost) != 0;
+    if (k == 2500 + static_cast<int>(limit)) EXPECT_FALSE(flagged) << "limit held intervals are fine";
+    if (k == 2500 + static_cast<int>(limit) + 1) EXPECT_TRUE(flagged) << "one more is an IMU loss";
+    if (k == 2500 + static_cast<int>(limit) + 2) EXPECT_FALSE(flagged) << "a real interval clears it";
+    if (k < 2500) EXPECT_FALSE(flagged) << k;
+  }
+  std::printf("[ measured ] held IMU intervals: %u (longest run %u); output position error 5-24 s at most "
+              "%.3f m on held ticks, %.3f m on the others\n",
+              ekf.counters().held_imu, ekf.counters().longest_hold, worst_held_err, worst_real_err);
+  EXPECT_EQ(ekf.counters().longest_hold, limit + 1);
+  EXPECT_GT(ekf.counters().held_imu, 300u);
+  EXPECT_LT(worst_held_err, 1.0);
+  EXPECT_EQ(ekf.counters().sensor[0].rejected_gate, 0u);
+}
+
 // Bad input is refused with nothing changed: a non-finite or non-advancing IMU delta, a
 // measurement from the future, one already behind the horizon, a non-finite one, a bad config.
 TEST(NavEkf, RefusesBadInputAndChangesNothing) {

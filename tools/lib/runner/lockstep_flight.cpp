@@ -57,12 +57,13 @@ class NavErrorAccumulator {
     m.unhealthy_ticks = c.unhealthy_ticks;
     m.imu_intervals = c.imu;
     m.refused_imu = c.refused_imu;
+    m.held_imu = c.held_imu;
     m.bad_messages = c.bad_messages;
     m.dropped_samples = c.dropped_samples;
     static_assert(nav::kSensors == 4, "NavMetrics::sensors holds the EKF's four");
     for (std::size_t i = 0; i < m.sensors.size(); ++i) {
       const nav::SensorCounters& e = in.ekf().counters().sensor[i];
-      m.sensors[i] = {e.received, e.fused, e.rejected_gate, e.rejected_late, e.rejected_input};
+      m.sensors[i] = {e.received, e.fused, e.rejected_gate, e.rejected_late, e.rejected_input, e.resets};
     }
     return m;
   }

@@ -67,10 +67,11 @@ struct NavMetrics {
   // The flight task's input counters (app::NavInputCounters) and the EKF's per sensor
   // (nav::SensorCounters, in nav::Sensor order: gnss, mocap, baro, mag), copied so this header
   // stays free of the EKF's.
-  std::uint32_t unhealthy_ticks = 0, imu_intervals = 0, refused_imu = 0, bad_messages = 0,
-                dropped_samples = 0;
+  std::uint32_t unhealthy_ticks = 0, imu_intervals = 0, refused_imu = 0, held_imu = 0,
+                bad_messages = 0, dropped_samples = 0;
   struct SensorCounts {
-    std::uint32_t received = 0, fused = 0, rejected_gate = 0, rejected_late = 0, rejected_input = 0;
+    std::uint32_t received = 0, fused = 0, rejected_gate = 0, rejected_late = 0, rejected_input = 0,
+                  resets = 0;
   };
   std::array<SensorCounts, 4> sensors{};
 };
@@ -123,6 +124,8 @@ class LockstepFlight {
   /// The flight task: configure it (e.g. load estimator weights) before run(), read it after.
   [[nodiscard]] app::FlightTask& task() noexcept { return *fc_; }
   [[nodiscard]] const app::FlightTask& task() const noexcept { return *fc_; }
+  /// The plant (its sensor models' biases, for the estimator's consistency checks).
+  [[nodiscard]] const sitl::Plant& plant() noexcept { return rig_.plant(); }
 
   /// Flies the scenario once, as run_scenario does. A second call is refused (ran() is true
   /// and the result of the first run is returned): the plant and the task have moved on.

@@ -128,7 +128,8 @@ nlohmann::json nav_json(const NavMetrics& n) {
                           {"fused", c.fused},
                           {"rejected_gate", c.rejected_gate},
                           {"rejected_late", c.rejected_late},
-                          {"rejected_input", c.rejected_input}};
+                          {"rejected_input", c.rejected_input},
+                          {"resets", c.resets}};
   }
   return {{"samples", n.samples},
           {"pos_rms_m", n.pos_rms_m},
@@ -141,6 +142,7 @@ nlohmann::json nav_json(const NavMetrics& n) {
           {"unhealthy_ticks", n.unhealthy_ticks},
           {"imu_intervals", n.imu_intervals},
           {"refused_imu", n.refused_imu},
+          {"held_imu", n.held_imu},
           {"bad_messages", n.bad_messages},
           {"dropped_samples", n.dropped_samples},
           {"sensors", sensors}};
