@@ -24,16 +24,17 @@ Increments corrected(const Nominal& x, const ImuDelta& imu) noexcept {
           sub(imu.dvel_mps, scale(x.accel_bias_mps2, imu.dt_s))};
 }
 
-/// The nominal state over one IMU interval. The velocity increment is rotated into the world
-/// frame with the attitude at the start plus the first-order rotation within the interval
-/// (dv + dtheta x dv / 2); coning and sculling (the interval's non-commuting rotation) are
-/// neglected, which at 100 Hz and the vehicle's rates is far below the IMU noise
-/// (docs/estimator.md).
+/// The nominal state over one IMU interval. The IMU's integrals are those of DroneCAN RawIMU as
+/// the plant's IMU delivers them (docs/model.md "IMU"): the delta angle is the rotation vector of
+/// the interval and the delta velocity the specific force integrated in the body frame at the
+/// interval's start, so R_{k+1} = R_k exp(dtheta) and v_{k+1} = v_k + R_k dv + g dt exactly; no
+/// rotation of dv within the interval is added (a raw, uncompensated integral would need
+/// dtheta x dv / 2; applied to the plant's it was an error of w x f dt / 2 in acceleration,
+/// docs/estimator.md "The wind step under mocap").
 void advance_nominal(Nominal& x, const ImuDelta& imu, Real gravity_mps2) noexcept {
   const Increments d = corrected(x, imu);
   const Mat3 r = rotation(x.att);
-  const Vec3 dv_body = add(d.dvel_mps, scale(cross(d.dangle_rad, d.dvel_mps), Real(0.5)));
-  Vec3 dv_world = mul(r, dv_body);
+  Vec3 dv_world = mul(r, d.dvel_mps);
   dv_world[2] -= gravity_mps2 * imu.dt_s;
   for (std::size_t i = 0; i < 3; ++i) {
     x.pos_m[i] += x.vel_mps[i] * imu.dt_s + Real(0.5) * dv_world[i] * imu.dt_s;

@@ -115,8 +115,8 @@ struct EkfConfig {
   // measures to the measurement (EKF2 resets position and velocity to GNSS after a timeout):
   // after this many consecutive rejected samples (0: never). GNSS: 25 samples (5 s at 5 Hz);
   // mocap: 15 samples (150 ms at 100 Hz, before the tick guard's 250 ms hold).
-  std::uint32_t gnss_reset_rejections = 0;  // TMP 25
-  std::uint32_t mocap_reset_rejections = 0;  // TMP 15
+  std::uint32_t gnss_reset_rejections = 25;
+  std::uint32_t mocap_reset_rejections = 15;
 
   // Lost IMU intervals (a RawIMU transfer that never arrived): predicted with the last interval
   // received, at most this many in a row before kImuLost (20 x 10 ms), with extra process noise

@@ -23,15 +23,16 @@ constexpr int kSeeds = 20;
 constexpr double kDeg = M_PI / 180.0;
 
 // The truth itself: its exact IMU integrals, integrated back with an independent strapdown
-// (Eigen quaternions, 100 Hz, with the first-order rotation of the velocity increment), land on
-// the analytic trajectory. Without this a filter test could pass on an inconsistent truth.
+// (Eigen quaternions, 100 Hz, R_k+1 = R_k exp(dangle), v_k+1 = v_k + R_k dvel + g dt: the plant's
+// convention), land on the analytic trajectory. Without this a filter test could pass on an
+// inconsistent truth.
 TEST(NavTruth, ImuIntegralsIntegrateBackToTheTrajectory) {
   Kinematics k = kinematics(0);
   Eigen::Quaterniond q = k.att;
   Eigen::Vector3d v = k.vel, p = k.pos;
   for (int i = 0; i < 6000; ++i) {
     const ImuIntegrals m = exact_imu(i * kPeriod_s);
-    const Eigen::Vector3d dv_w = q * (m.dvel + 0.5 * m.dangle.cross(m.dvel)) - Eigen::Vector3d(0, 0, kG * kPeriod_s);
+    const Eigen::Vector3d dv_w = q * m.dvel - Eigen::Vector3d(0, 0, kG * kPeriod_s);
     p += v * kPeriod_s + 0.5 * dv_w * kPeriod_s;
     v += dv_w;
     q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(m.dangle.norm(), m.dangle.normalized()))).normalized();
@@ -46,7 +47,8 @@ TEST(NavTruth, ImuIntegralsIntegrateBackToTheTrajectory) {
 }
 
 // The filter's nominal propagation on noise-free IMU data, no measurement: dead reckoning from
-// the true initial state stays on the truth (the coning/sculling neglect is all that is left).
+// the true initial state stays on the truth (the position's constant-acceleration step is all
+// that is left).
 TEST(NavEkf, DeadReckonsExactImu) {
   Ekf ekf;
   EkfInit init;

@@ -70,18 +70,23 @@ inline Eigen::Vector3d specific_force_body(const Kinematics& k) {
   return k.att.conjugate() * (k.acc + Eigen::Vector3d(0, 0, kG));
 }
 
-/// Exact (to Simpson's rule at 1 kHz) integrals of body rate and specific force over a period.
+/// The IMU's integrals over a period in the convention of the plant's IMU (docs/model.md "IMU",
+/// DroneCAN RawIMU): the rotation vector of the period's rotation, and the specific force
+/// integrated in the body frame at the period's start, R0^T (a + g) (Simpson's rule at 1 kHz).
 struct ImuIntegrals {
   Eigen::Vector3d dangle, dvel;
 };
 inline ImuIntegrals exact_imu(double t0) {
   ImuIntegrals out{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   const double h = kPeriod_s / kSubsteps;
+  const Eigen::Quaterniond q0 = kinematics(t0).att;
+  const Eigen::AngleAxisd turn(q0.conjugate() * kinematics(t0 + kPeriod_s).att);
+  out.dangle = turn.angle() * turn.axis();
+  const auto f_start = [&q0](const Kinematics& k) { return Eigen::Vector3d(q0.conjugate() * (k.acc + Eigen::Vector3d(0, 0, kG))); };
   for (int i = 0; i < kSubsteps; ++i) {
     const double a = t0 + i * h;
     const Kinematics k0 = kinematics(a), km = kinematics(a + 0.5 * h), k1 = kinematics(a + h);
-    out.dangle += h / 6 * (k0.rate_body + 4 * km.rate_body + k1.rate_body);
-    out.dvel += h / 6 * (specific_force_body(k0) + 4 * specific_force_body(km) + specific_force_body(k1));
+    out.dvel += h / 6 * (f_start(k0) + 4 * f_start(km) + f_start(k1));
   }
   return out;
 }
