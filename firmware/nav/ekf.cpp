@@ -57,6 +57,9 @@ bool Ekf::init(const EkfConfig& config, const EkfInit& in) noexcept {
       positive(config.gnss_pos_xy_m) && positive(config.gnss_pos_z_m) &&
       positive(config.gnss_vel_mps) && positive(config.mocap_pos_m) &&
       positive(config.mocap_att_rad) && positive(config.baro_m) && positive(config.mag_field) &&
+      positive(config.mocap_reset_vel_sigma_mps) && finite(config.held_imu_accel_sigma_mps2) &&
+      finite(config.held_imu_rate_sigma_radps) && config.held_imu_accel_sigma_mps2 >= Real(0) &&
+      config.held_imu_rate_sigma_radps >= Real(0) &&
       positive(config.gnss_gate_sigma) && positive(config.mocap_gate_sigma) &&
       positive(config.baro_gate_sigma) && positive(config.mag_gate_sigma) &&
       finite(config.earth_field) && norm(config.earth_field) > Real(0) &&
@@ -140,6 +143,7 @@ bool Ekf::hold_imu(std::uint64_t time_us) noexcept {
   ImuDelta d = last_imu_;
   d.time_us = time_us;
   d.held = true;
+  d.held_age = held_run_ + 1;
   if (!predict_output(d)) return false;
   ++held_run_;
   ++counters_.held_imu;
@@ -211,9 +215,10 @@ void Ekf::propagate(const ImuDelta& imu) noexcept {
   // random walks (variance density times dt).
   Real q_att = cfg_.gyro_noise_radps_rthz * cfg_.gyro_noise_radps_rthz * dt;
   Real q_vel = cfg_.accel_noise_mps2_rthz * cfg_.accel_noise_mps2_rthz * dt;
-  if (imu.held) {  // the interval is a copy of the previous one: what changed since is unknown
-    const Real da = cfg_.held_imu_rate_sigma_radps * dt;
-    const Real dv = cfg_.held_imu_accel_sigma_mps2 * dt;
+  if (imu.held) {  // the interval is a copy of the last real one: what changed since is unknown
+    const auto age = static_cast<Real>(imu.held_age);
+    const Real da = cfg_.held_imu_rate_sigma_radps * age * dt;
+    const Real dv = cfg_.held_imu_accel_sigma_mps2 * age * dt;
     q_att += da * da;
     q_vel += dv * dv;
   }
@@ -415,6 +420,7 @@ void Ekf::reset_to_mocap(const MocapSample& s, const Quat& q_meas) noexcept {
     x_.pos_m[u(i)] = s.pos_m[u(i)];
     reset_state_variance(kPos + i, cfg_.mocap_pos_m * cfg_.mocap_pos_m);
     reset_state_variance(kAtt + i, cfg_.mocap_att_rad * cfg_.mocap_att_rad);
+    reset_state_variance(kVel + i, cfg_.mocap_reset_vel_sigma_mps * cfg_.mocap_reset_vel_sigma_mps);
   }
   SensorCounters& c = counters_.sensor[u(static_cast<int>(Sensor::mocap))];
   ++c.resets;

@@ -44,8 +44,9 @@ struct ImuDelta {
   Vec3 dangle_rad{};          ///< integral of the body rate over the interval
   Vec3 dvel_mps{};            ///< integral of the specific force (body) over the interval
   /// A lost interval replaced by the last one received (Ekf::hold_imu): predicted with the
-  /// extra process noise of EkfConfig::held_imu_*.
+  /// extra process noise of EkfConfig::held_imu_*, held_age periods after the last real one.
   bool held = false;
+  std::uint32_t held_age = 0;
 };
 
 struct GnssSample {
@@ -117,11 +118,16 @@ struct EkfConfig {
   // mocap: 15 samples (150 ms at 100 Hz, before the tick guard's 250 ms hold).
   std::uint32_t gnss_reset_rejections = 25;
   std::uint32_t mocap_reset_rejections = 15;
+  /// Mocap measures no velocity: at its reset the velocity keeps its value but its covariance
+  /// is reset to this sigma, so that the next samples correct it (its error is what walked the
+  /// position out of the gate).
+  Real mocap_reset_vel_sigma_mps = Real(1);
 
   // Lost IMU intervals (a RawIMU transfer that never arrived): predicted with the last interval
   // received, at most this many in a row before kImuLost (20 x 10 ms), with extra process noise
   // for what the vehicle may have done meanwhile: a specific-force and a rate change of these
-  // sizes (1 sigma) over each held interval.
+  // sizes (1 sigma) per period since the last interval received, so the n-th held interval in a
+  // row adds (n sigma dt)^2.
   std::uint32_t max_held_imu_periods = 20;
   Real held_imu_accel_sigma_mps2 = Real(2);
   Real held_imu_rate_sigma_radps = Real(0.5);

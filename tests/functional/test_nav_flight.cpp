@@ -202,17 +202,19 @@ void print(const char* what, const Flown& f) {
 // rates) shows as errors of the size of the motion itself: metres, tenths of a radian, the
 // yaw's pi (the negative control below). What is left with noise-free sensors is the filter's
 // own lag through the start's transient (its process noise is the real IMU's, so it does not
-// follow mocap or GNSS exactly): measured 4.1 mm / 2.9 cm/s / 1.2 mrad / 4.0 mrad/s on mocap and
-// 5.1 mm / 2.8 cm/s / 3.3 mrad / 3.4 mrad/s on gnss (the printed line); the bounds are about
-// twice that.
+// follow mocap or GNSS exactly) and the Euler rate against the period's mean: measured
+// 0.095 mm / 0.86 mm/s / 0.013 mrad / 4.0 mrad/s on mocap and 0.28 mm / 0.19 mm/s / 0.070 mrad /
+// 4.0 mrad/s on gnss (the printed line). Before the delta velocity was integrated in the plant's
+// convention (docs/estimator.md, "The wind step under mocap") they were 4.1 mm / 2.9 cm/s /
+// 1.2 mrad on mocap: the bounds, a few times the measured values, would catch that again.
 void expect_truth(const Flown& f) {
   EXPECT_EQ(f.ticks, 1450);
   EXPECT_EQ(f.result.failsafe.transitions(), 0u);
   EXPECT_EQ(f.result.fc.missed_snapshots, 1u) << "only tick 0, before the first IMU interval";
-  EXPECT_LT(f.max_pos_m, 1e-2);
-  EXPECT_LT(f.max_vel_mps, 6e-2);
-  EXPECT_LT(f.max_att_rad, 7e-3);
-  EXPECT_LT(f.max_angle_rad, 7e-3);
+  EXPECT_LT(f.max_pos_m, 1e-3);
+  EXPECT_LT(f.max_vel_mps, 3e-3);
+  EXPECT_LT(f.max_att_rad, 3e-4);
+  EXPECT_LT(f.max_angle_rad, 3e-4);
   EXPECT_LT(f.max_rate_radps, 1e-2);
   EXPECT_GT(f.max_naive_angle_rad, 3.0) << "the EKF's Z-Y-X angles would have flown the wrong attitude";
 }
@@ -300,7 +302,9 @@ TEST(NavFlight, LostRawImuTransfersAreHeldNotFatal) {
     EXPECT_EQ(j["failsafe"]["engaged"], false);
     EXPECT_LT(r.nav.imu_intervals, 1000u) << "the fault does lose RawIMU transfers";
     EXPECT_GT(r.nav.held_imu, 400u);
-    EXPECT_EQ(r.nav.imu_intervals + r.nav.held_imu, 1499u) << "every tick after the first predicted";
+    // Every tick from the first decoded interval on is predicted (the filter starts at it).
+    EXPECT_GE(r.nav.imu_intervals + r.nav.held_imu, 1495u);
+    EXPECT_EQ(r.nav.unhealthy_ticks, 0u);
     EXPECT_EQ(j["nav"]["healthy"], true);
     EXPECT_LT(r.nav.pos_rms_m, 0.01);
     EXPECT_LT(r.metrics.mse_t, 1.05 * clean.metrics.mse_t);

@@ -549,7 +549,9 @@ TEST(NavEkf, SustainedRejectionEndsInAResetToTheMeasurement) {
     EXPECT_EQ(flagged_at, ekf.config().rejection_limit);
     if (limit == 0) {
       EXPECT_EQ(c.resets, 0u);
-      EXPECT_EQ(c.rejected_gate, (1500u - 400u) / 20u) << "every fix after the jump refused";
+      // Every fix after the jump refused but the last, still waiting for the horizon.
+      EXPECT_EQ(c.rejected_gate, (1500u - 400u) / 20u - 1u);
+      EXPECT_EQ(c.fused, 400u / 20u);
       EXPECT_NE(ekf.health().flags & kRejectingGnss, 0u);
       continue;
     }
@@ -600,10 +602,16 @@ TEST(NavEkf, LostImuIntervalsAreHeldThenFlagged) {
     const double err = (kin.pos - to_eigen(ekf.state().pos_m)).norm();
     if (k > 500 && k <= 2400) (lost ? worst_held_err : worst_real_err) = std::fmax(lost ? worst_held_err : worst_real_err, err);
     const bool flagged = (ekf.health().flags & kImuLost) != 0;
-    if (k == 2500 + static_cast<int>(limit)) EXPECT_FALSE(flagged) << "limit held intervals are fine";
-    if (k == 2500 + static_cast<int>(limit) + 1) EXPECT_TRUE(flagged) << "one more is an IMU loss";
-    if (k == 2500 + static_cast<int>(limit) + 2) EXPECT_FALSE(flagged) << "a real interval clears it";
-    if (k < 2500) EXPECT_FALSE(flagged) << k;
+    const int run_end = 2500 + static_cast<int>(limit);
+    if (k == run_end) {
+      EXPECT_FALSE(flagged) << "limit held intervals are fine";
+    } else if (k == run_end + 1) {
+      EXPECT_TRUE(flagged) << "one more is an IMU loss";
+    } else if (k == run_end + 2) {
+      EXPECT_FALSE(flagged) << "a real interval clears it";
+    } else if (k < 2500) {
+      EXPECT_FALSE(flagged) << k;
+    }
   }
   std::printf("[ measured ] held IMU intervals: %u (longest run %u); output position error 5-24 s at most "
               "%.3f m on held ticks, %.3f m on the others\n",
