@@ -34,10 +34,14 @@ struct NavConfig {
   /// false: every sample fused on arrival as if valid then (no horizon; the comparison of
   /// docs/estimator.md, "On the plant's sensors").
   bool delay_compensation = true;
-  /// The GNSS position error the EKF assumes per fix (1 sigma) [m]: the receiver's white noise
-  /// and its slowly varying bias together (docs/estimator.md, "GNSS bias").
-  Real gnss_pos_h_m = Real(0.3);
-  Real gnss_pos_v_m = Real(0.5);
+  /// The GNSS errors the EKF assumes per fix (1 sigma), as a receiver's data sheet would give
+  /// them (the plant's receiver, docs/model.md "GNSS"). Position: the white noise and the slowly
+  /// varying bias together, sqrt(0.3^2 + 0.5^2) and sqrt(0.5^2 + 0.8^2) m, since the EKF has no
+  /// bias state (docs/estimator.md, "GNSS bias"); velocity: 0.1 m/s horizontal, 0.15 vertical.
+  Real gnss_pos_h_m = Real(0.5831);
+  Real gnss_pos_v_m = Real(0.9434);
+  Real gnss_vel_h_mps = Real(0.1);
+  Real gnss_vel_v_mps = Real(0.15);
 };
 
 }  // namespace windhover::app

@@ -83,6 +83,8 @@ NavInput::NavInput(const NavConfig& config) noexcept : cfg_(config) {
   ekf_cfg_.delay_compensation = cfg_.delay_compensation;
   ekf_cfg_.gnss_pos_xy_m = cfg_.gnss_pos_h_m;
   ekf_cfg_.gnss_pos_z_m = cfg_.gnss_pos_v_m;
+  ekf_cfg_.gnss_vel_mps = cfg_.gnss_vel_h_mps;
+  ekf_cfg_.gnss_vel_z_mps = cfg_.gnss_vel_v_mps;
   cos_lat0_ = math::cos(static_cast<Real>(cfg_.origin.latitude_deg) * kDegToRad);
   lat0_1e8_ = std::llround(cfg_.origin.latitude_deg * 1e8);
   lon0_1e8_ = std::llround(cfg_.origin.longitude_deg * 1e8);

@@ -55,7 +55,7 @@ bool Ekf::init(const EkfConfig& config, const EkfInit& in) noexcept {
       positive(config.gyro_bias_walk_radps2_rthz) && positive(config.accel_bias_walk_mps3_rthz) &&
       positive(config.baro_bias_walk_mps_rthz) && positive(config.gravity_mps2) &&
       positive(config.gnss_pos_xy_m) && positive(config.gnss_pos_z_m) &&
-      positive(config.gnss_vel_mps) && positive(config.mocap_pos_m) &&
+      positive(config.gnss_vel_mps) && positive(config.gnss_vel_z_mps) && positive(config.mocap_pos_m) &&
       positive(config.mocap_att_rad) && positive(config.baro_m) && positive(config.mag_field) &&
       positive(config.mocap_reset_vel_sigma_mps) && finite(config.held_imu_accel_sigma_mps2) &&
       finite(config.held_imu_rate_sigma_radps) && config.held_imu_accel_sigma_mps2 >= Real(0) &&
@@ -402,11 +402,13 @@ void Ekf::reset_to_gnss(const GnssSample& s) noexcept {
   const std::array<Real, 3> var_pos{cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
                                     cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
                                     cfg_.gnss_pos_z_m * cfg_.gnss_pos_z_m};
+  const std::array<Real, 3> var_vel{cfg_.gnss_vel_mps * cfg_.gnss_vel_mps, cfg_.gnss_vel_mps * cfg_.gnss_vel_mps,
+                                    cfg_.gnss_vel_z_mps * cfg_.gnss_vel_z_mps};
   for (int i = 0; i < 3; ++i) {
     x_.pos_m[u(i)] = s.pos_m[u(i)];
     x_.vel_mps[u(i)] = s.vel_mps[u(i)];
     reset_state_variance(kPos + i, var_pos[u(i)]);
-    reset_state_variance(kVel + i, cfg_.gnss_vel_mps * cfg_.gnss_vel_mps);
+    reset_state_variance(kVel + i, var_vel[u(i)]);
   }
   SensorCounters& c = counters_.sensor[u(static_cast<int>(Sensor::gnss))];
   ++c.resets;
@@ -534,7 +536,8 @@ void Ekf::fuse_gnss_now(const GnssSample& s) noexcept {
   const std::array<Real, 3> var_pos{cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
                                     cfg_.gnss_pos_xy_m * cfg_.gnss_pos_xy_m,
                                     cfg_.gnss_pos_z_m * cfg_.gnss_pos_z_m};
-  const Real var_vel = cfg_.gnss_vel_mps * cfg_.gnss_vel_mps;
+  const std::array<Real, 3> var_vel{cfg_.gnss_vel_mps * cfg_.gnss_vel_mps, cfg_.gnss_vel_mps * cfg_.gnss_vel_mps,
+                                    cfg_.gnss_vel_z_mps * cfg_.gnss_vel_z_mps};
   Real worst = Real(0);
   Innovation& in = innovations_[u(static_cast<int>(Sensor::gnss))];
   in.time_us = s.time_us;
@@ -545,7 +548,7 @@ void Ekf::fuse_gnss_now(const GnssSample& s) noexcept {
     in.value[u(i)] = s.pos_m[u(i)] - x_.pos_m[u(i)];
     in.variance[u(i)] = innovation_variance(hp, var_pos[u(i)]);
     in.value[u(i) + 3] = s.vel_mps[u(i)] - x_.vel_mps[u(i)];
-    in.variance[u(i) + 3] = innovation_variance(hv, var_vel);
+    in.variance[u(i) + 3] = innovation_variance(hv, var_vel[u(i)]);
     worst = max_of(worst, test_ratio(in.value[u(i)], in.variance[u(i)], cfg_.gnss_gate_sigma));
     worst = max_of(worst, test_ratio(in.value[u(i) + 3], in.variance[u(i) + 3], cfg_.gnss_gate_sigma));
   }
@@ -559,7 +562,7 @@ void Ekf::fuse_gnss_now(const GnssSample& s) noexcept {
   }
   for (int i = 0; i < 3; ++i) {
     scalar_update(Row{1, {kVel + i, 0, 0}, {Real(1), Real(0), Real(0)}},
-                  s.vel_mps[u(i)] - x_.vel_mps[u(i)], var_vel);
+                  s.vel_mps[u(i)] - x_.vel_mps[u(i)], var_vel[u(i)]);
   }
   reset_attitude_error();
   last_position_us_ = s.time_us;

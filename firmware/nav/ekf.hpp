@@ -81,7 +81,8 @@ struct EkfConfig {
   // Measurement noise (1 sigma).
   Real gnss_pos_xy_m = Real(0.3);
   Real gnss_pos_z_m = Real(0.5);
-  Real gnss_vel_mps = Real(0.1);
+  Real gnss_vel_mps = Real(0.1);    ///< horizontal (and vertical unless set below)
+  Real gnss_vel_z_mps = Real(0.1);
   Real mocap_pos_m = Real(0.002);
   Real mocap_att_rad = Real(0.005);
   Real baro_m = Real(0.1);

@@ -47,7 +47,8 @@ constexpr auto kAccelBiasI = static_cast<std::size_t>(nav::kAccelBias);
 
 struct Options {
   double att_error_deg = 30.0;
-  double outage_from_s = 8.0;
+  double outage_from_s = 7.0;
+  double gnss_sigma_h_m = -1.0, gnss_sigma_v_m = -1.0;  ///< the shadows' GNSS sigma (< 0: the flight's)
   double outage_s = 5.0;
   double nees_from_s = 1.0;  ///< NEES and RMS are taken from here on (after the initial transient)
   std::string csv_path;
@@ -115,9 +116,25 @@ class ShadowFeed final : public windhover::hal::BusObserver {
 
 struct ShadowTick {
   double t_s;
-  sitl::Vec3 pos_err, att_err;  ///< output against the truth now
-  double pos_sigma_h;           ///< the horizon's horizontal position sigma
+  sitl::Vec3 pos_err, vel_err, att_err;  ///< output against the truth now
+  sitl::Vec3 pos_err_less_bias;          ///< output against the truth plus the receiver's bias
+  double pos_sigma_h;                    ///< the horizon's horizontal position sigma
+  double nees_pos, nees_vel, nees_att;   ///< on the horizon
 };
+
+/// NEES of position, velocity and attitude of an EKF's horizon against the truth at its time.
+std::array<double, 3> horizon_nees(const nav::Ekf& ekf, const std::vector<sitl::State>& history) {
+  const std::uint64_t hk = ekf.horizon_time_us() / windhover::control::kTs_us;
+  const sitl::State& h = history.at(hk);
+  const nav::Nominal& x = ekf.horizon_state();
+  sitl::Vec3 ep{}, ev{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    ep[i] = h.pos_m[i] - static_cast<double>(x.pos_m[i]);
+    ev[i] = h.vel_mps[i] - static_cast<double>(x.vel_mps[i]);
+  }
+  const nav::Covariance& p = ekf.covariance();
+  return {nees3(p, nav::kPos, ep), nees3(p, nav::kVel, ev), nees3(p, nav::kAtt, attitude_error(x.att, h.att_rad))};
+}
 
 class Logger final : public wt::RunObserver {
   wt::LockstepFlight& flight_;
@@ -221,8 +238,17 @@ class Logger final : public wt::RunObserver {
     const nav::NavState& s = in.ekf().state();
     ShadowTick t{};
     t.t_s = r.t_s;
-    for (std::size_t k = 0; k < 3; ++k) t.pos_err[k] = static_cast<double>(s.pos_m[k]) - r.state.pos_m[k];
+    const sitl::Vec3 gb = flight_.plant().sensors().gnss().bias_m();
+    for (std::size_t k = 0; k < 3; ++k) {
+      t.pos_err[k] = static_cast<double>(s.pos_m[k]) - r.state.pos_m[k];
+      t.vel_err[k] = static_cast<double>(s.vel_mps[k]) - r.state.vel_mps[k];
+      t.pos_err_less_bias[k] = t.pos_err[k] - gb[k];
+    }
     t.att_err = attitude_error(s.att, r.state.att_rad);
+    const std::array<double, 3> nees = horizon_nees(in.ekf(), history_);
+    t.nees_pos = nees[0];
+    t.nees_vel = nees[1];
+    t.nees_att = nees[2];
     const nav::Covariance& p = in.ekf().covariance();
     t.pos_sigma_h = std::sqrt(static_cast<double>(p[kPosI][kPosI] + p[kPosI + 1][kPosI + 1]));
     shadow_ticks_[i].push_back(t);
@@ -265,21 +291,38 @@ nlohmann::json outage_json(const std::vector<ShadowTick>& ticks, double from_s, 
       max_in = std::fmax(max_in, eh);
       sigma_end = t.pos_sigma_h;
     }
-    if (t.t_s >= to_s + 2.0 && after == 0.0) after = eh;
+    if (t.t_s >= to_s + 1.0 && after == 0.0) after = eh;
   }
   return {{"from_s", from_s}, {"to_s", to_s}, {"error_at_start_m", at_start}, {"max_error_in_window_m", max_in},
-          {"drift_m", max_in - at_start}, {"sigma_h_at_end_m", sigma_end}, {"error_2s_after_m", after}};
+          {"drift_m", max_in - at_start}, {"sigma_h_at_end_m", sigma_end}, {"error_1s_after_m", after}};
 }
 
-double pos_rms_from(const std::vector<ShadowTick>& ticks, double from_s) {
+/// RMS of |v| over the ticks from from_s, v one of ShadowTick's error vectors.
+double rms_from(const std::vector<ShadowTick>& ticks, double from_s, sitl::Vec3 ShadowTick::*v) {
   double s = 0.0;
   int n = 0;
   for (const ShadowTick& t : ticks) {
     if (t.t_s < from_s) continue;
-    s += t.pos_err[0] * t.pos_err[0] + t.pos_err[1] * t.pos_err[1] + t.pos_err[2] * t.pos_err[2];
+    const sitl::Vec3& e = t.*v;
+    s += e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
     ++n;
   }
   return n > 0 ? std::sqrt(s / n) : 0.0;
+}
+
+/// The time-averages of a shadow's horizon NEES from from_s.
+nlohmann::json nees_json(const std::vector<ShadowTick>& ticks, double from_s) {
+  double p = 0.0, v = 0.0, a = 0.0;
+  int n = 0;
+  for (const ShadowTick& t : ticks) {
+    if (t.t_s < from_s) continue;
+    p += t.nees_pos;
+    v += t.nees_vel;
+    a += t.nees_att;
+    ++n;
+  }
+  if (n == 0) return nullptr;
+  return {{"pos", p / n}, {"vel", v / n}, {"att", a / n}};
 }
 
 }  // namespace
@@ -297,6 +340,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 90.0));
   cli.add_option("--outage-from", o.outage_from_s, "the outage shadow's GNSS outage start [s]")->check(CLI::Range(0.0, 1e4));
   cli.add_option("--outage-s", o.outage_s, "the outage's length [s]")->check(CLI::Range(0.1, 1e4));
+  cli.add_option("--shadow-gnss-sigma-h", o.gnss_sigma_h_m,
+                 "the GNSS horizontal position sigma the shadows assume [m] (default: the flight's)")
+      ->check(CLI::Range(0.01, 100.0));
+  cli.add_option("--shadow-gnss-sigma-v", o.gnss_sigma_v_m,
+                 "the GNSS vertical position sigma the shadows assume [m] (default: the flight's)")
+      ->check(CLI::Range(0.01, 100.0));
   const wt::CliParse parsed = wt::parse_cli(cli, argc, argv);
   if (!parsed.run) return wt::finish(parsed);
   const wt::Scenario sc = wt::to_scenario(flags);
@@ -313,7 +362,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  const app::NavConfig base = wt::nav_config(sc);
+  app::NavConfig base = wt::nav_config(sc);
+  if (o.gnss_sigma_h_m > 0.0) base.gnss_pos_h_m = static_cast<Real>(o.gnss_sigma_h_m);
+  if (o.gnss_sigma_v_m > 0.0) base.gnss_pos_v_m = static_cast<Real>(o.gnss_sigma_v_m);
   std::vector<Shadow> shadows;
   {
     app::NavConfig c = base;
@@ -357,7 +408,10 @@ int main(int argc, char** argv) {
       if (shadows[i].name == "outage") sh["outage"] = outage_json(t, o.outage_from_s, o.outage_from_s + o.outage_s);
       if (shadows[i].name == "nodelay" || shadows[i].name == "delayed") {
         const nav::SensorCounters& c = shadows[i].in->ekf().counters().sensor[0];
-        sh[shadows[i].name] = {{"pos_rms_from_1s_m", pos_rms_from(t, o.nees_from_s)},
+        sh[shadows[i].name] = {{"pos_rms_from_1s_m", rms_from(t, o.nees_from_s, &ShadowTick::pos_err)},
+                               {"pos_less_gnss_bias_rms_from_1s_m", rms_from(t, o.nees_from_s, &ShadowTick::pos_err_less_bias)},
+                               {"vel_rms_from_1s_mps", rms_from(t, o.nees_from_s, &ShadowTick::vel_err)},
+                               {"nees_mean", nees_json(t, o.nees_from_s)},
                                {"gnss_rejected_gate", c.rejected_gate}, {"gnss_fused", c.fused}};
       }
     }
