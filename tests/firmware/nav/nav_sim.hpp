@@ -44,6 +44,8 @@ struct SimSpec {
   bool fixed_biases = false;  ///< use the biases below instead of drawing turn-on biases
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero(), accel_bias = Eigen::Vector3d::Zero();
   bool record_nees = false;
+  /// The GNSS position sigma the filter is told, when positive (else the truth's white noise).
+  double assumed_gnss_xy = -1, assumed_gnss_z = -1;
   /// predict_output() before the period's measurements and update() after them (the split
   /// around the command); the output recorded is the one after predict_output(), what a
   /// command would use.
@@ -120,7 +122,10 @@ inline SimResult simulate(const SimSpec& spec, const TruthNoise& noise = default
   init.pos_m = to_vec3(k0.pos + init.pos_sigma_m * Eigen::Vector3d(truth.gauss(), truth.gauss(), truth.gauss()));
 
   Ekf ekf;
-  if (!ekf.init(config_for(noise, spec.delay_compensation), init)) return {};
+  EkfConfig cfg = config_for(noise, spec.delay_compensation);
+  if (spec.assumed_gnss_xy > 0) cfg.gnss_pos_xy_m = spec.assumed_gnss_xy;
+  if (spec.assumed_gnss_z > 0) cfg.gnss_pos_z_m = spec.assumed_gnss_z;
+  if (!ekf.init(cfg, init)) return {};
 
   const int periods = static_cast<int>(std::lround(spec.duration_s / kPeriod_s));
   std::vector<TruthSnapshot> hist(static_cast<std::size_t>(periods) + 1);

@@ -429,36 +429,48 @@ TEST(NavEkf, SensorFaultsAreGatedAndFlagged) {
 // sigma, 60 s), which the filter does not model (it is told white noise of 0.3 m / 0.5 m): how
 // far the estimate follows the bias, how inconsistent it gets, and whether the gate starts
 // refusing GNSS. The bound: no seed raises kRejectingGnss, so a flight would not lose its
-// position source to the unmodelled bias.
+// position source to the unmodelled bias. Then the same with the filter told the fix's whole
+// error, white and bias together (what the flight task does, docs/estimator.md "GNSS bias"):
+// less inconsistent, asserted.
 TEST(NavEkf, GnssWithUnmodelledGaussMarkovBias) {
   TruthNoise noise;
   noise.gnss_bias_xy = 0.5;
   noise.gnss_bias_z = 0.7;
-  double sq = 0, nees = 0;
-  int n = 0;
-  std::uint32_t rejected = 0, received = 0, flagged_seeds = 0;
-  for (int s = 0; s < kSeeds; ++s) {
-    SimSpec spec;
-    spec.seed = 8000 + static_cast<std::uint64_t>(s);
-    spec.record_nees = true;
-    const SimResult r = simulate(spec, noise);
-    ASSERT_FALSE(r.steps.empty());
-    bool flagged = false;
-    for (const StepRecord& st : r.steps) {
-      flagged = flagged || (st.health & kRejectingGnss) != 0;
-      if (st.t_s < 10) continue;
-      sq += st.pos_err.squaredNorm();
-      nees += st.nees;
-      ++n;
+  double mean_nees[2] = {0, 0};
+  for (int inflated = 0; inflated < 2; ++inflated) {
+    double sq = 0, nees = 0;
+    int n = 0;
+    std::uint32_t rejected = 0, received = 0, flagged_seeds = 0;
+    for (int s = 0; s < kSeeds; ++s) {
+      SimSpec spec;
+      spec.seed = 8000 + static_cast<std::uint64_t>(s);
+      spec.record_nees = true;
+      if (inflated == 1) {
+        spec.assumed_gnss_xy = std::hypot(noise.gnss_xy, noise.gnss_bias_xy);
+        spec.assumed_gnss_z = std::hypot(noise.gnss_z, noise.gnss_bias_z);
+      }
+      const SimResult r = simulate(spec, noise);
+      ASSERT_FALSE(r.steps.empty());
+      bool flagged = false;
+      for (const StepRecord& st : r.steps) {
+        flagged = flagged || (st.health & kRejectingGnss) != 0;
+        if (st.t_s < 10) continue;
+        sq += st.pos_err.squaredNorm();
+        nees += st.nees;
+        ++n;
+      }
+      flagged_seeds += flagged ? 1u : 0u;
+      rejected += r.counters.sensor[0].rejected_gate;
+      received += r.counters.sensor[0].received;
     }
-    flagged_seeds += flagged ? 1u : 0u;
-    rejected += r.counters.sensor[0].rejected_gate;
-    received += r.counters.sensor[0].received;
+    std::printf("[ measured ] GNSS with an unmodelled Gauss-Markov bias (0.5 m xy, 0.7 m z, 60 s), %d seeds, 10-60 s, "
+                "filter told %s: position RMS %.3f m, mean NEES %.1f (16 if consistent); GNSS gated %u of %u; seeds with "
+                "kRejectingGnss %u\n", kSeeds, inflated ? "white + bias (0.583 m, 0.860 m)" : "the white noise (0.3 m, 0.5 m)",
+                std::sqrt(sq / n), nees / n, rejected, received, flagged_seeds);
+    EXPECT_EQ(flagged_seeds, 0u);
+    mean_nees[inflated] = nees / n;
   }
-  std::printf("[ measured ] GNSS with an unmodelled Gauss-Markov bias (0.5 m xy, 0.7 m z, 60 s), %d seeds, 10-60 s: "
-              "position RMS %.3f m, mean NEES %.1f (16 if consistent); GNSS gated %u of %u; seeds with "
-              "kRejectingGnss %u\n", kSeeds, std::sqrt(sq / n), nees / n, rejected, received, flagged_seeds);
-  EXPECT_EQ(flagged_seeds, 0u);
+  EXPECT_LT(mean_nees[1], 0.6 * mean_nees[0]) << "the inflated sigma covers part of the bias";
 }
 
 Ekf converged_filter(std::uint64_t seed) {
