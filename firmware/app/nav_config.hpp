@@ -31,6 +31,17 @@ struct NavConfig {
   Real baro_reference_k = Real(288.15);  ///< ISA temperature at Z = 0
   /// Delayed horizon of the EKF [periods]: at least the largest latency (GNSS 120 ms: 12).
   int horizon_periods = 12;
+  /// false: every sample fused on arrival as if valid then (no horizon; the comparison of
+  /// docs/estimator.md, "On the plant's sensors").
+  bool delay_compensation = true;
+  /// The GNSS errors the EKF assumes per fix (1 sigma), as a receiver's data sheet would give
+  /// them (the plant's receiver, docs/model.md "GNSS"). Position: the white noise and the slowly
+  /// varying bias together, sqrt(0.3^2 + 0.5^2) and sqrt(0.5^2 + 0.8^2) m, since the EKF has no
+  /// bias state (docs/estimator.md, "GNSS bias"); velocity: 0.1 m/s horizontal, 0.15 vertical.
+  Real gnss_pos_h_m = Real(0.5831);
+  Real gnss_pos_v_m = Real(0.9434);
+  Real gnss_vel_h_mps = Real(0.1);
+  Real gnss_vel_v_mps = Real(0.15);
 };
 
 }  // namespace windhover::app

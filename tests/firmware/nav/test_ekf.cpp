@@ -23,15 +23,16 @@ constexpr int kSeeds = 20;
 constexpr double kDeg = M_PI / 180.0;
 
 // The truth itself: its exact IMU integrals, integrated back with an independent strapdown
-// (Eigen quaternions, 100 Hz, with the first-order rotation of the velocity increment), land on
-// the analytic trajectory. Without this a filter test could pass on an inconsistent truth.
+// (Eigen quaternions, 100 Hz, R_k+1 = R_k exp(dangle), v_k+1 = v_k + R_k dvel + g dt: the plant's
+// convention), land on the analytic trajectory. Without this a filter test could pass on an
+// inconsistent truth.
 TEST(NavTruth, ImuIntegralsIntegrateBackToTheTrajectory) {
   Kinematics k = kinematics(0);
   Eigen::Quaterniond q = k.att;
   Eigen::Vector3d v = k.vel, p = k.pos;
   for (int i = 0; i < 6000; ++i) {
     const ImuIntegrals m = exact_imu(i * kPeriod_s);
-    const Eigen::Vector3d dv_w = q * (m.dvel + 0.5 * m.dangle.cross(m.dvel)) - Eigen::Vector3d(0, 0, kG * kPeriod_s);
+    const Eigen::Vector3d dv_w = q * m.dvel - Eigen::Vector3d(0, 0, kG * kPeriod_s);
     p += v * kPeriod_s + 0.5 * dv_w * kPeriod_s;
     v += dv_w;
     q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(m.dangle.norm(), m.dangle.normalized()))).normalized();
@@ -46,7 +47,8 @@ TEST(NavTruth, ImuIntegralsIntegrateBackToTheTrajectory) {
 }
 
 // The filter's nominal propagation on noise-free IMU data, no measurement: dead reckoning from
-// the true initial state stays on the truth (the coning/sculling neglect is all that is left).
+// the true initial state stays on the truth (the position's constant-acceleration step is all
+// that is left).
 TEST(NavEkf, DeadReckonsExactImu) {
   Ekf ekf;
   EkfInit init;
@@ -427,36 +429,48 @@ TEST(NavEkf, SensorFaultsAreGatedAndFlagged) {
 // sigma, 60 s), which the filter does not model (it is told white noise of 0.3 m / 0.5 m): how
 // far the estimate follows the bias, how inconsistent it gets, and whether the gate starts
 // refusing GNSS. The bound: no seed raises kRejectingGnss, so a flight would not lose its
-// position source to the unmodelled bias.
+// position source to the unmodelled bias. Then the same with the filter told the fix's whole
+// error, white and bias together (what the flight task does, docs/estimator.md "GNSS bias"):
+// less inconsistent, asserted.
 TEST(NavEkf, GnssWithUnmodelledGaussMarkovBias) {
   TruthNoise noise;
   noise.gnss_bias_xy = 0.5;
   noise.gnss_bias_z = 0.7;
-  double sq = 0, nees = 0;
-  int n = 0;
-  std::uint32_t rejected = 0, received = 0, flagged_seeds = 0;
-  for (int s = 0; s < kSeeds; ++s) {
-    SimSpec spec;
-    spec.seed = 8000 + static_cast<std::uint64_t>(s);
-    spec.record_nees = true;
-    const SimResult r = simulate(spec, noise);
-    ASSERT_FALSE(r.steps.empty());
-    bool flagged = false;
-    for (const StepRecord& st : r.steps) {
-      flagged = flagged || (st.health & kRejectingGnss) != 0;
-      if (st.t_s < 10) continue;
-      sq += st.pos_err.squaredNorm();
-      nees += st.nees;
-      ++n;
+  double mean_nees[2] = {0, 0};
+  for (int inflated = 0; inflated < 2; ++inflated) {
+    double sq = 0, nees = 0;
+    int n = 0;
+    std::uint32_t rejected = 0, received = 0, flagged_seeds = 0;
+    for (int s = 0; s < kSeeds; ++s) {
+      SimSpec spec;
+      spec.seed = 8000 + static_cast<std::uint64_t>(s);
+      spec.record_nees = true;
+      if (inflated == 1) {
+        spec.assumed_gnss_xy = std::hypot(noise.gnss_xy, noise.gnss_bias_xy);
+        spec.assumed_gnss_z = std::hypot(noise.gnss_z, noise.gnss_bias_z);
+      }
+      const SimResult r = simulate(spec, noise);
+      ASSERT_FALSE(r.steps.empty());
+      bool flagged = false;
+      for (const StepRecord& st : r.steps) {
+        flagged = flagged || (st.health & kRejectingGnss) != 0;
+        if (st.t_s < 10) continue;
+        sq += st.pos_err.squaredNorm();
+        nees += st.nees;
+        ++n;
+      }
+      flagged_seeds += flagged ? 1u : 0u;
+      rejected += r.counters.sensor[0].rejected_gate;
+      received += r.counters.sensor[0].received;
     }
-    flagged_seeds += flagged ? 1u : 0u;
-    rejected += r.counters.sensor[0].rejected_gate;
-    received += r.counters.sensor[0].received;
+    std::printf("[ measured ] GNSS with an unmodelled Gauss-Markov bias (0.5 m xy, 0.7 m z, 60 s), %d seeds, 10-60 s, "
+                "filter told %s: position RMS %.3f m, mean NEES %.1f (16 if consistent); GNSS gated %u of %u; seeds with "
+                "kRejectingGnss %u\n", kSeeds, inflated ? "white + bias (0.583 m, 0.860 m)" : "the white noise (0.3 m, 0.5 m)",
+                std::sqrt(sq / n), nees / n, rejected, received, flagged_seeds);
+    EXPECT_EQ(flagged_seeds, 0u);
+    mean_nees[inflated] = nees / n;
   }
-  std::printf("[ measured ] GNSS with an unmodelled Gauss-Markov bias (0.5 m xy, 0.7 m z, 60 s), %d seeds, 10-60 s: "
-              "position RMS %.3f m, mean NEES %.1f (16 if consistent); GNSS gated %u of %u; seeds with "
-              "kRejectingGnss %u\n", kSeeds, std::sqrt(sq / n), nees / n, rejected, received, flagged_seeds);
-  EXPECT_EQ(flagged_seeds, 0u);
+  EXPECT_LT(mean_nees[1], 0.6 * mean_nees[0]) << "the inflated sigma covers part of the bias";
 }
 
 Ekf converged_filter(std::uint64_t seed) {
@@ -505,6 +519,119 @@ TEST(NavEkf, GateRejectsOutliersAndCountsThem) {
   }
   EXPECT_EQ(ekf.counters().sensor[0].rejected_gate, ekf.config().rejection_limit);
   EXPECT_NE(ekf.health().flags & kRejectingGnss, 0u);
+}
+
+// A run of rejections of GNSS ends in a reset to it (EkfConfig::gnss_reset_rejections, EKF2's
+// reset after a timeout): a receiver whose fixes jumped by 50 m is refused sample by sample
+// (kRejectingGnss raised after rejection_limit), then, at the limit, the position and velocity
+// are set to the fix with the fix's variance, counted; the fixes that follow are fused again
+// and the flag clears. Without the reset (limit 0) the filter refuses them for good.
+TEST(NavEkf, SustainedRejectionEndsInAResetToTheMeasurement) {
+  for (const std::uint32_t limit : {25u, 0u}) {
+    Ekf ekf;
+    {
+      EkfInit init;
+      const Kinematics k0 = kinematics(0);
+      init.att = to_quat(k0.att);
+      init.vel_mps = to_vec3(k0.vel);
+      init.pos_m = to_vec3(k0.pos);
+      EkfConfig cfg;
+      cfg.gnss_reset_rejections = limit;
+      ASSERT_TRUE(ekf.init(cfg, init));
+    }
+    Truth truth(11, TruthNoise{});
+    std::uint32_t flagged_at = 0, reset_at = 0;
+    const Vec3 offset{50, 0, 0};
+    for (int k = 1; k <= 1500; ++k) {
+      const ImuIntegrals m = truth.imu((k - 1) * kPeriod_s);
+      const auto t_us = static_cast<std::uint64_t>(k) * 10'000u;
+      ASSERT_TRUE(ekf.predict(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)}));
+      const Kinematics kin = kinematics(k * kPeriod_s);
+      ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin))});
+      if (k % 20 != 0) continue;  // 5 Hz, valid now (the horizon waits for it)
+      Vec3 p = to_vec3(kin.pos);
+      if (k > 400) p = add(p, offset);  // from 4 s on the fixes are 50 m off
+      ASSERT_TRUE(ekf.fuse_gnss(GnssSample{t_us, p, to_vec3(kin.vel)}));
+      const SensorCounters& c = ekf.counters().sensor[0];
+      if (flagged_at == 0 && (ekf.health().flags & kRejectingGnss) != 0) flagged_at = c.rejected_gate;
+      if (reset_at == 0 && c.resets > 0) reset_at = c.rejected_gate;
+    }
+    const SensorCounters& c = ekf.counters().sensor[0];
+    SCOPED_TRACE(limit);
+    EXPECT_EQ(flagged_at, ekf.config().rejection_limit);
+    if (limit == 0) {
+      EXPECT_EQ(c.resets, 0u);
+      // Every fix after the jump refused but the last, still waiting for the horizon.
+      EXPECT_EQ(c.rejected_gate, (1500u - 400u) / 20u - 1u);
+      EXPECT_EQ(c.fused, 400u / 20u);
+      EXPECT_NE(ekf.health().flags & kRejectingGnss, 0u);
+      continue;
+    }
+    std::printf("[ measured ] 50 m GNSS jump at 4 s: kRejectingGnss after %u rejections, a reset after %u; "
+                "%u of %u fixes fused in all; x error against the shifted fixes at the end %.3f m\n",
+                flagged_at, reset_at, c.fused, c.received,
+                ekf.state().pos_m[0] - (kinematics(15.0).pos.x() + 50));
+    EXPECT_EQ(c.resets, 1u);
+    EXPECT_EQ(reset_at, limit);
+    EXPECT_EQ(c.rejected_gate, limit) << "after the reset every fix passes the gate";
+    EXPECT_EQ(ekf.health().flags & kRejectingGnss, 0u);
+    EXPECT_LT(std::fabs(ekf.state().pos_m[0] - (kinematics(15.0).pos.x() + 50)), 1.0) << "on the new fixes";
+  }
+}
+
+// A lost RawIMU period (Ekf::hold_imu): the interval is predicted with the last one received,
+// counted, with the extra process noise of a held interval, and the filter stays healthy up to
+// max_held_imu_periods in a row; one more raises kImuLost, which the next real interval clears.
+TEST(NavEkf, LostImuIntervalsAreHeldThenFlagged) {
+  Ekf ekf;
+  {
+    EkfInit init;
+    const Kinematics k0 = kinematics(0);
+    init.att = to_quat(k0.att);
+    init.vel_mps = to_vec3(k0.vel);
+    init.pos_m = to_vec3(k0.pos);
+    ASSERT_TRUE(ekf.init(EkfConfig{}, init));
+  }
+  EXPECT_FALSE(ekf.hold_imu(10'000u)) << "nothing to hold before the first interval";
+  Truth truth(12, TruthNoise{});
+  const std::uint32_t limit = ekf.config().max_held_imu_periods;
+  double worst_held_err = 0, worst_real_err = 0;
+  for (int k = 1; k <= 3000; ++k) {
+    const ImuIntegrals m = truth.imu((k - 1) * kPeriod_s);
+    const auto t_us = static_cast<std::uint64_t>(k) * 10'000u;
+    // Lost: every 7th period from 5 s on, 5 in a row at 20 s, limit + 1 in a row from 25 s.
+    const bool lost = (k > 500 && k % 7 == 0) || (k > 2000 && k <= 2005) ||
+                      (k > 2500 && k <= 2500 + static_cast<int>(limit) + 1);
+    if (lost) {
+      ASSERT_TRUE(ekf.hold_imu(t_us));
+    } else {
+      ASSERT_TRUE(ekf.predict(ImuDelta{t_us, kPeriod_s, to_vec3(m.dangle), to_vec3(m.dvel)}));
+    }
+    const Kinematics kin = kinematics(k * kPeriod_s);
+    ekf.fuse_mag(MagSample{t_us, to_vec3(truth.mag(kin))});
+    if (k % 20 == 0) ekf.fuse_gnss(GnssSample{t_us, to_vec3(truth.gnss_pos(kin)), to_vec3(truth.gnss_vel(kin))});
+    EXPECT_EQ(ekf.state().time_us, t_us);
+    const double err = (kin.pos - to_eigen(ekf.state().pos_m)).norm();
+    if (k > 500 && k <= 2400) (lost ? worst_held_err : worst_real_err) = std::fmax(lost ? worst_held_err : worst_real_err, err);
+    const bool flagged = (ekf.health().flags & kImuLost) != 0;
+    const int run_end = 2500 + static_cast<int>(limit);
+    if (k == run_end) {
+      EXPECT_FALSE(flagged) << "limit held intervals are fine";
+    } else if (k == run_end + 1) {
+      EXPECT_TRUE(flagged) << "one more is an IMU loss";
+    } else if (k == run_end + 2) {
+      EXPECT_FALSE(flagged) << "a real interval clears it";
+    } else if (k < 2500) {
+      EXPECT_FALSE(flagged) << k;
+    }
+  }
+  std::printf("[ measured ] held IMU intervals: %u (longest run %u); output position error 5-24 s at most "
+              "%.3f m on held ticks, %.3f m on the others\n",
+              ekf.counters().held_imu, ekf.counters().longest_hold, worst_held_err, worst_real_err);
+  EXPECT_EQ(ekf.counters().longest_hold, limit + 1);
+  EXPECT_GT(ekf.counters().held_imu, 300u);
+  EXPECT_LT(worst_held_err, 1.0);
+  EXPECT_EQ(ekf.counters().sensor[0].rejected_gate, 0u);
 }
 
 // Bad input is refused with nothing changed: a non-finite or non-advancing IMU delta, a
