@@ -107,7 +107,14 @@ void FlightTask::step() noexcept {
 
   can::SensorSample sample;
   // Real sensors: the EKF's estimate in the snapshot's place (nav_input.hpp).
-  const bool got = nav_.enabled() ? nav_.take(sample) : sensors_.take(sample);
+  bool got = false;
+  if (nav_.enabled()) {
+    hal::enter_stage(probe_, hal::Stage::kNavPredictOutput);
+    got = nav_.take(sample);
+    hal::enter_stage(probe_, hal::Stage::kDecode);
+  } else {
+    got = sensors_.take(sample);
+  }
   if (got) {
     ++cnt_.snapshots;
   } else {

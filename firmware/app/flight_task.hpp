@@ -55,6 +55,7 @@ class FlightTask {
   void set_stage_probe(hal::StageProbe* probe) noexcept {
     probe_ = probe;
     estimator_.bank().set_stage_probe(probe);
+    nav_.set_stage_probe(probe);
   }
 
  private:

@@ -31,6 +31,7 @@
 #include "firmware/nav/ekf.hpp"
 #include "firmware/nav/fixed_queue.hpp"
 #include "hal/can_port.hpp"
+#include "hal/stage_probe.hpp"
 
 namespace windhover::app {
 
@@ -74,6 +75,9 @@ class NavInput {
   bool take(can::SensorSample& out) noexcept;
   /// After the command: the EKF's delayed horizon, fusion and covariance (Ekf::update).
   void update() noexcept;
+  /// Timing hook: the EKF's stages after the command (Ekf::set_stage_probe); the flight task
+  /// enters nav_predict_output around take().
+  void set_stage_probe(hal::StageProbe* probe) noexcept { ekf_.set_stage_probe(probe); }
 
   [[nodiscard]] const nav::Ekf& ekf() const noexcept { return ekf_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }

@@ -70,7 +70,7 @@ endif()
 if(WINDHOVER_BOARD STREQUAL "mps2-an500")
   add_executable(windhover-wcet-image wcet_image.cpp)
   set_target_properties(windhover-wcet-image PROPERTIES SUFFIX ".elf")
-  target_link_libraries(windhover-wcet-image PRIVATE windhover_flight windhover_board_mps2
+  target_link_libraries(windhover-wcet-image PRIVATE windhover_image_config windhover_flight windhover_board_mps2
     windhover_firmware_flags windhover_warnings)
   # The image's libm against the host's, bit for bit (tools/scripts/wcet/libm_compare.py).
   add_executable(windhover-libm-probe libm_probe.cpp)

@@ -3,7 +3,9 @@
 // 32-bit little-endian.
 //
 // Stream file (host -> image): kStreamMagic, kStreamVersion, then the words at the kStream*
-// offsets, the episodes' seeds (one word each) from kStreamHeaderBytes on, then per tick a head
+// offsets, the episodes' seeds (one word each) from kStreamHeaderBytes on, the flight
+// configuration's command line (kStreamConfigBytes of text; the image applies it, then the
+// trajectory, estimator and schedule words, which agree with it), then per tick a head
 // word (frame count | kEpisodeStart), the recorded command digest, and its frames
 // (kStreamFrameBytes each: id | kExtendedBit, length, 8 data bytes).
 //
@@ -20,7 +22,7 @@
 namespace windhover::image::wcet {
 
 inline constexpr char kStreamMagic[4] = {'W', 'H', 'S', 'T'};
-inline constexpr std::uint32_t kStreamVersion = 3;
+inline constexpr std::uint32_t kStreamVersion = 4;
 // Byte offsets of the stream header's words.
 inline constexpr std::size_t kStreamTrajectory = 8;
 inline constexpr std::size_t kStreamEstimator = 12;
@@ -33,14 +35,19 @@ inline constexpr std::size_t kStreamTrialRows = 36;
 inline constexpr std::size_t kStreamFactorMacs = 40;
 inline constexpr std::size_t kStreamOnlineTrials = 44;
 inline constexpr std::size_t kStreamTickBudget = 48;
-inline constexpr std::size_t kStreamHeaderBytes = 52;
+/// Length in bytes of the flight configuration's command line (the program name, then
+/// image_config.hpp's key=value tokens as windhover-pil writes them: trajectory, estimator,
+/// vehicle, schedule and, on real sensors, the NavConfig), which follows the episodes' seeds,
+/// padded with spaces to a multiple of 4.
+inline constexpr std::size_t kStreamConfigBytes = 52;
+inline constexpr std::size_t kStreamHeaderBytes = 56;
 inline constexpr std::uint32_t kEpisodeStart = 0x10000u;  ///< in a tick's head word
 inline constexpr std::uint32_t kFrameCountMask = 0xFFFFu;
 inline constexpr std::uint32_t kExtendedBit = 0x80000000u;  ///< in a frame's id word
 inline constexpr std::size_t kStreamFrameBytes = 16;
 
 inline constexpr std::uint32_t kRecordMagic = 0x52435357u;  ///< "WSCR"
-inline constexpr std::uint32_t kRecordVersion = 1;
+inline constexpr std::uint32_t kRecordVersion = 2;
 inline constexpr std::size_t kRecordHeaderWords = 5;
 inline constexpr std::size_t kRecordHeaderBytes = 4 * kRecordHeaderWords;
 
@@ -55,9 +62,11 @@ struct TickRecord {
   std::uint8_t reset[3];                      ///< 1: the estimator reset in the tick
   std::uint8_t snapshot;                      ///< 1: the tick had a fresh snapshot
   std::uint8_t neuro;                         ///< 1: neuro mode
+  std::uint8_t reserved[(4 - (hal::kStageCount + 14) % 4) % 4];  ///< 0: the digest word aligned
   std::uint32_t digest;                       ///< digest of the commands the tick sent
 };
-static_assert(sizeof(TickRecord) == 4 + 4 * hal::kStageCount + hal::kStageCount + 12 + 2 + 4,
+static_assert(sizeof(TickRecord) == 4 + 4 * hal::kStageCount + hal::kStageCount + 12 + 2 +
+                                        (4 - (hal::kStageCount + 14) % 4) % 4 + 4,
               "no padding: the host reads the fields at their offsets");
 inline constexpr std::size_t kRecordBytes = sizeof(TickRecord);
 

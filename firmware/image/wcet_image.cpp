@@ -15,6 +15,7 @@
 
 #include "firmware/app/flight_task.hpp"
 #include "firmware/can/dronecan.hpp"
+#include "firmware/image/image_config.hpp"
 #include "firmware/image/wcet_exchange.hpp"
 #include "hal/stage_probe.hpp"
 #include "hal/board/mps2/board.hpp"
@@ -40,9 +41,11 @@ std::uint32_t word(const std::uint8_t* p) noexcept {
 /// The frames of one tick, served to the flight task.
 class StreamPort final : public wh::CanPort {
  public:
-  void load(const std::uint8_t* frames, std::uint32_t n) noexcept {
+  /// The tick's frames, received at now_us (the recording's clock: the tick in its episode).
+  void load(const std::uint8_t* frames, std::uint32_t n, std::uint64_t now_us) noexcept {
     next_ = frames;
     left_ = n;
+    now_us_ = now_us;
     digest_ = 0;
   }
   wh::SendStatus send(const wh::CanFrame& f) noexcept override {
@@ -65,7 +68,7 @@ class StreamPort final : public wh::CanPort {
     out.frame.error = false;
     out.frame.len = static_cast<std::uint8_t>(word(next_ + 4));
     std::memcpy(out.frame.data.data(), next_ + 8, 8);
-    out.timestamp_us = 0;
+    out.timestamp_us = now_us_;
     next_ += windhover::image::wcet::kStreamFrameBytes;
     --left_;
     return true;
@@ -75,6 +78,7 @@ class StreamPort final : public wh::CanPort {
  private:
   const std::uint8_t* next_ = nullptr;
   std::uint32_t left_ = 0;
+  std::uint64_t now_us_ = 0;
   std::uint32_t digest_ = 0;
 };
 
@@ -116,6 +120,10 @@ namespace wx = windhover::image::wcet;
 // Static storage, objects built in place and never destroyed (a global with a destructor would
 // register it with newlib's atexit, which reaches the heap).
 alignas(wa::FlightTask) unsigned char g_task_storage[sizeof(wa::FlightTask)];
+// The stream's flight configuration (its command line applied) and each episode's copy: static,
+// not on the stack the tick's depth is measured against.
+alignas(wa::FlightConfig) unsigned char g_base_storage[sizeof(wa::FlightConfig)];
+alignas(wa::FlightConfig) unsigned char g_config_storage[sizeof(wa::FlightConfig)];
 alignas(StreamPort) unsigned char g_port_storage[sizeof(StreamPort)];
 alignas(CounterProbe) unsigned char g_probe_storage[sizeof(CounterProbe)];
 constexpr std::size_t kRecordsPerWrite = 64;
@@ -195,9 +203,25 @@ extern "C" int app_main() {
   batch.factor_macs = sched(word(g_stream + wx::kStreamFactorMacs));
   const int online_trials = sched(word(g_stream + wx::kStreamOnlineTrials));
   batch.tick_budget = static_cast<long>(word(g_stream + wx::kStreamTickBudget));
+  const std::uint32_t config_bytes = word(g_stream + wx::kStreamConfigBytes);
   const std::uint8_t* p = g_stream + wx::kStreamHeaderBytes;
   const std::uint8_t* seeds = p;
+  if (4u * static_cast<std::uint64_t>(episodes) + config_bytes + wx::kStreamHeaderBytes > static_cast<std::uint64_t>(len)) {
+    return fail("stream file malformed");
+  }
   p += 4u * episodes;
+  // The flight configuration as windhover-pil gives it to the flight image (NavConfig included).
+  wa::FlightConfig& base = *new (g_base_storage) wa::FlightConfig();
+  {
+    const std::string_view line(reinterpret_cast<const char*>(p), config_bytes);
+    std::string_view bad;
+    if (windhover::board::apply_command_line(line, base, bad) != windhover::board::ConfigStatus::kOk) {
+      sh::write("windhover-wcet-image: bad configuration token '");
+      sh::write(bad);
+      return fail("'");
+    }
+  }
+  p += config_bytes;
 
   const std::int32_t out = sh::open(record_path, sh::kOpenWriteBinary);
   if (out < 0) return fail("cannot open the record file");
@@ -214,6 +238,7 @@ extern "C" int app_main() {
   CounterProbe& g_probe = probe_cal;
   wa::FlightTask* fc = nullptr;
   std::uint32_t episode = 0;
+  std::uint64_t episode_tick = 0;
   std::size_t n_rec = 0;
   for (std::uint32_t k = 0; k < ticks; ++k) {
     if (p + 8 > g_stream + len) return fail("stream file truncated");
@@ -224,7 +249,7 @@ extern "C" int app_main() {
     p += 8;
     if ((head & wx::kEpisodeStart) != 0) {
       if (fc != nullptr) fc->~FlightTask();
-      wa::FlightConfig cfg;
+      wa::FlightConfig& cfg = *new (g_config_storage) wa::FlightConfig(base);
       cfg.trajectory = traj;
       cfg.estimator = mode;
       cfg.estimators.seed = word(seeds + 4u * (episode < episodes ? episode : 0));
@@ -234,9 +259,10 @@ extern "C" int app_main() {
       ++episode;
       fc = new (g_task_storage) wa::FlightTask(cfg, g_port);
       fc->set_stage_probe(&g_probe);
+      episode_tick = 0;
     }
     if (fc == nullptr || p + wx::kStreamFrameBytes * count > g_stream + len) return fail("stream file malformed");
-    g_port.load(p, count);
+    g_port.load(p, count, 10'000u * episode_tick++);
     p += wx::kStreamFrameBytes * count;
     const Snap before = snap(*fc);
     fc->step();
@@ -255,6 +281,7 @@ extern "C" int app_main() {
     }
     r.snapshot = after.missed == before.missed ? 1 : 0;
     r.neuro = mode == we::Mode::kNeuro ? 1 : 0;
+    for (std::uint8_t& b : r.reserved) b = 0;
     r.digest = g_port.digest();
     if (n_rec == kRecordsPerWrite || k + 1 == ticks) {
       if (!sh::write(out, g_records, static_cast<std::uint32_t>(n_rec * sizeof(TickRecord)))) {

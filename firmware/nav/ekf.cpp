@@ -131,11 +131,13 @@ void Ekf::update() noexcept {
   if (!update_pending_) return;
   update_pending_ = false;
   while (imu_.size() > static_cast<std::size_t>(cfg_.horizon_periods)) {
+    hal::enter_stage(probe_, hal::Stage::kNavPredict);
     propagate(imu_.front());
     horizon_time_us_ = imu_.front().time_us;
     imu_.pop();
   }
   if (cfg_.delay_compensation) fuse_due();
+  hal::enter_stage(probe_, hal::Stage::kNavOutput);
   hygiene();
   update_output();
 }
@@ -427,18 +429,22 @@ bool Ekf::fuse_due() noexcept {
                                counters_.sensor[2].fused + counters_.sensor[2].rejected_gate +
                                counters_.sensor[3].fused + counters_.sensor[3].rejected_gate;
   while (!gnss_.empty() && gnss_.front().time_us <= due) {
+    hal::enter_stage(probe_, hal::Stage::kNavFuseGnss);
     fuse_gnss_now(gnss_.front());
     gnss_.pop();
   }
   while (!mocap_.empty() && mocap_.front().time_us <= due) {
+    hal::enter_stage(probe_, hal::Stage::kNavFuseMocap);
     fuse_mocap_now(mocap_.front());
     mocap_.pop();
   }
   while (!baro_.empty() && baro_.front().time_us <= due) {
+    hal::enter_stage(probe_, hal::Stage::kNavFuseBaro);
     fuse_baro_now(baro_.front());
     baro_.pop();
   }
   while (!mag_.empty() && mag_.front().time_us <= due) {
+    hal::enter_stage(probe_, hal::Stage::kNavFuseMag);
     fuse_mag_now(mag_.front());
     mag_.pop();
   }

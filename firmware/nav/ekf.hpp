@@ -20,6 +20,7 @@
 #include "firmware/math/real.hpp"
 #include "firmware/nav/fixed_queue.hpp"
 #include "firmware/nav/nav_math.hpp"
+#include "hal/stage_probe.hpp"
 
 namespace windhover::nav {
 
@@ -219,6 +220,9 @@ class Ekf {
   [[nodiscard]] EkfHealth health() const noexcept;
   [[nodiscard]] const EkfCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const EkfConfig& config() const noexcept { return cfg_; }
+  /// Timing hook (windhover-wcet): update() enters the nav_predict, nav_fuse_* and nav_output
+  /// stages (hal/stage_probe.hpp); null (the default) costs one test per boundary. init() keeps it.
+  void set_stage_probe(hal::StageProbe* probe) noexcept { probe_ = probe; }
 
  private:
   /// A scalar measurement row with at most three non-zero entries.
@@ -279,6 +283,7 @@ class Ekf {
   NavState out_{};
   bool update_pending_ = false;
   EkfCounters counters_{};
+  hal::StageProbe* probe_ = nullptr;
 };
 
 }  // namespace windhover::nav

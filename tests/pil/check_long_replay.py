@@ -43,7 +43,10 @@ for what, r in (('image against the recording', j), ('image against the host', i
     if r['equal'] != ticks or r['divergent'] != 0:
         problems.append(f"{what}: {r['equal']} of {r['compared']} equal")
 c = j['image']['counters']
-if c.get('steps') != j['ticks'] or c.get('missed_snapshots') != 0:
+# Under a sensor profile the first tick has no IMU interval yet (docs/estimator.md): one missed
+# snapshot is the flight's own.
+allowed_missed = 1 if any(f in ('mocap', 'gnss') for f in flags) else 0
+if c.get('steps') != j['ticks'] or c.get('missed_snapshots') != allowed_missed:
     problems.append(f"image counters: {c}")
 if problems:
     sys.exit('long replay on the Cortex-M7 image: ' + '; '.join(problems))

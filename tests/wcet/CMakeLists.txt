@@ -77,3 +77,16 @@ add_test(NAME wcet.cortex_m7_commands_equal_host
   COMMAND ${WCET_CHECK} commands $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_commands_equal_host PROPERTIES LABELS "wcet;image" TIMEOUT 900
   FIXTURES_REQUIRED wcet_image)
+# Real sensors (issue 22): the stream of the gnss profile's messages (RawIMU, Fix2, barometer,
+# magnetometer; plain episodes, the flight task on its EKF and the three networks), on the
+# default schedule. The bounds of issue 22: the period's whole work within 2 400 000 instructions
+# and every command within 48 000, with the EKF's stages and the training all run
+# (docs/timing.md, "The EKF's stages"). And the image's rotor commands equal to the host's.
+add_test(NAME wcet.gnss_fits_the_period
+  COMMAND ${WCET_CHECK} sensors $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} gnss 2400000 48000)
+set_tests_properties(wcet.gnss_fits_the_period PROPERTIES LABELS "wcet;image" TIMEOUT 900
+  FIXTURES_REQUIRED wcet_image)
+add_test(NAME wcet.gnss_commands_equal_host
+  COMMAND ${WCET_CHECK} commands $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} --sensors gnss)
+set_tests_properties(wcet.gnss_commands_equal_host PROPERTIES LABELS "wcet;image" TIMEOUT 900
+  FIXTURES_REQUIRED wcet_image)

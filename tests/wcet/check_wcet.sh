@@ -6,8 +6,11 @@
 #                                                 instructions (FLAGS: more windhover-wcet flags)
 #   check_wcet.sh latency WCET IMAGE ESTIMATOR N [FLAGS...]  every tick's rotor command within N
 #                                                 instructions of the tick's start
-#   check_wcet.sh commands WCET IMAGE             every rotor command of the image's stream equal
+#   check_wcet.sh commands WCET IMAGE [FLAGS...]  every rotor command of the image's stream equal
 #                                                 to the host's, bit for bit (docs/floating-point.md)
+#   check_wcet.sh sensors WCET IMAGE PROFILE PERIOD LATENCY   --sensors PROFILE (neuro, the default
+#                                                 schedule): worst period and command latency within
+#                                                 the bounds, the EKF's stages and the training run
 set -euo pipefail
 mode="$1"; wcet="$2"
 case "$mode" in
@@ -33,7 +36,7 @@ print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_
     python3 - "$a" "$b" <<'PY'
 import json, sys
 a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
-want = {"target","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","phases","estimate_us_at_480mhz","command_latency"}
+want = {"target","sensors","ticks","median_instructions","max_instructions","worst_tick","worst_phase","stages","phases","estimate_us_at_480mhz","command_latency"}
 assert set(a) == want, sorted(set(a) ^ want)
 assert set(a["estimate_us_at_480mhz"]) == {"cpi_1", "cpi_2"}
 assert a["max_instructions"] > 0 and a["ticks"] >= 4500
@@ -74,9 +77,41 @@ assert worst <= period_max, f"worst period {worst:.0f} > {period_max:.0f}"
 assert latency <= latency_max, f"worst command latency {latency:.0f} > {latency_max:.0f}"
 PY
     ;;
+  sensors)
+    # windhover-wcet --target cortex-m7 --json --sensors PROFILE: the stream of the profile's
+    # sensor messages, the flight task on its EKF and the three networks.
+    image="$3"; profile="$4"; period_max="$5"; latency_max="$6"
+    out="$("$wcet" --target cortex-m7 --image "$image" --sensors "$profile" --json)"
+    python3 - "$out" "$profile" "$period_max" "$latency_max" <<'PY'
+import json, sys
+j = json.loads(sys.argv[1])
+profile, period_max, latency_max = sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
+worst, latency = j["max_instructions"], j["command_latency"]["max_instructions"]
+st = j["stages"]
+print(f"{profile}: worst period {worst:.0f} instructions (tick {j['worst_tick']}: {j['worst_phase']}), "
+      f"worst command latency {latency:.0f} (tick {j['command_latency']['worst_tick']}), over {j['ticks']} ticks")
+for name in sorted(s for s in st if s.startswith("nav_")):
+    print(f"  {name}: {st[name]['ticks']} ticks, median {st[name]['median_instructions']:.0f}, "
+          f"max {st[name]['max_instructions']:.0f}")
+assert j["sensors"] == profile, j["sensors"]
+aiding = {"gnss": "nav_fuse_gnss", "mocap": "nav_fuse_mocap"}[profile]
+for stage in ("nav_predict_output", "nav_predict", "nav_output", "nav_fuse_baro", "nav_fuse_mag", aiding,
+              "train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
+    assert st[stage]["ticks"] > 0, f"{stage} never ran: the bound would not cover it"
+# The EKF runs every period and fuses its position aiding all through the stream (GNSS at
+# 5-10 Hz: a fix at least every 0.4 s on average), not just at its start.
+assert st["nav_predict"]["ticks"] >= 0.99 * j["ticks"], st["nav_predict"]["ticks"]
+assert st[aiding]["ticks"] >= j["ticks"] / 40, st[aiding]["ticks"]
+for phase in ("collecting", "offline_training_accumulate", "offline_training_solve", "online",
+              "snapshot_missed_held"):
+    assert j["phases"][phase]["ticks"] > 0, f"phase {phase} never ran in the stream"
+assert worst <= period_max, f"worst period {worst:.0f} > {period_max:.0f}"
+assert latency <= latency_max, f"worst command latency {latency:.0f} > {latency_max:.0f}"
+PY
+    ;;
   commands)
-    image="$3"
-    out="$("$wcet" --target cortex-m7 --image "$image")"
+    image="$3"; shift 3
+    out="$("$wcet" --target cortex-m7 --image "$image" "$@")"
     line="$(grep '^rotor commands equal to the host recording' <<<"$out")"
     echo "$line"
     python3 - "$line" <<'PY'

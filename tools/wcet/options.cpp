@@ -39,7 +39,9 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
   std::string episodes = "plain,stuck,reset";
   WorkSchedule sched;  // the flags' values; only the flags given override the scenario's schedule
 
-  flags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
+  // The stream is recorded from lockstep flights in process: a sensor profile's messages and
+  // the flight task on its EKF (stream.hpp).
+  flags.sensor_flight = SensorFlight::kLockstep;
   add_scenario_flags(app, flags);
   app.add_option("--target", o.target, "host (monotonic clock) or cortex-m7 (the image in QEMU -icount)")
       ->check(CLI::IsMember({"host", "cortex-m7"}))
@@ -50,7 +52,8 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
       ->capture_default_str();
   app.add_option("--episodes", episodes,
                  "the cycle of episode kinds: plain, stuck (from 5 s all mu trials rejected), "
-                 "reset (stuck + alternating altitude: divergence resets)")
+                 "reset (stuck + alternating altitude: divergence resets); stuck and reset act on "
+                 "the snapshot frames: with --sensors mocap|gnss the default and only kind is plain")
       ->capture_default_str();
   app.add_flag("--json", o.json, "print one JSON object on stdout");
   app.add_flag("--cold-cache", o.cold, "host: evict the caches before every tick (slow: a pass over --evict-mib)");
@@ -113,13 +116,18 @@ CliParse parse_wcet_options(int argc, const char* const* argv, WcetOptions& o) {
                         "--batch-factor-macs (the units it packs; --schedule coarse has none)");
   }
   o.scenario_path = flags.scenario_file;
+  const bool real_sensors = o.scenario.sensors.profile != sitl::SensorProfile::kIdeal;
+  if (real_sensors && !given("--episodes")) episodes = "plain";
   o.cycle.clear();
   std::size_t pos = 0;
   while (pos <= episodes.size()) {
     const std::size_t comma = episodes.find(',', pos);
     const std::string item = episodes.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
     if (item == "plain") o.cycle.push_back(Episode::kPlain);
-    else if (item == "stuck") o.cycle.push_back(Episode::kStuck);
+    else if ((item == "stuck" || item == "reset") && real_sensors) {
+      return cli_error(2, "windhover-wcet: --episodes " + item + ": acts on the snapshot frames, which --sensors " +
+                              std::string(sitl::name(o.scenario.sensors.profile)) + " does not send (plain only)");
+    } else if (item == "stuck") o.cycle.push_back(Episode::kStuck);
     else if (item == "reset") o.cycle.push_back(Episode::kReset);
     else {
       // A refused value, like every flag's check (docs/cli.md).

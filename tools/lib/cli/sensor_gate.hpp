@@ -4,10 +4,10 @@
 // lockstep flights (LockstepFlight: windhover-sim, -campaign; and windhover-pil, whose plant is
 // the same PlantNode and whose image takes FlightConfig::nav) send the sensors as DroneCAN
 // messages and fly the controller on nav::Ekf, and windhover-replay replays their traces (the
-// header's sensors=PROFILE). The other programs still need the perfect-state snapshot: the
-// two-process drivers (windhover-fc, -plant) step on its frames and filter its IDs, the fault
-// campaign's freeze and sensor-bias act on the snapshot's frames, and windhover-wcet was not
-// checked with it. They refuse any profile but
+// header's sensors=PROFILE), and windhover-wcet records its stream from such flights. The other
+// programs still need the perfect-state snapshot: the two-process drivers (windhover-fc, -plant)
+// step on its frames and filter its IDs, and the fault campaign's freeze and sensor-bias act on
+// the snapshot's frames. They refuse any profile but
 // `ideal` rather than fly something else while claiming real sensors.
 #pragma once
 
@@ -23,7 +23,7 @@ inline constexpr bool kOnboardEstimatorWired = true;
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
   kLockstep,  ///< lockstep with the plant's PlantNode (in process, or the image in PIL): real sensors fly
-  kOther,     ///< two processes, the timing runs, the fault campaign: ideal only
+  kOther,     ///< two processes, the fault campaign: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
@@ -34,8 +34,8 @@ inline std::string sensor_profile_refusal(sitl::SensorProfile p,
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
            "\" is refused by this program: real sensors fly only in windhover-sim, "
-           "windhover-campaign and windhover-pil, and replay in windhover-replay (the two-process "
-           "drivers, the timing runs and the fault campaign still need the snapshot frames, "
+           "windhover-campaign, windhover-pil and windhover-wcet, and replay in windhover-replay "
+           "(the two-process drivers and the fault campaign still need the snapshot frames, "
            "docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +

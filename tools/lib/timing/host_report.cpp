@@ -52,8 +52,9 @@ nlohmann::json host_timing_json(const CostTable& table) {
 void print_host_timing(std::FILE* out, const CostTable& table, const Stream& stream, bool cold,
                        const std::vector<std::string>& realtime_lines, const std::string& pacer) {
   const Summary all = summarize(table.tick);
-  std::fprintf(out, "windhover-wcet --target host: %llu ticks of %zu episodes%s\n",
-              static_cast<unsigned long long>(all.n), stream.episodes.size(), cold ? " (cold cache)" : "");
+  std::fprintf(out, "windhover-wcet --target host: %llu ticks of %zu episodes (sensors %s)%s\n",
+              static_cast<unsigned long long>(all.n), stream.episodes.size(),
+              std::string(sitl::name(stream.sensors)).c_str(), cold ? " (cold cache)" : "");
   for (const std::string& line : realtime_lines) std::fprintf(out, "  %s\n", line.c_str());
   std::fprintf(out, "  %s\n", pacer.c_str());
   std::fprintf(out, "replay: every rotor command equals the recording's\n");
@@ -108,9 +109,11 @@ void print_host_timing_json(std::FILE* out, const CostTable& table) {
   std::fprintf(out, "%s\n", host_timing_json(table).dump().c_str());
 }
 
-void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& lat) {
+void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& lat,
+                       std::string_view sensors) {
   nlohmann::json j;
   j["target"] = "cortex-m7";
+  j["sensors"] = std::string(sensors);
   j["ticks"] = all.n;
   j["median_instructions"] = all.median;
   j["max_instructions"] = all.max;

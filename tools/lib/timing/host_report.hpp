@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tools/lib/timing/host_timing.hpp"
@@ -18,8 +19,10 @@ nlohmann::json host_timing_json(const CostTable& table);
 /// host_timing_json on one line of out (windhover-wcet --json).
 void print_host_timing_json(std::FILE* out, const CostTable& table);
 /// windhover-wcet --target cortex-m7 --json: the image's instruction counts (table) as one JSON
-/// object on one line of out; all: every tick's total, latency: up to the rotor command.
-void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& latency);
+/// object on one line of out; all: every tick's total, latency: up to the rotor command;
+/// sensors: the stream's sensor profile (ideal, mocap, gnss).
+void print_target_json(std::FILE* out, const CostTable& table, const Summary& all, const Summary& latency,
+                       std::string_view sensors);
 
 /// The text report: ticks, the real-time set-up lines, the pacer, the tick, latency, stage
 /// and phase tables and the histogram.

@@ -150,7 +150,14 @@ bool after_command(hal::Stage s) noexcept {
     case hal::Stage::kDistYLearn:
     case hal::Stage::kTrainAccumulate:
     case hal::Stage::kTrainSolve:
-    case hal::Stage::kTrainTrial: return true;
+    case hal::Stage::kTrainTrial:
+    // The EKF's horizon, fusion and output replay (Ekf::update, after the command).
+    case hal::Stage::kNavPredict:
+    case hal::Stage::kNavFuseGnss:
+    case hal::Stage::kNavFuseMocap:
+    case hal::Stage::kNavFuseBaro:
+    case hal::Stage::kNavFuseMag:
+    case hal::Stage::kNavOutput: return true;
     default: return false;
   }
 }

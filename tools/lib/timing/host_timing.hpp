@@ -68,7 +68,8 @@ struct Summary {
 };
 Summary summarize(std::vector<double> v);
 
-/// Whether a stage runs after the rotor command (the learning and offline training stages).
+/// Whether a stage runs after the rotor command (the learning and offline training stages, the
+/// EKF's update).
 [[nodiscard]] bool after_command(hal::Stage s) noexcept;
 
 /// Per tick and per stage costs (microseconds on the host, instructions on the target), the

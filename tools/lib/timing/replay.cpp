@@ -11,9 +11,11 @@ namespace {
 
 class ReplayPort final : public hal::CanPort {
  public:
-  void load(const hal::CanFrame* f, std::size_t n) noexcept {
+  /// The tick's frames, received at now_us (the recording's clock: the tick in its episode).
+  void load(const hal::CanFrame* f, std::size_t n, std::uint64_t now_us) noexcept {
     next_ = f;
     end_ = f + n;
+    now_us_ = now_us;
     digest_ = 0;
   }
   hal::SendStatus send(const hal::CanFrame& f) noexcept override {
@@ -27,6 +29,7 @@ class ReplayPort final : public hal::CanPort {
   bool receive(hal::ReceivedFrame& out) noexcept override {
     if (next_ == end_) return false;
     out.frame = *next_++;
+    out.timestamp_us = now_us_;
     return true;
   }
   [[nodiscard]] std::uint32_t digest() const noexcept { return digest_; }
@@ -34,6 +37,7 @@ class ReplayPort final : public hal::CanPort {
  private:
   const hal::CanFrame* next_ = nullptr;
   const hal::CanFrame* end_ = nullptr;
+  std::uint64_t now_us_ = 0;
   std::uint32_t digest_ = 0;
 };
 
@@ -156,6 +160,7 @@ std::uint64_t replay(const StreamConfig& cfg, const Stream& s, hal::StageProbe* 
   std::size_t episode = 0;
   std::uint64_t mismatches = 0;
   int max_trials = 4;
+  std::uint64_t episode_tick = 0;
   const std::uint64_t n = s.ticks.size();
   for (std::uint64_t k = 0; k < n && k <= opt.last_tick; ++k) {
     const StreamTick& t = s.ticks[k];
@@ -164,10 +169,11 @@ std::uint64_t replay(const StreamConfig& cfg, const Stream& s, hal::StageProbe* 
       const app::FlightConfig fcfg = episode_config(cfg, s, episode++);
       max_trials = fcfg.estimators.lm.max_trials;
       fc = std::make_unique<app::FlightTask>(fcfg, port);
+      episode_tick = 0;
     }
     const bool timed = k >= opt.first_tick;
     fc->set_stage_probe(timed ? probe : nullptr);
-    port.load(s.frames.data() + t.first, t.count);
+    port.load(s.frames.data() + t.first, t.count, 10'000u * episode_tick++);
     const Snap before = snap(*fc);
     if (timed && opt.before_step) opt.before_step();
     fc->step();

@@ -15,6 +15,8 @@
 #include "firmware/trajectory/trajectory.hpp"
 #include "sitl/esc.hpp"
 #include "sitl/plant_node.hpp"
+#include "sitl/sensor_node.hpp"
+#include "tools/lib/pil/pil_flight.hpp"
 
 namespace windhover::tools::wcet {
 
@@ -37,6 +39,17 @@ class CollectPort final : public hal::CanPort {
   std::deque<hal::CanFrame> inbox;
   std::vector<hal::CanFrame> sent;
   std::uint64_t now_us = 0;
+};
+
+/// Captures what the plant's sensor node sends in one tick (the sensor profiles' messages).
+class CapturePort final : public hal::CanPort {
+ public:
+  hal::SendStatus send(const hal::CanFrame& f) noexcept override {
+    frames.push_back(f);
+    return hal::SendStatus::kOk;
+  }
+  bool receive(hal::ReceivedFrame&) noexcept override { return false; }
+  std::vector<hal::CanFrame> frames;
 };
 
 Scenario episode_scenario(const StreamConfig& cfg, std::uint64_t seed) {
@@ -78,6 +91,7 @@ Stream record_stream(const StreamConfig& cfg) {
   s.trajectory = cfg.scenario.trajectory.kind;
   s.estimator = cfg.scenario.estimator;
   s.schedule = cfg.schedule;
+  s.sensors = cfg.scenario.sensors.profile;
   const double period_s = control::kTs_s;
   for (std::size_t e = 0; s.ticks.size() < cfg.min_ticks; ++e) {
     const Episode kind = cfg.cycle.empty() ? Episode::kPlain : cfg.cycle[e % cfg.cycle.size()];
@@ -92,6 +106,13 @@ Stream record_stream(const StreamConfig& cfg) {
     app::FlightConfig fcfg = flight_config(sc);
     cfg.schedule.apply(fcfg.estimators);
     auto fc = std::make_unique<app::FlightTask>(fcfg, *port);
+    // A sensor profile (mocap, gnss): the plant's sensor models on the bus as a real flight
+    // sends them (sitl/sensor_node.hpp, as PlantNode::publish), the flight task on its EKF.
+    const bool real_sensors = plant.sensors().active();
+    sitl::SensorBusConfig bus;
+    bus.period_s = plant.config().period_s;
+    sitl::SensorPublisher publisher(bus);
+    CapturePort published;
     can::AliveCounter sensor_counter{};
     can::AliveCounter truth_counter{};
     bool alternating = false;
@@ -136,11 +157,18 @@ Stream record_stream(const StreamConfig& cfg) {
         }
       }
       const bool drop = cfg.drop_every != 0 && k != 0 && k % cfg.drop_every == 0;
-      std::array<hal::CanFrame, can::kSensorFrameCount> sf;
-      (void)can::encode_sensor_frames(smp, sensor_counter, sf);
-      sensor_counter.advance();
-      if (!drop) {
-        for (const hal::CanFrame& f : sf) s.frames.push_back(f);
+      if (real_sensors) {
+        // Every message of the tick lost together (its RawIMU interval among them).
+        published.frames.clear();
+        publisher.publish(plant.sensors().output(), published);
+        if (!drop) s.frames.insert(s.frames.end(), published.frames.begin(), published.frames.end());
+      } else {
+        std::array<hal::CanFrame, can::kSensorFrameCount> sf;
+        (void)can::encode_sensor_frames(smp, sensor_counter, sf);
+        sensor_counter.advance();
+        if (!drop) {
+          for (const hal::CanFrame& f : sf) s.frames.push_back(f);
+        }
       }
       const sitl::PlantTruth truth = plant.truth();
       std::array<hal::CanFrame, can::kTruthFrameCount> tf;
@@ -166,6 +194,10 @@ Stream record_stream(const StreamConfig& cfg) {
       plant.set_rotor_speeds(escs.output(now_us));
       plant.step_period();
     }
+  }
+  if (!s.episode_seeds.empty()) {
+    s.config_line = "windhover-wcet-image";
+    for (const std::string& t : image_args(episode_config(cfg, s, 0))) s.config_line += ' ' + t;
   }
   return s;
 }
@@ -196,7 +228,11 @@ bool write_stream_file(const Stream& s, const std::string& path, std::string& er
     u32(static_cast<std::uint32_t>(v));
   }
   u32(static_cast<std::uint32_t>(s.schedule.batch.tick_budget));  // WorkCosts: the defaults on both sides
+  std::string tokens = s.config_line;
+  while (tokens.size() % 4 != 0) tokens += ' ';
+  u32(static_cast<std::uint32_t>(tokens.size()));
   for (std::uint64_t seed : s.episode_seeds) u32(static_cast<std::uint32_t>(seed));
+  std::fwrite(tokens.data(), 1, tokens.size(), f);
   for (std::size_t k = 0; k < s.ticks.size(); ++k) {
     const StreamTick& t = s.ticks[k];
     u32((t.episode_start ? wx::kEpisodeStart : 0u) | t.count);

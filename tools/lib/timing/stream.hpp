@@ -15,6 +15,10 @@
 //           after every offline training the divergence guard resets it (fallback to nominal,
 //           collecting, a new offline training while the other networks learn online).
 // A snapshot is dropped every drop_every ticks (the flight task holds its estimates).
+// On a sensor profile (mocap, gnss) the frames are the plant's sensor messages (RawIMU, Fix2,
+// StaticPressure, MagneticFieldStrength2, the mocap frames; sitl/sensor_node.hpp) and the flight
+// task flies on its EKF; every message of a dropped tick is lost. stuck and reset act on the
+// snapshot frames, so a sensor profile has plain episodes only (windhover-wcet refuses the others).
 #pragma once
 
 #include <cstdint>
@@ -23,6 +27,7 @@
 #include <vector>
 
 #include "hal/can_frame.hpp"
+#include "sitl/sensors/sensor_params.hpp"
 #include "tools/lib/scenario/scenario.hpp"
 
 namespace windhover::tools::wcet {
@@ -72,6 +77,11 @@ struct Stream {
   /// RawCommand bytes, 0 without one): a replay must reproduce them exactly.
   std::vector<std::uint32_t> command_digest;
   WorkSchedule schedule{};
+  sitl::SensorProfile sensors = sitl::SensorProfile::kIdeal;  ///< what the frames carry
+  /// The flight configuration as a command line of image_config.hpp's tokens, the program name
+  /// first (windhover-pil's image_args of the first episode): the image builds its flight tasks
+  /// from it, NavConfig included, and takes each episode's seed from the seeds.
+  std::string config_line;
 };
 
 /// The flight configuration of episode i (what the recording and every replay construct).
@@ -82,11 +92,11 @@ Stream record_stream(const StreamConfig& cfg);
 /// FNV-1a of a frame's id and bytes (the command digest).
 std::uint32_t frame_digest(const hal::CanFrame& f) noexcept;
 
-/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 3,
+/// Binary stream file for the Cortex-M7 image (little-endian u32 words): "WHST", version 4,
 /// trajectory, estimator mode, ticks, frames, episodes, the work schedule (batch units per
 /// tick, accumulate rows, trial rows, factor multiply-adds, online trials per tick, packing
-/// tick budget), each
-/// episode's seed; then per tick
+/// tick budget), the length of the configuration line, each episode's seed, the line
+/// (padded with spaces to whole words); then per tick
 /// (count | episode_start << 16), the recorded command digest, and count frames of 16 bytes
 /// (id | extended << 31, len, 8 data bytes).
 bool write_stream_file(const Stream& s, const std::string& path, std::string& error);

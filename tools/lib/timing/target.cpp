@@ -201,12 +201,13 @@ int run_target(const StreamConfig& cfg, const Stream& stream, const TargetOption
     exit_code = 1;
   }
   if (json) {
-    print_target_json(stdout, table, all, lat);
+    print_target_json(stdout, table, all, lat, sitl::name(stream.sensors));
     return exit_code;
   }
-  std::printf("windhover-wcet --target cortex-m7: %llu ticks of %zu episodes through %s in QEMU "
+  std::printf("windhover-wcet --target cortex-m7: %llu ticks of %zu episodes (sensors %s) through %s in QEMU "
               "(mps2-an500, -icount shift=7,sleep=off)\n",
-              static_cast<unsigned long long>(all.n), stream.episodes.size(), image.c_str());
+              static_cast<unsigned long long>(all.n), stream.episodes.size(),
+              std::string(sitl::name(stream.sensors)).c_str(), image.c_str());
   std::printf("counter check: %u FPGAIO ticks for %u instructions (x 5/16 exact); the probe costs %.0f "
               "instructions per tick with every stage entered\n",
               cal_ticks, kCalibrationInstructions, probe_instr);
