@@ -218,7 +218,8 @@ extern "C" int app_main() {
     if (windhover::board::apply_command_line(line, base, bad) != windhover::board::ConfigStatus::kOk) {
       sh::write("windhover-wcet-image: bad configuration token '");
       sh::write(bad);
-      return fail("'");
+      sh::write("'\n");
+      return 2;
     }
   }
   p += config_bytes;

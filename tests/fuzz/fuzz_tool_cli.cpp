@@ -149,6 +149,11 @@ wt::CliParse wcet(const Argv& a) {
   if (p.run) {
     check_scenario(o.scenario);
     FUZZ_CHECK(!o.cycle.empty());
+    // A sensor profile's stream has plain episodes only (stream.hpp).
+    for (const windhover::tools::wcet::Episode e : o.cycle) {
+      FUZZ_CHECK(o.scenario.sensors.profile == windhover::sitl::SensorProfile::kIdeal ||
+                 e == windhover::tools::wcet::Episode::kPlain);
+    }
     FUZZ_CHECK(o.ticks <= 10'000'000);
     FUZZ_CHECK(o.rt_priority >= 0 && o.rt_priority <= 99);
   }

@@ -49,11 +49,12 @@ foreach(case IN ITEMS "sine;sine" "step;step")
 endforeach()
 # The same contract on real sensors (issue 22): a neuro gnss flight with the payload step,
 # long enough for the three networks to train and go online and for the EKF to fuse GNSS fixes,
-# barometer and magnetometer all through it (15 s: 1 500 RawIMU intervals), recorded now and
-# replayed through the image (its EKF in the flight task): every RawCommand equal, bit for bit.
+# barometer and magnetometer all through it (15 s), recorded now and replayed through the image
+# (its EKF in the flight task): every RawCommand equal, bit for bit (1 499: tick 0 has no IMU
+# interval yet, so no command).
 add_test(NAME pil.replay_image_gnss_neuro_payload_step
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_long_replay.py $<TARGET_FILE:windhover-sim>
-          $<TARGET_FILE:windhover-replay> 1500
+          $<TARGET_FILE:windhover-replay> 1499
           --sensors gnss --estimator neuro --payload step --wind none --duration 15)
 set_tests_properties(pil.replay_image_gnss_neuro_payload_step PROPERTIES
-  LABELS "pil;replay;slow" TIMEOUT 1200)
+  LABELS "pil;replay;slow" TIMEOUT 1200 COST 300)

@@ -141,6 +141,35 @@ TEST(ToolOptions, WcetEpisodesAndBudget) {
   }
 }
 
+// A sensor profile's stream is plain episodes (stuck and reset act on the snapshot frames):
+// the default cycle becomes plain, and asking for the others is refused with the reason.
+TEST(ToolOptions, WcetSensorProfilesTakePlainEpisodesOnly) {
+  {
+    const Argv a("windhover-wcet", {"--sensors", "gnss"});
+    windhover::tools::wcet::WcetOptions o;
+    const wt::CliParse p = windhover::tools::wcet::parse_wcet_options(a.argc(), a.ptrs.data(), o);
+    ASSERT_TRUE(p.run) << p.err;
+    EXPECT_EQ(o.scenario.sensors.profile, windhover::sitl::SensorProfile::kGnss);
+    ASSERT_EQ(o.cycle.size(), 1u);
+    EXPECT_EQ(o.cycle[0], windhover::tools::wcet::Episode::kPlain);
+  }
+  {
+    const Argv a("windhover-wcet", {"--sensors", "mocap", "--episodes", "plain,stuck"});
+    windhover::tools::wcet::WcetOptions o;
+    const wt::CliParse p = windhover::tools::wcet::parse_wcet_options(a.argc(), a.ptrs.data(), o);
+    EXPECT_FALSE(p.run);
+    EXPECT_EQ(p.exit_code, 2);
+    EXPECT_EQ(p.err, "windhover-wcet: --episodes stuck: acts on the snapshot frames, which --sensors mocap "
+                     "does not send (plain only)\n");
+  }
+  {
+    const Argv a("windhover-wcet", {});
+    windhover::tools::wcet::WcetOptions o;
+    ASSERT_TRUE(windhover::tools::wcet::parse_wcet_options(a.argc(), a.ptrs.data(), o).run);
+    EXPECT_EQ(o.cycle.size(), 3u);  // ideal: plain, stuck, reset as before
+  }
+}
+
 TEST(ToolOptions, QformatRefusesCheckWithUpdateAndEmptyFiles) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"--check", "a", "--update", "b"}, std::vector<std::string>{"--check", ""}}) {

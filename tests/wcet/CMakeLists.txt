@@ -3,6 +3,12 @@
 set(WCET_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_wcet.sh)
 add_test(NAME wcet.host_json COMMAND ${WCET_CHECK} host-json $<TARGET_FILE:windhover-wcet>)
 set_tests_properties(wcet.host_json PROPERTIES LABELS "wcet" TIMEOUT 300)
+# A sensor profile's stream (the plant's sensor messages, the flight task on its EKF) replays on
+# the host with every rotor command as recorded, the EKF's stages timed.
+foreach(profile mocap gnss)
+  add_test(NAME wcet.host_sensors_${profile} COMMAND ${WCET_CHECK} host-sensors $<TARGET_FILE:windhover-wcet> ${profile})
+  set_tests_properties(wcet.host_sensors_${profile} PROPERTIES LABELS "wcet" TIMEOUT 300)
+endforeach()
 
 # On the Cortex-M7 image in QEMU: two runs give identical instruction counts, and every phase of
 # every tick stays within the configuration's budget [instructions per tick]: the measured worst

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # windhover-wcet checks (CTest):
 #   check_wcet.sh host-json WCET                  the host JSON has exactly the issue's keys
+#   check_wcet.sh host-sensors WCET PROFILE       a sensor profile's stream replays on the host
 #   check_wcet.sh repeatable WCET IMAGE           two cortex-m7 runs give identical counts
 #   check_wcet.sh budget WCET IMAGE ESTIMATOR N [FLAGS...]   every phase of every tick within N
 #                                                 instructions (FLAGS: more windhover-wcet flags)
@@ -29,6 +30,21 @@ lat = j["command_latency"]
 assert j["max_us"] >= lat["max_us"] >= lat["median_us"] > 0, lat
 print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_phase"])
 ' ;;
+  host-sensors)
+    # The host's replay of a sensor profile's stream: every rotor command equal to the
+    # recording's (the tool exits 1 otherwise), the EKF's stages timed.
+    profile="$3"
+    "$wcet" --sensors "$profile" --ticks 1500 --rt-priority 0 --cpu -1 --json | python3 -c '
+import json, sys
+j = json.load(sys.stdin)
+# The sensors of the profile (sitl/sensors/sensor_params.hpp): mocap alone, or GNSS, baro and mag.
+fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag"), "mocap": ("nav_fuse_mocap",)}[sys.argv[1]]
+for name in ("nav_predict_output", "nav_predict", "nav_output") + fused:
+    s = j["stages"][name]
+    assert s["ticks"] > 0 and s["max_us"] >= s["median_us"] > 0, (name, s)
+assert j["stages"]["nav_predict"]["ticks"] >= 0.95 * j["ticks"]
+print("host", sys.argv[1], "ok:", j["ticks"], "ticks, command latency max", j["command_latency"]["max_us"], "us")
+' "$profile" ;;
   repeatable)
     image="$3"
     a="$("$wcet" --target cortex-m7 --image "$image" --json)"
@@ -94,13 +110,15 @@ for name in sorted(s for s in st if s.startswith("nav_")):
     print(f"  {name}: {st[name]['ticks']} ticks, median {st[name]['median_instructions']:.0f}, "
           f"max {st[name]['max_instructions']:.0f}")
 assert j["sensors"] == profile, j["sensors"]
-aiding = {"gnss": "nav_fuse_gnss", "mocap": "nav_fuse_mocap"}[profile]
-for stage in ("nav_predict_output", "nav_predict", "nav_output", "nav_fuse_baro", "nav_fuse_mag", aiding,
-              "train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
+# The profile's sensors (sitl/sensors/sensor_params.hpp): mocap alone, or GNSS, baro and mag.
+fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag"), "mocap": ("nav_fuse_mocap",)}[profile]
+aiding = fused[0]
+for stage in ("nav_predict_output", "nav_predict", "nav_output") + fused + ("train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
     assert st[stage]["ticks"] > 0, f"{stage} never ran: the bound would not cover it"
 # The EKF runs every period and fuses its position aiding all through the stream (GNSS at
 # 5-10 Hz: a fix at least every 0.4 s on average), not just at its start.
-assert st["nav_predict"]["ticks"] >= 0.99 * j["ticks"], st["nav_predict"]["ticks"]
+# (but the first 12 ticks of an episode, before the delayed horizon fills, and the lost ticks)
+assert st["nav_predict"]["ticks"] >= 0.95 * j["ticks"], st["nav_predict"]["ticks"]
 assert st[aiding]["ticks"] >= j["ticks"] / 40, st[aiding]["ticks"]
 for phase in ("collecting", "offline_training_accumulate", "offline_training_solve", "online",
               "snapshot_missed_held"):
