@@ -21,10 +21,11 @@ namespace windhover::hal {
 /// encode covers the rotor command quantisation, the CAN encode, the send and NodeStatus.
 /// On real sensors (issue 22) the onboard EKF adds its own: nav_predict_output (before the
 /// command: the output predictor's step for the new IMU interval and the queueing of the aiding
-/// samples, NavInput::take) and, after the command (Ekf::update), nav_predict (the delayed
-/// horizon's step with the covariance propagation), nav_fuse_gnss / _mocap / _baro / _mag (one
-/// entry per sample fused on the horizon) and nav_output (the covariance hygiene and the
-/// output's replay from the horizon to the present).
+/// samples, NavInput::take) and, after the command, nav_aiding_decode (the reassembly and
+/// decoding of the tick's GNSS, barometer and magnetometer messages, NavInput::update), then in
+/// Ekf::update nav_predict (the delayed horizon's step with the covariance propagation),
+/// nav_fuse_gnss / _mocap / _baro / _mag (one entry per sample fused on the horizon) and
+/// nav_output (the covariance hygiene and the output's replay from the horizon to the present).
 enum class Stage : std::uint8_t {
   kDecode,
   kMassForward,
@@ -41,6 +42,7 @@ enum class Stage : std::uint8_t {
   kMixer,
   kEncode,
   kNavPredictOutput,
+  kNavAidingDecode,
   kNavPredict,
   kNavFuseGnss,
   kNavFuseMocap,
@@ -48,14 +50,14 @@ enum class Stage : std::uint8_t {
   kNavFuseMag,
   kNavOutput,
 };
-inline constexpr std::size_t kStageCount = 21;
+inline constexpr std::size_t kStageCount = 22;
 
 inline constexpr std::array<std::string_view, kStageCount> kStageNames = {
     "decode",       "mass_forward",     "dist_x_forward", "dist_y_forward", "mass_learn",
     "dist_x_learn", "dist_y_learn",     "train_accumulate", "train_solve",  "train_trial",
     "position_law", "attitude",         "mixer",          "encode",         "nav_predict_output",
-    "nav_predict",  "nav_fuse_gnss",    "nav_fuse_mocap", "nav_fuse_baro",  "nav_fuse_mag",
-    "nav_output"};
+    "nav_aiding_decode", "nav_predict", "nav_fuse_gnss", "nav_fuse_mocap", "nav_fuse_baro",
+    "nav_fuse_mag", "nav_output"};
 
 [[nodiscard]] constexpr std::string_view name(Stage s) noexcept {
   return kStageNames[static_cast<std::size_t>(s)];

@@ -16,6 +16,18 @@ constexpr std::uint32_t kTickMask = can::kTickModulus - 1u;
 
 bool finite(Real x) noexcept { return math::detail::is_finite(x); }
 
+/// A frame of a GNSS, barometer or magnetometer message from a node (not anonymous, not a
+/// service): its samples are fused only on the delayed horizon, after the command, so its
+/// reassembly and decoding wait until then (NavInput::update).
+bool aiding_message_frame(const hal::CanFrame& f) noexcept {
+  constexpr std::uint32_t kServiceBit = 0x80u;  // DroneCAN's frame ID layout (transfer.cpp)
+  if (!f.extended || f.remote || f.error || f.len < 1 || f.len > 8) return false;
+  if ((f.id & kServiceBit) != 0 || (f.id & 0x7Fu) == 0) return false;
+  const auto type_id = static_cast<std::uint16_t>((f.id >> 8) & 0xFFFFu);
+  return type_id == dc::kFix2Type.id || type_id == dc::kStaticPressureType.id ||
+         type_id == dc::kMagneticFieldStrength2Type.id;
+}
+
 nav::Quat axis_quat(int axis, Real angle_rad) noexcept {
   nav::Quat q{math::cos(Real(0.5) * angle_rad), Real(0), Real(0), Real(0)};
   q[static_cast<std::size_t>(axis) + 1u] = math::sin(Real(0.5) * angle_rad);
@@ -88,6 +100,10 @@ NavInput::NavInput(const NavConfig& config) noexcept : cfg_(config) {
 bool NavInput::on_frame(const hal::ReceivedFrame& rf) noexcept {
   if (!cfg_.enabled) return false;
   if (rf.frame.extended) {
+    if (aiding_message_frame(rf.frame)) {
+      if (!aiding_frames_.push(rf)) ++cnt_.dropped_samples;
+      return true;
+    }
     const dc::RxOutcome o = rx_.push(rf);
     if (o == dc::RxOutcome::kNotWanted || o == dc::RxOutcome::kNotDroneCan ||
         o == dc::RxOutcome::kServiceFrame || o == dc::RxOutcome::kAnonymous) {
@@ -100,6 +116,10 @@ bool NavInput::on_frame(const hal::ReceivedFrame& rf) noexcept {
   can::MocapFrameSample m;
   if (mocap_rx_.take(m)) on_mocap(m);
   return true;
+}
+
+void NavInput::on_message_frame(const hal::ReceivedFrame& rf) noexcept {
+  if (rx_.push(rf) == dc::RxOutcome::kTransferComplete) on_transfer(rx_.transfer());
 }
 
 void NavInput::on_transfer(const dc::RxTransfer& t) noexcept {
@@ -234,7 +254,20 @@ bool NavInput::take(can::SensorSample& out) noexcept {
 }
 
 void NavInput::update() noexcept {
-  if (initialised_) ekf_.update();
+  // The tick's aiding messages, now that the command is out. Queued before the EKF's update, as
+  // take() would have queued them: the same samples at the same times of validity, the same
+  // now and horizon, so the same fusion, bit for bit (an immediate refusal, counted in the
+  // health flags, shows one tick later).
+  if (!aiding_frames_.empty()) hal::enter_stage(probe_, hal::Stage::kNavAidingDecode);
+  for (; !aiding_frames_.empty(); aiding_frames_.pop()) on_message_frame(aiding_frames_.front());
+  if (!initialised_) {
+    gnss_.clear();
+    baro_.clear();
+    mag_.clear();
+    return;
+  }
+  fuse_buffered();
+  ekf_.update();
 }
 
 can::SensorSample NavInput::sample_of(const nav::NavState& s) const noexcept {

@@ -14,10 +14,13 @@
 //   accel    R_mid f + g, the period's mean specific force f (bias removed) rotated with the
 //            attitude at the middle of the interval: the snapshot's mean acceleration over the period
 //
-// Per tick: on_frame() for every received frame (transfers reassembled, samples buffered);
+// Per tick: on_frame() for every received frame (RawIMU and mocap transfers reassembled, samples
+// buffered; the frames of Fix2, StaticPressure and MagneticFieldStrength2 kept as they are);
 // take() before the command: the cheap Ekf::predict_output for each new IMU interval, then the
 // buffered samples handed to the EKF at their times of validity, and the state as a sample;
-// update() after the command: the EKF's horizon, fusion and covariance. No heap, fixed sizes.
+// update() after the command: the kept frames reassembled and their samples handed to the EKF
+// (they are fused on the delayed horizon, never before the command: docs/timing.md, "The EKF's
+// stages"), then the EKF's horizon, fusion and covariance. No heap, fixed sizes.
 #pragma once
 
 #include <array>
@@ -73,11 +76,16 @@ class NavInput {
   /// on this tick (no IMU interval yet, no new interval, or the EKF unhealthy), which the tick
   /// guard treats as missing data (its hold and motor stop).
   bool take(can::SensorSample& out) noexcept;
-  /// After the command: the EKF's delayed horizon, fusion and covariance (Ekf::update).
+  /// After the command: the tick's GNSS, barometer and magnetometer messages reassembled and
+  /// queued at their times of validity, then the EKF's delayed horizon, fusion and covariance
+  /// (Ekf::update).
   void update() noexcept;
-  /// Timing hook: the EKF's stages after the command (Ekf::set_stage_probe); the flight task
-  /// enters nav_predict_output around take().
-  void set_stage_probe(hal::StageProbe* probe) noexcept { ekf_.set_stage_probe(probe); }
+  /// Timing hook: nav_aiding_decode and the EKF's stages after the command
+  /// (Ekf::set_stage_probe); the flight task enters nav_predict_output around take().
+  void set_stage_probe(hal::StageProbe* probe) noexcept {
+    probe_ = probe;
+    ekf_.set_stage_probe(probe);
+  }
 
   [[nodiscard]] const nav::Ekf& ekf() const noexcept { return ekf_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
@@ -87,6 +95,9 @@ class NavInput {
 
  private:
   static constexpr std::size_t kBuffer = 4;  ///< samples of one kind between two ticks
+  /// Aiding messages' frames of one tick (the image's SLCAN ring delivers at most 32 a tick).
+  static constexpr std::size_t kAidingFrames = 32;
+  void on_message_frame(const hal::ReceivedFrame& rf) noexcept;
   void on_transfer(const can::dronecan::RxTransfer& t) noexcept;
   void on_mocap(const can::MocapFrameSample& m) noexcept;
   bool start(const nav::ImuDelta& first) noexcept;
@@ -106,9 +117,11 @@ class NavInput {
   nav::FixedQueue<nav::ImuDelta, kBuffer> imu_{};
   nav::FixedQueue<nav::GnssSample, kBuffer> gnss_{};
   nav::FixedQueue<nav::MocapSample, kBuffer> mocap_{};
+  nav::FixedQueue<hal::ReceivedFrame, kAidingFrames> aiding_frames_{};  ///< reassembled in update()
   nav::FixedQueue<Real, kBuffer> baro_{};        ///< heights, valid at the tick they came in
   nav::FixedQueue<nav::Vec3, kBuffer> mag_{};    ///< fields, valid at the tick they came in
   NavInputCounters cnt_{};
+  hal::StageProbe* probe_ = nullptr;
 };
 
 }  // namespace windhover::app

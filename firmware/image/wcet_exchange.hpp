@@ -62,11 +62,11 @@ struct TickRecord {
   std::uint8_t reset[3];                      ///< 1: the estimator reset in the tick
   std::uint8_t snapshot;                      ///< 1: the tick had a fresh snapshot
   std::uint8_t neuro;                         ///< 1: neuro mode
-  std::uint8_t reserved[(4 - (hal::kStageCount + 14) % 4) % 4];  ///< 0: the digest word aligned
+  std::uint8_t reserved[4 - (hal::kStageCount + 14) % 4];  ///< 0: the digest word aligned
   std::uint32_t digest;                       ///< digest of the commands the tick sent
 };
 static_assert(sizeof(TickRecord) == 4 + 4 * hal::kStageCount + hal::kStageCount + 12 + 2 +
-                                        (4 - (hal::kStageCount + 14) % 4) % 4 + 4,
+                                        (4 - (hal::kStageCount + 14) % 4) + 4,
               "no padding: the host reads the fields at their offsets");
 inline constexpr std::size_t kRecordBytes = sizeof(TickRecord);
 

@@ -38,7 +38,7 @@ print("host JSON ok:", j["ticks"], "ticks, worst", j["max_us"], "us:", j["worst_
 import json, sys
 j = json.load(sys.stdin)
 # The sensors of the profile (sitl/sensors/sensor_params.hpp): mocap alone, or GNSS, baro and mag.
-fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag"), "mocap": ("nav_fuse_mocap",)}[sys.argv[1]]
+fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag", "nav_aiding_decode"), "mocap": ("nav_fuse_mocap",)}[sys.argv[1]]
 for name in ("nav_predict_output", "nav_predict", "nav_output") + fused:
     s = j["stages"][name]
     assert s["ticks"] > 0 and s["max_us"] >= s["median_us"] > 0, (name, s)
@@ -111,7 +111,7 @@ for name in sorted(s for s in st if s.startswith("nav_")):
           f"max {st[name]['max_instructions']:.0f}")
 assert j["sensors"] == profile, j["sensors"]
 # The profile's sensors (sitl/sensors/sensor_params.hpp): mocap alone, or GNSS, baro and mag.
-fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag"), "mocap": ("nav_fuse_mocap",)}[profile]
+fused = {"gnss": ("nav_fuse_gnss", "nav_fuse_baro", "nav_fuse_mag", "nav_aiding_decode"), "mocap": ("nav_fuse_mocap",)}[profile]
 aiding = fused[0]
 for stage in ("nav_predict_output", "nav_predict", "nav_output") + fused + ("train_accumulate", "train_solve", "train_trial", "mass_learn", "dist_x_learn", "dist_y_learn"):
     assert st[stage]["ticks"] > 0, f"{stage} never ran: the bound would not cover it"

@@ -151,7 +151,9 @@ bool after_command(hal::Stage s) noexcept {
     case hal::Stage::kTrainAccumulate:
     case hal::Stage::kTrainSolve:
     case hal::Stage::kTrainTrial:
-    // The EKF's horizon, fusion and output replay (Ekf::update, after the command).
+    // The aiding messages and the EKF's horizon, fusion and output replay (NavInput::update,
+    // after the command).
+    case hal::Stage::kNavAidingDecode:
     case hal::Stage::kNavPredict:
     case hal::Stage::kNavFuseGnss:
     case hal::Stage::kNavFuseMocap:
