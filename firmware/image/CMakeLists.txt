@@ -47,8 +47,9 @@ add_custom_command(TARGET windhover-fw POST_BUILD
           --indirect "FlightTask|EstimatorBank|app_main=_ZN9windhover3hal9SlcanPort(4send|7receive)E"
           --indirect "SlcanPort|app_main=_ZN9windhover5board4Uart(9read_byte|5write)E"
           --indirect "board_start=-"
-          # The EKF's only indirect call is its stage probe's (timing builds), never set here.
-          --indirect "nav3Ekf=-"
+          # The navigation's only indirect calls are its stage probe's (timing builds), never
+          # set here.
+          --indirect "nav3Ekf|app8NavInput=-"
           --out ${PROJECT_BINARY_DIR}/image-report.json
   VERBATIM)
 
