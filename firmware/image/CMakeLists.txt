@@ -47,6 +47,9 @@ add_custom_command(TARGET windhover-fw POST_BUILD
           --indirect "FlightTask|EstimatorBank|app_main=_ZN9windhover3hal9SlcanPort(4send|7receive)E"
           --indirect "SlcanPort|app_main=_ZN9windhover5board4Uart(9read_byte|5write)E"
           --indirect "board_start=-"
+          # The navigation's only indirect calls are its stage probe's (timing builds), never
+          # set here.
+          --indirect "nav3Ekf|app8NavInput=-"
           --out ${PROJECT_BINARY_DIR}/image-report.json
   VERBATIM)
 
@@ -70,7 +73,7 @@ endif()
 if(WINDHOVER_BOARD STREQUAL "mps2-an500")
   add_executable(windhover-wcet-image wcet_image.cpp)
   set_target_properties(windhover-wcet-image PROPERTIES SUFFIX ".elf")
-  target_link_libraries(windhover-wcet-image PRIVATE windhover_flight windhover_board_mps2
+  target_link_libraries(windhover-wcet-image PRIVATE windhover_image_config windhover_flight windhover_board_mps2
     windhover_firmware_flags windhover_warnings)
   # The image's libm against the host's, bit for bit (tools/scripts/wcet/libm_compare.py).
   add_executable(windhover-libm-probe libm_probe.cpp)

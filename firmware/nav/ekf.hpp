@@ -20,6 +20,7 @@
 #include "firmware/math/real.hpp"
 #include "firmware/nav/fixed_queue.hpp"
 #include "firmware/nav/nav_math.hpp"
+#include "hal/stage_probe.hpp"
 
 namespace windhover::nav {
 
@@ -266,6 +267,9 @@ class Ekf {
     return innovations_[static_cast<std::size_t>(s)];
   }
   [[nodiscard]] const EkfConfig& config() const noexcept { return cfg_; }
+  /// Timing hook (windhover-wcet): update() enters the nav_predict, nav_fuse_* and nav_output
+  /// stages (hal/stage_probe.hpp); null (the default) costs one test per boundary. init() keeps it.
+  void set_stage_probe(hal::StageProbe* probe) noexcept { probe_ = probe; }
 
  private:
   /// A scalar measurement row with at most three non-zero entries.
@@ -337,6 +341,7 @@ class Ekf {
   std::uint32_t held_run_ = 0;     ///< lost intervals held in a row
   EkfCounters counters_{};
   std::array<Innovation, kSensors> innovations_{};
+  hal::StageProbe* probe_ = nullptr;
 };
 
 }  // namespace windhover::nav
