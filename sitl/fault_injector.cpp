@@ -147,6 +147,12 @@ void FaultInjector::offer(const hal::CanFrame& in, LinkDirection dir, std::uint6
       case FaultKind::kSensorBias:
         if (dir == LinkDirection::kToFlightController && is_sensor_frame(f)) bias_frame(s, f);
         break;
+      case FaultKind::kGnssOutage:
+      case FaultKind::kImuBiasJump:
+      case FaultKind::kGyroStuck:
+      case FaultKind::kBaroStep:
+      case FaultKind::kMagInterference:
+        break;  // the plant's sensor models inject these (sitl/sensors/sensor_faults.hpp)
     }
   }
   const std::uint64_t stamp = stamp_us + (due - t_us);

@@ -6,7 +6,8 @@
 // Directions: frames towards the flight controller (sensor and truth frames) and towards the
 // plant (rotor commands, NodeStatus, status). drop, burst, delay, duplicate, reorder and bitflip
 // act on every frame in both directions; freeze and sensor-bias on the sensor frames
-// 0x100..0x107; esc-link on RawCommands. Each spec draws from its own random stream (seed,
+// 0x100..0x107; esc-link on RawCommands; the sensor models' faults (gnss-outage, imu-bias-jump,
+// gyro-stuck, baro-step, mag-interference) pass through: the plant injects them. Each spec draws from its own random stream (seed,
 // spec index), so a flight with faults is repeatable.
 #pragma once
 

@@ -45,7 +45,7 @@ struct KindName {
   int args;                 // ':'-separated arguments after the name
   std::string_view syntax;  // as the grammar lists it
 };
-constexpr std::array<KindName, 9> kKinds{{
+constexpr std::array<KindName, 14> kKinds{{
     {FaultKind::kDrop, "drop", 1, "drop:P"},
     {FaultKind::kBurst, "burst", 0, "burst"},
     {FaultKind::kDelay, "delay", 1, "delay:MS"},
@@ -55,7 +55,48 @@ constexpr std::array<KindName, 9> kKinds{{
     {FaultKind::kFreeze, "freeze", 0, "freeze"},
     {FaultKind::kEscLink, "esc-link", 0, "esc-link"},
     {FaultKind::kSensorBias, "sensor-bias", 2, "sensor-bias:SIGNAL:VALUE"},
+    {FaultKind::kGnssOutage, "gnss-outage", 0, "gnss-outage"},
+    {FaultKind::kImuBiasJump, "imu-bias-jump", 2, "imu-bias-jump:AXIS:VALUE"},
+    {FaultKind::kGyroStuck, "gyro-stuck", 1, "gyro-stuck:AXIS"},
+    {FaultKind::kBaroStep, "baro-step", 1, "baro-step:METRES"},
+    {FaultKind::kMagInterference, "mag-interference", 1, "mag-interference:GAUSS"},
 }};
+
+// imu-bias-jump's axes (gyroscope rad/s, accelerometer m/s^2), gyro-stuck's the first three
+// without the 'g'.
+constexpr std::array<std::string_view, kImuAxisCount> kImuAxes{"gx", "gy", "gz", "ax", "ay", "az"};
+constexpr std::array<std::string_view, 3> kBodyAxes{"x", "y", "z"};
+
+// Magnitudes beyond which a sensor fault is no longer a sensor's (a typo, most likely).
+constexpr double kMaxGyroJump_radps = 10.0;
+constexpr double kMaxAccelJump_mps2 = 100.0;
+constexpr double kMaxBaroStep_m = 1000.0;
+constexpr double kMaxMagField_gauss = 10.0;
+
+// The sensor each sensor model fault needs, for sensor_fault_refusal.
+struct SensorNeed {
+  FaultKind kind;
+  std::string_view sensor;
+  std::string_view profiles;  // that have it
+};
+constexpr std::array<SensorNeed, 5> kNeeds{{
+    {FaultKind::kGnssOutage, "a GNSS receiver", "gnss"},
+    {FaultKind::kImuBiasJump, "an IMU", "mocap, gnss"},
+    {FaultKind::kGyroStuck, "an IMU", "mocap, gnss"},
+    {FaultKind::kBaroStep, "a barometer", "gnss"},
+    {FaultKind::kMagInterference, "a magnetometer", "gnss"},
+}};
+
+bool has_sensor(FaultKind k, const SensorSuiteParams& s) {
+  switch (k) {
+    case FaultKind::kGnssOutage: return s.gnss.enabled;
+    case FaultKind::kImuBiasJump:
+    case FaultKind::kGyroStuck: return s.imu.enabled;
+    case FaultKind::kBaroStep: return s.baro.enabled;
+    case FaultKind::kMagInterference: return s.mag.enabled;
+    default: return true;
+  }
+}
 
 // The shortest %g text that reads back as v.
 std::string fmt(double v) {
@@ -76,6 +117,38 @@ std::string fault_kinds_syntax() {
     out += k.syntax;
   }
   return out;
+}
+
+std::string_view imu_axis_name(std::size_t index) noexcept {
+  return index < kImuAxisCount ? kImuAxes[index] : std::string_view{};
+}
+
+std::string sensor_fault_refusal(const std::vector<FaultSpec>& specs, const SensorSuiteParams& sensors) {
+  const std::string profile = "sensor profile \"" + std::string(name(sensors.profile)) + "\"";
+  std::size_t model_faults = 0;
+  for (const FaultSpec& f : specs) {
+    const std::string what = "fault '" + to_string(f) + "'";
+    if (is_sensor_model_fault(f.kind)) {
+      ++model_faults;
+      if (has_sensor(f.kind, sensors)) continue;
+      for (const SensorNeed& n : kNeeds) {
+        if (n.kind == f.kind) {
+          return what + " acts on " + std::string(n.sensor) + ", which " + profile +
+                 " does not have (profiles with one: " + std::string(n.profiles) + ", --sensors PROFILE)";
+        }
+      }
+    }
+    if ((f.kind == FaultKind::kFreeze || f.kind == FaultKind::kSensorBias) && sensors.any()) {
+      return what + " acts on the perfect-state snapshot frames 0x100..0x107, which " + profile +
+             " does not send (its sensors' faults: gnss-outage, imu-bias-jump, gyro-stuck, baro-step, "
+             "mag-interference)";
+    }
+  }
+  if (model_faults > kMaxSensorFaults) {
+    return std::to_string(model_faults) + " faults of the sensor models, at most " +
+           std::to_string(kMaxSensorFaults) + " in one flight";
+  }
+  return {};
 }
 
 std::string_view sensor_signal_name(std::size_t index) noexcept {
@@ -155,9 +228,48 @@ std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& er
       if (!parse_number(parts[2], f.bias)) return fail("bias " + quoted(parts[2]) + " is not a number");
       break;
     }
+    case FaultKind::kImuBiasJump: {
+      bool found = false;
+      for (std::size_t i = 0; i < kImuAxisCount; ++i) {
+        if (kImuAxes[i] == parts[1]) {
+          f.axis = i;
+          found = true;
+        }
+      }
+      if (!found) return fail("unknown IMU axis " + quoted(parts[1]) + " (gx gy gz [rad/s], ax ay az [m/s^2])");
+      const double limit = f.axis < 3 ? kMaxGyroJump_radps : kMaxAccelJump_mps2;
+      if (!parse_number(parts[2], f.bias) || std::fabs(f.bias) > limit) {
+        return fail("bias jump " + quoted(parts[2]) + " is not a number within +-" + fmt(limit) +
+                    (f.axis < 3 ? " rad/s" : " m/s^2"));
+      }
+      break;
+    }
+    case FaultKind::kGyroStuck: {
+      bool found = false;
+      for (std::size_t i = 0; i < kBodyAxes.size(); ++i) {
+        if (kBodyAxes[i] == parts[1]) {
+          f.axis = i;
+          found = true;
+        }
+      }
+      if (!found) return fail("unknown gyro axis " + quoted(parts[1]) + " (x, y or z, body frame)");
+      break;
+    }
+    case FaultKind::kBaroStep:
+      if (!parse_number(parts[1], f.bias) || std::fabs(f.bias) > kMaxBaroStep_m) {
+        return fail("baro step " + quoted(parts[1]) + " is not a number of metres within +-" + fmt(kMaxBaroStep_m));
+      }
+      break;
+    case FaultKind::kMagInterference:
+      if (!parse_number(parts[1], f.bias) || std::fabs(f.bias) > kMaxMagField_gauss) {
+        return fail("magnetic interference " + quoted(parts[1]) + " is not a number of gauss within +-" +
+                    fmt(kMaxMagField_gauss));
+      }
+      break;
     case FaultKind::kBurst:
     case FaultKind::kFreeze:
     case FaultKind::kEscLink:
+    case FaultKind::kGnssOutage:
       break;
   }
   return f;
@@ -177,6 +289,12 @@ std::string to_string(const FaultSpec& f) {
     case FaultKind::kSensorBias:
       s += ":" + std::string(sensor_signal_name(f.signal)) + ":" + fmt(f.bias);
       break;
+    case FaultKind::kImuBiasJump: s += ":" + std::string(imu_axis_name(f.axis)) + ":" + fmt(f.bias); break;
+    case FaultKind::kGyroStuck:
+      s += ":" + std::string(f.axis < kBodyAxes.size() ? kBodyAxes[f.axis] : std::string_view{});
+      break;
+    case FaultKind::kBaroStep:
+    case FaultKind::kMagInterference: s += ":" + fmt(f.bias); break;
     default: break;
   }
   if (f.start_s != 0.0 || std::isfinite(f.end_s)) {

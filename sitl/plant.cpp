@@ -15,7 +15,7 @@ GroundParams ground_of(const PlantConfig& c) noexcept {
 Plant::Plant(const PlantConfig& config, WindModel& wind) noexcept
     : cfg_(config), wind_(wind), x_(config.initial), ground_(ground_of(config)),
       sensor_rng_(config.sensor_noise.seed),
-      sensors_(config.sensors, config.period_s, config.substeps, config.initial) {
+      sensors_(config.sensors, config.period_s, config.substeps, config.initial, config.sensor_faults) {
   const State start = x_;
   ground_.apply(start, 0.0, 0.0, x_);  // a start on (or under) the ground settles on it
   draw_sensor_error();

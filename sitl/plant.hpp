@@ -38,6 +38,7 @@ struct PlantConfig {
   State initial{{0.0, 0.0, 20.0}, {}, {}, {}};
   SensorNoise sensor_noise{};
   SensorSuiteParams sensors{};  ///< the sensor models (sitl/sensors/); ideal: none
+  SensorFaults sensor_faults{};  ///< faults injected in their output (sitl/sensors/sensor_faults.hpp)
   GroundParams ground{};  ///< the ground at z = 0 (its rim radius is the airframe's arm)
 };
 

@@ -115,6 +115,7 @@ void FlightTask::step() noexcept {
   }
   safety::TickObservation health;
   health.estimator_resets_total = network_resets(estimator_);
+  health.nav_degraded = nav_.degraded();
   health.estimates_finite = std::isfinite(tel_.estimates.mass_kg) &&
                             std::isfinite(tel_.estimates.dist_x_mps2) &&
                             std::isfinite(tel_.estimates.dist_y_mps2);

@@ -203,6 +203,7 @@ void NavInput::fuse_buffered() noexcept {
 }
 
 bool NavInput::take(can::SensorSample& out) noexcept {
+  degraded_ = false;
   if (!cfg_.enabled) return false;
   bool advanced = false;
   for (; !imu_.empty(); imu_.pop()) {
@@ -224,11 +225,14 @@ bool NavInput::take(can::SensorSample& out) noexcept {
     return false;
   }
   fuse_buffered();  // after the prediction: no time of validity is ahead of the EKF's
+  health_flags_ = ekf_.health().flags;
   if (!advanced) return false;
-  if (!ekf_.health().healthy()) {
+  if ((health_flags_ & kUnfitFlags) != 0) {
     ++cnt_.unhealthy_ticks;
     return false;
   }
+  degraded_ = health_flags_ != 0;
+  if (degraded_) ++cnt_.degraded_ticks;
   out = sample_of(ekf_.state());
   return true;
 }

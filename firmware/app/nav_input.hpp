@@ -48,6 +48,15 @@ namespace windhover::app {
 /// 50 .. 120 kPa relative to P0 = 101325 Pa (ln through a series, exp through the firmware's).
 [[nodiscard]] Real isa_height_m(Real pressure_pa, Real reference_pa, Real reference_k) noexcept;
 
+/// The EKF's health flags that leave its estimate unfit to fly on (nav::HealthFlag): not
+/// initialised, attitude not aligned, covariance blown up, a non-finite value. A tick with one
+/// of them gives the guard no sample (its prediction, hold and motor stop). The others, a
+/// position source lost (kPositionTimeout) or a sensor refused by its gate (kRejecting*), say
+/// the filter has stopped using a sensor while its estimate still holds from the rest: the
+/// sample flies and the failsafe holds (degraded(), docs/failsafe.md "Estimator health").
+inline constexpr std::uint32_t kUnfitFlags =
+    nav::kNotInitialised | nav::kNotAligned | nav::kCovarianceBlowup | nav::kNumerical;
+
 struct NavInputCounters {
   std::uint32_t imu = 0, gnss = 0, mocap = 0, baro = 0, mag = 0;  ///< samples decoded
   std::uint32_t bad_messages = 0;      ///< transfers of the accepted types that failed to decode
@@ -55,6 +64,7 @@ struct NavInputCounters {
   std::uint32_t refused_imu = 0;       ///< intervals the EKF refused
   std::uint32_t refused_samples = 0;   ///< aiding samples the EKF refused at once (counted there too)
   std::uint32_t unhealthy_ticks = 0;   ///< ticks the EKF's health withheld the state from the controller
+  std::uint32_t degraded_ticks = 0;    ///< ticks flown on a degraded estimate (kUnfitFlags clear, others set)
   std::uint32_t init_failures = 0;
 };
 
@@ -74,6 +84,11 @@ class NavInput {
   bool take(can::SensorSample& out) noexcept;
   /// After the command: the EKF's delayed horizon, fusion and covariance (Ekf::update).
   void update() noexcept;
+  /// The last take() gave a sample from an EKF that reports a health flag outside kUnfitFlags
+  /// (a sensor lost or refused): the failsafe is to hold.
+  [[nodiscard]] bool degraded() const noexcept { return degraded_; }
+  /// The flags of the last take()'s EKF (0: healthy).
+  [[nodiscard]] std::uint32_t health_flags() const noexcept { return health_flags_; }
 
   [[nodiscard]] const nav::Ekf& ekf() const noexcept { return ekf_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
@@ -104,6 +119,8 @@ class NavInput {
   nav::FixedQueue<nav::MocapSample, kBuffer> mocap_{};
   nav::FixedQueue<Real, kBuffer> baro_{};        ///< heights, valid at the tick they came in
   nav::FixedQueue<nav::Vec3, kBuffer> mag_{};    ///< fields, valid at the tick they came in
+  bool degraded_ = false;
+  std::uint32_t health_flags_ = 0;
   NavInputCounters cnt_{};
 };
 

@@ -24,6 +24,7 @@ std::string_view name(Reason reason) noexcept {
     case Reason::kDeadlineOverrun: return "deadline_overrun";
     case Reason::kNonFiniteControl: return "non_finite_control";
     case Reason::kAttitudeFailure: return "attitude_failure";
+    case Reason::kNavDegraded: return "nav_degraded";
   }
   return "unknown";
 }
@@ -85,6 +86,7 @@ Level Failsafe::update(std::uint64_t tick, const TickObservation& obs) noexcept 
     }
   }
   if (!obs.control_finite) raise(tick, Level::kHold, Reason::kNonFiniteControl);
+  if (obs.nav_degraded) raise(tick, Level::kHold, Reason::kNavDegraded);
   // A tick without a snapshot leaves the count as it is; a tilt that is not a number is beyond
   // every limit.
   if (obs.tilt_rad < 0.0) {

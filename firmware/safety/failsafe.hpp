@@ -19,6 +19,8 @@
 //   overrun_limit deadline overruns within overrun_window_ticks -> kEstimatorFallback
 //     (the learning is the expensive part of a tick: shed it)
 //   a non-finite control output                     -> kHold
+//   the onboard EKF degraded (a sensor lost or refused, its estimate still usable) -> kHold
+//     at once (the filter's own flags already wait: 2 s without position, 10 rejections)
 //   roll or pitch beyond tilt_limit_rad for longer than tilt_ticks (the vehicle has lost
 //     attitude control: flipped, or a loop gone unstable, e.g. on sensor data delayed by two
 //     ticks or more, which no counter shows) -> kMotorStop (flight termination, as PX4's
@@ -44,8 +46,9 @@ enum class Reason : std::uint8_t {
   kDeadlineOverrun = 7,
   kNonFiniteControl = 8,
   kAttitudeFailure = 9,  ///< roll or pitch beyond the limit for longer than its time
+  kNavDegraded = 10,     ///< the onboard EKF lost or refuses a sensor (its estimate still holds)
 };
-inline constexpr std::uint8_t kReasonCount = 10;
+inline constexpr std::uint8_t kReasonCount = 11;
 
 std::string_view name(Level level) noexcept;
 std::string_view name(Reason reason) noexcept;
@@ -70,6 +73,9 @@ struct TickObservation {
   std::uint32_t overruns_total = 0;          ///< cumulative deadline overruns reported
   bool control_finite = true;                ///< the control output of the previous tick
   double tilt_rad = -1.0;                    ///< max(|roll|, |pitch|) of the snapshot flown; < 0: none
+  /// The onboard EKF (real sensors) flies on a degraded estimate: a position source lost or a
+  /// sensor refused by its gate (app::NavInput::degraded()).
+  bool nav_degraded = false;
 };
 
 struct Transition {

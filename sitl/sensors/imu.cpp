@@ -42,8 +42,16 @@ void ImuModel::sample_step(const State& x0, const State& x1) noexcept {
   for (std::size_t i = 0; i < 3; ++i) {
     const double w = rot[i] / h_;
     const double f = f_body[i] / h_;
-    rate_[i] = (1.0 + p_.gyro_scale_error[i]) * w + gyro_bias_[i].value() + gyro_sigma_ * rng_.next();
-    force_[i] = (1.0 + p_.accel_scale_error[i]) * f + accel_bias_[i].value() + accel_sigma_ * rng_.next();
+    const double w_meas = (1.0 + p_.gyro_scale_error[i]) * w + gyro_bias_[i].value() + gyro_sigma_ * rng_.next();
+    const double f_meas = (1.0 + p_.accel_scale_error[i]) * f + accel_bias_[i].value() + accel_sigma_ * rng_.next();
+    if (fault_.any) {
+      // The noise is drawn as without the fault: the streams stay those of the fault-free flight.
+      if (!fault_.gyro_stuck[i]) rate_[i] = w_meas + fault_.gyro_offset_radps[i];
+      force_[i] = f_meas + fault_.accel_offset_mps2[i];
+    } else {
+      rate_[i] = w_meas;
+      force_[i] = f_meas;
+    }
     theta[i] = rate_[i] * h_;
     half[i] = 0.5 * theta[i];
   }

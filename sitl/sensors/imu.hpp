@@ -19,6 +19,7 @@
 #include "sitl/sensors/noise_process.hpp"
 #include "sitl/sensors/rotation.hpp"
 #include "sitl/sensors/sensor_output.hpp"
+#include "sitl/sensors/sensor_faults.hpp"
 #include "sitl/sensors/sensor_params.hpp"
 
 namespace windhover::sitl {
@@ -30,6 +31,9 @@ class ImuModel {
   void begin_period() noexcept;
   /// One integrator step of h = step_s from x0 to x1.
   void sample_step(const State& x0, const State& x1) noexcept;
+  /// The faults of the next steps (sensor_faults.hpp): bias jumps added to the measured values,
+  /// stuck gyro axes holding the rate of the last step before they stuck.
+  void set_faults(const ImuFaultState& faults) noexcept { fault_ = faults; }
   /// The period's integrals (t_end_s: the end of the interval).
   [[nodiscard]] ImuSample end_period(double t_end_s) const noexcept;
 
@@ -50,6 +54,7 @@ class ImuModel {
   Vec3 dv_{};
   double interval_s_ = 0.0;
   Vec3 rate_{}, force_{};
+  ImuFaultState fault_{};
 };
 
 }  // namespace windhover::sitl

@@ -19,9 +19,11 @@ std::uint32_t every_of(double rate_hz, double period_s) noexcept {
 }  // namespace
 
 SensorSuite::SensorSuite(const SensorSuiteParams& p, double period_s, unsigned substeps,
-                         const State& initial) noexcept
+                         const State& initial, const SensorFaults& faults) noexcept
     : p_(p),
       period_s_(period_s),
+      step_s_(period_s / static_cast<double>(substeps)),
+      faults_(faults),
       active_(p.any()),
       imu_s_{p.imu.enabled, 1, periods_of(p.imu.latency_s, period_s)},
       gnss_s_{p.gnss.enabled, every_of(p.gnss.rate_hz, period_s), periods_of(p.gnss.latency_s, period_s)},
@@ -43,14 +45,25 @@ bool SensorSuite::due(const Schedule& s, std::uint64_t tick) noexcept {
 }
 
 void SensorSuite::begin_period() noexcept {
+  step_in_period_ = 0;
   if (imu_s_.enabled) imu_.begin_period();
 }
 
 void SensorSuite::on_step(const State& x0, const State& x1) noexcept {
-  if (imu_s_.enabled) imu_.sample_step(x0, x1);
+  if (!imu_s_.enabled) return;
+  if (faults_.count != 0) {
+    const double t = static_cast<double>(period_start_tick_) * period_s_ +
+                     static_cast<double>(step_in_period_) * step_s_;
+    const ImuFaultState f = imu_faults_at(faults_, t);
+    if (f.any) ++fault_cnt_.imu_steps;
+    imu_.set_faults(f);
+  }
+  ++step_in_period_;
+  imu_.sample_step(x0, x1);
 }
 
 void SensorSuite::end_period(std::uint64_t tick, const State& x) noexcept {
+  period_start_tick_ = tick;
   if (!active_) return;
   history_[tick % kHistory] = x;
   out_.imu.fresh = false;
@@ -76,11 +89,30 @@ void SensorSuite::sample_aiding(std::uint64_t tick) noexcept {
     const double t = static_cast<double>(k) * period_s_;
     // The receiver's errors run on during an outage; only the fix is missing.
     const GnssSample s = gnss_.measure(history_[k % kHistory], t);
-    if (!gnss_.in_outage(t)) out_.gnss = s;
+    // A gnss-outage fault is timed by the tick the fix would be sent (sensor_faults.hpp).
+    if (gnss_outage_at(faults_, out_.t_s)) {
+      ++fault_cnt_.fixes_withheld;
+    } else if (!gnss_.in_outage(t)) {
+      out_.gnss = s;
+    }
   }
   if (valid(mocap_s_, k)) out_.mocap = mocap_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
-  if (valid(baro_s_, k)) out_.baro = baro_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
-  if (valid(mag_s_, k)) out_.mag = mag_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+  double fault = 0.0;
+  if (valid(baro_s_, k)) {
+    out_.baro = baro_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+    if (baro_step_at(faults_, out_.t_s, fault)) {
+      out_.baro.altitude_m += fault;
+      out_.baro.pressure_pa = isa_pressure_pa(p_.baro.ground_pressure_pa, p_.baro.temperature_k, out_.baro.altitude_m);
+      ++fault_cnt_.baro_samples;
+    }
+  }
+  if (valid(mag_s_, k)) {
+    out_.mag = mag_.measure(history_[k % kHistory], static_cast<double>(k) * period_s_);
+    if (mag_interference_at(faults_, out_.t_s, fault)) {
+      out_.mag.field_gauss[0] += fault;  // along the body X axis
+      ++fault_cnt_.mag_samples;
+    }
+  }
 }
 
 }  // namespace windhover::sitl

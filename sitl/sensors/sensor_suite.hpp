@@ -17,6 +17,7 @@
 #include "sitl/rigid_body.hpp"
 #include "sitl/sensors/aiding.hpp"
 #include "sitl/sensors/imu.hpp"
+#include "sitl/sensors/sensor_faults.hpp"
 #include "sitl/sensors/sensor_output.hpp"
 #include "sitl/sensors/sensor_params.hpp"
 
@@ -28,9 +29,9 @@ class SensorSuite {
   static constexpr std::size_t kImuQueue = kImuQueuePeriods;      ///< IMU deltas in flight
 
   /// Rates and latencies must be whole periods (check_sensor_params); the initial state is the
-  /// truth at tick 0.
+  /// truth at tick 0; faults: injected in the sensors' output (sensor_faults.hpp).
   SensorSuite(const SensorSuiteParams& params, double period_s, unsigned substeps,
-              const State& initial) noexcept;
+              const State& initial, const SensorFaults& faults = {}) noexcept;
 
   [[nodiscard]] bool active() const noexcept { return active_; }
   void begin_period() noexcept;
@@ -45,6 +46,7 @@ class SensorSuite {
   [[nodiscard]] const GnssModel& gnss() const noexcept { return gnss_; }
   [[nodiscard]] const BaroModel& baro() const noexcept { return baro_; }
   [[nodiscard]] const MagModel& mag() const noexcept { return mag_; }
+  [[nodiscard]] const SensorFaultCounters& fault_counters() const noexcept { return fault_cnt_; }
 
  private:
   struct Schedule {
@@ -57,6 +59,11 @@ class SensorSuite {
 
   SensorSuiteParams p_;
   double period_s_;
+  double step_s_;
+  SensorFaults faults_;
+  std::uint64_t period_start_tick_ = 0;  ///< the tick the current period started at
+  unsigned step_in_period_ = 0;
+  SensorFaultCounters fault_cnt_{};
   bool active_;
   Schedule imu_s_, gnss_s_, mocap_s_, baro_s_, mag_s_;
   ImuModel imu_;

@@ -3,7 +3,7 @@
 windhover_test(windhover_sitl_tests
   SOURCES test_plant.cpp test_esc.cpp test_rotor_map.cpp test_rigid_body.cpp test_wind.cpp
           test_fault_spec.cpp test_fault_injector.cpp test_plant_node.cpp test_sensors.cpp test_ground.cpp
-          test_sensor_node.cpp
+          test_sensor_node.cpp test_sensor_faults.cpp
   LIBS windhover_sitl windhover_faults windhover_control windhover_hal_mem
   LABELS unit)
 

@@ -42,6 +42,43 @@ TEST(FaultSpecTest, ParsesEveryKind) {
   EXPECT_EQ(r->signal, 14u);
 }
 
+TEST(FaultSpecTest, ParsesTheSensorModelKinds) {
+  std::string err;
+  const auto g = parse_fault_spec("gnss-outage@5-10", err);
+  ASSERT_TRUE(g) << err;
+  EXPECT_EQ(g->kind, FaultKind::kGnssOutage);
+  EXPECT_TRUE(is_sensor_model_fault(g->kind));
+  EXPECT_FALSE(is_sensor_model_fault(FaultKind::kFreeze));
+  const auto j = parse_fault_spec("imu-bias-jump:gz:-0.05", err);
+  ASSERT_TRUE(j) << err;
+  EXPECT_EQ(j->kind, FaultKind::kImuBiasJump);
+  EXPECT_EQ(j->axis, 2u);
+  EXPECT_DOUBLE_EQ(j->bias, -0.05);
+  EXPECT_EQ(parse_fault_spec("imu-bias-jump:ax:0.5", err)->axis, 3u);
+  EXPECT_EQ(imu_axis_name(5), "az");
+  EXPECT_EQ(imu_axis_name(6), "");
+  const auto st = parse_fault_spec("gyro-stuck:z@6-7", err);
+  ASSERT_TRUE(st) << err;
+  EXPECT_EQ(st->kind, FaultKind::kGyroStuck);
+  EXPECT_EQ(st->axis, 2u);
+  EXPECT_TRUE(st->active(6.5));
+  EXPECT_FALSE(st->active(7.0));
+  const auto b = parse_fault_spec("baro-step:-2.5", err);
+  ASSERT_TRUE(b) << err;
+  EXPECT_EQ(b->kind, FaultKind::kBaroStep);
+  EXPECT_DOUBLE_EQ(b->bias, -2.5);
+  const auto m = parse_fault_spec("mag-interference:0.3", err);
+  ASSERT_TRUE(m) << err;
+  EXPECT_EQ(m->kind, FaultKind::kMagInterference);
+  EXPECT_DOUBLE_EQ(m->bias, 0.3);
+  // The help's grammar lists them, from the same table as the parser.
+  const std::string syntax = fault_kinds_syntax();
+  for (const char* k : {"gnss-outage", "imu-bias-jump:AXIS:VALUE", "gyro-stuck:AXIS", "baro-step:METRES",
+                        "mag-interference:GAUSS"}) {
+    EXPECT_NE(syntax.find(k), std::string::npos) << k;
+  }
+}
+
 TEST(FaultSpecTest, SensorSignalsAreTheFifteenMeasurements) {
   EXPECT_EQ(sensor_signal_name(0), "pos_x");
   EXPECT_EQ(sensor_signal_name(1), "pos_y");
@@ -53,7 +90,9 @@ TEST(FaultSpecTest, SensorSignalsAreTheFifteenMeasurements) {
 
 TEST(FaultSpecTest, CanonicalTextRoundTrips) {
   for (const char* text : {"drop:0.1", "burst@5-5.2", "delay:15", "duplicate:0.25@1-2", "reorder:0.5",
-                           "bitflip:0.01", "freeze@6-15", "esc-link@0-1", "sensor-bias:pos_x:0.5@3-4"}) {
+                           "bitflip:0.01", "freeze@6-15", "esc-link@0-1", "sensor-bias:pos_x:0.5@3-4",
+                           "gnss-outage@5-10", "imu-bias-jump:gx:0.05@5-15", "imu-bias-jump:az:-0.5",
+                           "gyro-stuck:y@1-2", "baro-step:5@5-15", "mag-interference:0.3@5-15"}) {
     std::string err;
     const auto f = parse_fault_spec(text, err);
     ASSERT_TRUE(f) << text << ": " << err;
@@ -106,6 +145,21 @@ TEST(FaultSpecTest, BadSpecsAreRefusedWithAReason) {
       {"@1-2", "unknown fault"},
       {"drop:0.1:::::", "too many"},
       {"drop\n:0.1", "unknown fault"},
+      {"gnss-outage:1", "takes 0 argument"},
+      {"imu-bias-jump:gx", "takes 2 argument"},
+      {"imu-bias-jump:x:0.1", "unknown IMU axis"},
+      {"imu-bias-jump:gw:0.1", "unknown IMU axis"},
+      {"imu-bias-jump:gx:11", "within +-10 rad/s"},
+      {"imu-bias-jump:az:-101", "within +-100 m/s^2"},
+      {"imu-bias-jump:ay:nan", "is not a number"},
+      {"gyro-stuck", "takes 1 argument"},
+      {"gyro-stuck:gx", "unknown gyro axis"},
+      {"gyro-stuck:x:1", "takes 1 argument"},
+      {"baro-step", "takes 1 argument"},
+      {"baro-step:1001", "metres"},
+      {"baro-step:m", "metres"},
+      {"mag-interference:11", "gauss"},
+      {"mag-interference:inf", "gauss"},
   };
   for (const Bad& b : corpus) {
     std::string err;

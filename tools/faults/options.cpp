@@ -21,6 +21,26 @@ const std::vector<std::string>& default_fault_cases() {
   return cases;
 }
 
+const std::vector<std::string>& default_sensor_fault_cases(const std::string& profile) {
+  // Faults from 5 s (after the payload step at 4 s) to the end of the 15 s flight, or a 5 s
+  // GNSS outage; magnitudes a real part shows: a gyro bias jump of 3 deg/s, an accelerometer
+  // bias jump of 0.5 m/s^2, a 5 m barometer step (a gust or a door), 0.3 gauss of interference.
+  static const std::vector<std::string> mocap = {
+      "imu-bias-jump:gx:0.05@5-15", "imu-bias-jump:gz:0.05@5-15", "imu-bias-jump:az:0.5@5-15",
+      "gyro-stuck:x@5-15",          "gyro-stuck:z@5-15",
+  };
+  static const std::vector<std::string> gnss = {
+      "gnss-outage@5-10",           "gnss-outage@5-15",           "baro-step:5@5-15",
+      "baro-step:0.5@5-15",         "mag-interference:0.3@5-15",  "mag-interference:0.05@5-15",
+      "imu-bias-jump:gx:0.05@5-15", "imu-bias-jump:gz:0.05@5-15", "imu-bias-jump:az:0.5@5-15",
+      "gyro-stuck:x@5-15",          "gyro-stuck:z@5-15",
+  };
+  static const std::vector<std::string> none;
+  if (profile == "mocap") return mocap;
+  if (profile == "gnss") return gnss;
+  return none;
+}
+
 CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& o) {
   CLI::App app{"windhover-faults: the fault campaign. Flies each trajectory with each fault over "
                "a set of seeds (lockstep, seeded fault layer) and prints, per case, the tracking "
@@ -57,14 +77,32 @@ CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& 
   app.add_option("--payload", o.payload, "payload profile: none, step, sine")
       ->check(CLI::IsMember(command_line_names(sitl::kPayloadProfiles)))
       ->capture_default_str();
-  // The fault layer's freeze and sensor-bias act on the snapshot frames, which real sensors do
-  // not send, and its frame loss has not been studied on multi-frame transfers: refused.
-  static constexpr SensorFlight kFaultCampaign = SensorFlight::kOther;
-  add_sensors_flag(app, o.sensors, &kFaultCampaign);
+  // Real sensors fly the lockstep flight as windhover-sim does; a case is checked against them
+  // below (sitl::sensor_fault_refusal), and without --faults their own faults are flown.
+  add_sensors_flag(app, o.sensors);
   app.add_option("--duration", o.duration_s, "flight time [s]")
       ->check(finite_range(0.01, 3600.0))
       ->capture_default_str();
   app.add_flag("--json", o.json, "print one JSON object instead of a Markdown table");
+  app.parse_complete_callback([&app, &o] {
+    if (o.sensors != "ideal" && app.count("--faults") == 0) o.faults = default_sensor_fault_cases(o.sensors);
+    const sitl::SensorSuiteParams sensors =
+        sitl::sensor_profile_params(sitl::sensor_profile_from_name(o.sensors).value_or(sitl::SensorProfile::kIdeal));
+    for (const std::string& c : o.faults) {
+      std::vector<sitl::FaultSpec> specs;
+      std::size_t from = 0;
+      for (;;) {
+        const std::size_t plus = c.find('+', from);
+        std::string err;
+        if (auto f = sitl::parse_fault_spec(c.substr(from, plus - from), err)) specs.push_back(*f);
+        if (plus == std::string::npos) break;
+        from = plus + 1;
+      }
+      if (const std::string why = sitl::sensor_fault_refusal(specs, sensors); !why.empty()) {
+        throw CLI::ValidationError("--faults", why);
+      }
+    }
+  });
   return parse_cli(app, argc, argv);
 }
 

@@ -24,6 +24,10 @@ struct FaultsOptions {
 /// corruption, and sensor loss or freeze beyond the timeout (must engage the failsafe).
 const std::vector<std::string>& default_fault_cases();
 
+/// The default cases on real sensors (--sensors mocap, gnss; empty for ideal): the faults of
+/// the profile's sensors (docs/faults.md, "Faults of the sensors").
+const std::vector<std::string>& default_sensor_fault_cases(const std::string& profile);
+
 /// Parses windhover-faults' argv into o; nothing is printed, nothing exits, nothing throws.
 CliParse parse_faults_options(int argc, const char* const* argv, FaultsOptions& o);
 

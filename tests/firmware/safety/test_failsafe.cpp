@@ -215,3 +215,26 @@ TEST(FailsafeTest, TiltBeyondTheLimitForLongerThanItsTimeStopsTheMotors) {
   feed(at, 0, 10 * lim.tilt_ticks, edge);
   EXPECT_FALSE(at.engaged());
 }
+
+// A degraded onboard estimate (a sensor lost or refused, app::NavInput::degraded()) holds at
+// once, with its reason; the data is still usable, so the hold never becomes a motor stop on
+// its own, and a later loss of data still follows the timeouts.
+TEST(FailsafeTest, DegradedNavigationHoldsAtOnceAndKeepsFlying) {
+  Failsafe fs;
+  std::uint64_t t = feed(fs, 0, 100, TickObservation{});
+  TickObservation degraded;
+  degraded.nav_degraded = true;
+  EXPECT_EQ(fs.update(t, degraded), Level::kHold);
+  ASSERT_EQ(fs.transitions(), 1u);
+  EXPECT_EQ(fs.transition(0).reason, Reason::kNavDegraded);
+  EXPECT_EQ(fs.transition(0).tick, t);
+  EXPECT_EQ(name(Reason::kNavDegraded), "nav_degraded");
+  t = feed(fs, t + 1, 2000, degraded);
+  t = feed(fs, t, 2000, TickObservation{});  // healthy again: the hold is latched
+  EXPECT_EQ(fs.level(), Level::kHold);
+  EXPECT_EQ(fs.transitions(), 1u);
+  const FailsafeLimits lim;
+  feed(fs, t, lim.hold_blind_ticks + 1, sensor(Reason::kSensorMissing));
+  EXPECT_EQ(fs.level(), Level::kMotorStop);
+  EXPECT_EQ(fs.transition(1).reason, Reason::kSensorMissing);
+}

@@ -13,6 +13,7 @@
 #include "firmware/can/dronecan.hpp"
 #include "firmware/control/period.hpp"
 #include "tests/tools/canproc/sim_env.hpp"
+#include "tools/lib/canproc/tick_done.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
 
@@ -217,6 +218,51 @@ TEST(FcDriverLockstep, StepsAfterTheTruthGraceWhenThePlantSendsNoTruth) {
     if (e.sender == 0) snapshot_done_us = e.rf.timestamp_us;
     if (e.sender == 1 && is_command(e.rf.frame)) {
       EXPECT_EQ(e.rf.timestamp_us - snapshot_done_us, 20'000u);
+    }
+  }
+}
+
+// Real sensors (issue 22): no snapshot; the truth pair closes each tick, every step is answered
+// with SIM_TICK_DONE (after its command, if any), and the commands are the in-process flight's,
+// bit for bit, on both profiles, through the EKF's start at tick 1 and the 120 ms GNSS latency.
+TEST(FcDriverLockstep, OnRealSensorsTheTruthPairClosesTheTickAndTheCommandsAreTheInProcessOnes) {
+  for (const sitl::SensorProfile p : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
+    SCOPED_TRACE(std::string(sitl::name(p)));
+    Scenario sc = short_flight();
+    sc.duration_s = 1.0;
+    sc.sensors = sitl::sensor_profile_params(p);
+    FcWorld w(sc);
+    FcDriverSettings s;
+    s.start_timeout_s = 1.0;
+    s.idle_exit_s = 0.5;
+    s.real_sensors = true;
+    FcLockstepResult res;
+    EXPECT_EQ(w.driver.run_lockstep(s, *w.fc, res), FcExit::kIdle);
+    EXPECT_EQ(res.steps, last_tick(sc) + 1);
+    EXPECT_EQ(res.tick_done_failures, 0u);
+    EXPECT_EQ(w.fc->nav().counters().unhealthy_ticks, 0u);
+    // Each step's answer: at most one command, then one SIM_TICK_DONE, before the next tick.
+    std::size_t done = 0, commands = 0, since_done = 0;
+    for (const auto& e : w.rec.all) {
+      if (e.sender != 1) continue;
+      if (is_command(e.rf.frame)) {
+        ++commands;
+        ++since_done;
+        EXPECT_LE(since_done, 1u) << "step " << done;
+      }
+      if (is_tick_done(e.rf.frame)) {
+        ++done;
+        since_done = 0;
+      }
+    }
+    EXPECT_EQ(done, res.steps);
+    EXPECT_EQ(commands, res.steps - 1);  // tick 0 has no IMU interval: no command
+    Recorder in_process;
+    run_scenario(sc, nullptr, &in_process);
+    ASSERT_EQ(in_process.commands.size(), last_tick(sc) - 1);  // ticks 1 .. last - 1
+    ASSERT_GE(w.rec.commands.size(), in_process.commands.size());
+    for (std::size_t i = 0; i < in_process.commands.size(); ++i) {
+      EXPECT_EQ(w.rec.commands[i], in_process.commands[i]) << "command " << i;
     }
   }
 }

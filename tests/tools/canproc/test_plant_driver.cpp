@@ -14,6 +14,7 @@
 #include "firmware/app/flight_task.hpp"
 #include "firmware/control/period.hpp"
 #include "tests/tools/canproc/sim_env.hpp"
+#include "tools/lib/canproc/tick_done.hpp"
 #include "tools/lib/runner/lockstep_flight.hpp"
 #include "tools/lib/runner/plant_rig.hpp"
 
@@ -25,7 +26,9 @@ using testing::kNever;
 // The flight controller as the plant sees it: steps `delay_us(k)` after the k-th complete
 // frame set (8 sensor + 2 truth frames) reached its port, and stops after stop_after_steps.
 // on_poll runs whenever time moves (to inject frames at a given time).
-class FcPeer final : public testing::Peer {
+// real_sensors (set it as a bus observer): the tick is the plant's truth pair, and each step is
+// answered with SIM_TICK_DONE, as windhover-fc's FcDriver does on real sensors.
+class FcPeer final : public testing::Peer, public hal::BusObserver {
  public:
   FcPeer(const Scenario& sc, hal::MemoryBus::Port& port)
       : port_(port), fc_(std::make_unique<app::FlightTask>(flight_config(sc), port)) {}
@@ -33,15 +36,22 @@ class FcPeer final : public testing::Peer {
   std::function<void(std::uint64_t now_us)> on_poll;
   std::uint64_t stop_after_steps = kNever;
   std::uint64_t steps = 0;
+  bool real_sensors = false;
+
+  void on_frame(const hal::ReceivedFrame& rf, std::size_t sender) noexcept override {
+    if (sender == 0 && !rf.frame.extended && rf.frame.id == 0x1F1) ++truth_pairs_;
+  }
 
   std::uint64_t poll(std::uint64_t now) override {
     if (on_poll) on_poll(now);
     if (steps >= stop_after_steps) return kNever;
-    if (next_step_ == kNever && port_.pending() >= 10) next_step_ = now + delay_us(sets_++);
+    const bool set_in = real_sensors ? truth_pairs_ > sets_ : port_.pending() >= 10;
+    if (next_step_ == kNever && set_in) next_step_ = now + delay_us(sets_++);
     if (now >= next_step_) {
       fc_->step();
       ++steps;
       next_step_ = kNever;
+      if (real_sensors) port_.send(tick_done_frame());
     }
     return next_step_;
   }
@@ -51,6 +61,7 @@ class FcPeer final : public testing::Peer {
   std::unique_ptr<app::FlightTask> fc_;
   std::uint64_t sets_ = 0;
   std::uint64_t next_step_ = kNever;
+  std::uint64_t truth_pairs_ = 0;
 };
 
 struct PlantWorld {
@@ -119,6 +130,46 @@ TEST(PlantDriverLockstep, FliesTheInProcessFlightToTheLastDigit) {
   EXPECT_EQ(m.max_z, ref.metrics.max_z);
   EXPECT_EQ(m.samples, ref.metrics.samples);
   EXPECT_EQ(w.flight_time.now_us(), last_tick(sc) * control::kTs_us);
+}
+
+// The plant's position at the last sample of the in-process flight.
+std::array<double, 3> run_scenario_final_position(const Scenario& sc) {
+  struct Last final : RunObserver {
+    std::array<double, 3> pos{};
+    void on_tick(const TickRecord& r) override { pos = r.state.pos_m; }
+  } last;
+  run_scenario(sc, &last);
+  return last.pos;
+}
+
+// Real sensors (issue 22): the plant publishes the sensor messages and the truth pair, waits for
+// the fc's SIM_TICK_DONE (its first step commands nothing), and flies windhover-sim's flight to
+// the last digit, on both profiles.
+TEST(PlantDriverLockstep, OnRealSensorsFliesTheInProcessFlightToTheLastDigit) {
+  for (const sitl::SensorProfile p : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
+    SCOPED_TRACE(std::string(sitl::name(p)));
+    Scenario sc = short_flight(1.0);
+    sc.sensors = sitl::sensor_profile_params(p);
+    PlantWorld w(sc);
+    w.fc.real_sensors = true;
+    w.bus.set_observer(&w.fc);
+    PlantDriverSettings s;
+    PlantLockstepStats st;
+    EXPECT_EQ(w.driver.run_lockstep(s, w.flight, w.flight_time, st), PlantOutcome::kFlown);
+    EXPECT_EQ(st.command_timeouts, 0u);
+    EXPECT_EQ(st.preflight_publishes, 1u);
+    EXPECT_EQ(st.final_answers, 1u);
+    EXPECT_EQ(w.driver.watch().tick_done, last_tick(sc) + 1);
+    EXPECT_EQ(w.node.counters().commands, last_tick(sc) - 1);  // none for tick 0
+    EXPECT_GT(w.node.sensor_counters().imu, 0u);
+    const Metrics m = w.flight.metrics.result();
+    const RunResult ref = run_scenario(sc);
+    EXPECT_EQ(m.mse_t, ref.metrics.mse_t);
+    EXPECT_EQ(m.max_t, ref.metrics.max_t);
+    EXPECT_EQ(m.max_z, ref.metrics.max_z);
+    EXPECT_EQ(m.samples, ref.metrics.samples);
+    EXPECT_EQ(w.rig.plant().state().pos_m, run_scenario_final_position(sc));
+  }
 }
 
 TEST(PlantDriverLockstep, GivesUpWhenNoFlightControllerAnswersRepublishingTheFirstSnapshot) {

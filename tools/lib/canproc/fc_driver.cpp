@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "firmware/control/period.hpp"
+#include "tools/lib/canproc/tick_done.hpp"
 
 namespace windhover::tools {
 namespace {
@@ -68,7 +69,28 @@ bool FcDriver::pump_until(std::int64_t timeout_us, Ready ready, FcExit& why, boo
   }
 }
 
+FcExit FcDriver::run_lockstep_real_sensors(const FcDriverSettings& s, app::FlightTask& fc,
+                                           FcLockstepResult& res) {
+  const std::int64_t start_us = s.start_timeout_s > 0 ? to_us(s.start_timeout_s) : -1;
+  const std::int64_t idle_us = s.idle_exit_s > 0 ? to_us(s.idle_exit_s) : -1;
+  for (;;) {
+    FcExit why = FcExit::kIdle;
+    const std::int64_t wait_us = res.steps == 0 ? start_us : idle_us;
+    if (!pump_until(wait_us, [&] { return w_.truth_ready(); }, why, /*one_set=*/true)) {
+      if (why == FcExit::kIdle && res.steps == 0) return FcExit::kNoPlant;
+      return why;
+    }
+    w_.consume();
+    if (listener_ != nullptr) listener_->before_step(res.steps);
+    fc.step();
+    ++res.steps;
+    // The tick's answer, after whatever the step sent (its command, if any).
+    if (q_.send(tick_done_frame()) != hal::SendStatus::kOk) ++res.tick_done_failures;
+  }
+}
+
 FcExit FcDriver::run_lockstep(const FcDriverSettings& s, app::FlightTask& fc, FcLockstepResult& res) {
+  if (s.real_sensors) return run_lockstep_real_sensors(s, fc, res);
   const std::int64_t grace_us = to_us(s.truth_grace_ms / 1000.0);
   const std::int64_t start_us = s.start_timeout_s > 0 ? to_us(s.start_timeout_s) : -1;
   const std::int64_t idle_us = s.idle_exit_s > 0 ? to_us(s.idle_exit_s) : -1;

@@ -6,6 +6,11 @@
 //   fast as both can go. Once the plant has sent a truth pair, the pair also ends a tick whose
 //   snapshot did not complete (frames lost, e.g. by windhover-faultproxy, which passes the
 //   truth pair unfaulted): the step runs without it, as in-process.
+// lockstep on real sensors (FcDriverSettings::real_sensors: --sensors mocap or gnss): there is
+//   no snapshot; the plant's sensor messages of a tick are followed by its truth pair, which
+//   closes the tick, and the fc answers every step with SIM_TICK_DONE (tick_done.hpp), since its
+//   first step (no IMU interval yet) commands nothing: the plant waits for those, as behind
+//   windhover-faultproxy. The plant must publish truth (windhover-plant always does).
 // realtime: the fc arms on the first complete snapshot and then runs its own fixed-period loop
 //   on an absolute clock, phase-shifted after the plant's publish.
 //
@@ -30,6 +35,7 @@ struct FcDriverSettings {
   double truth_grace_ms = 20.0;   ///< lockstep: wait for the truth pair after a snapshot
   std::uint64_t phase_us = 2000;  ///< realtime: deadline after the first snapshot's arrival
   std::uint64_t late_us = 1000;   ///< realtime: lateness threshold of a tick
+  bool real_sensors = false;      ///< lockstep: the truth pair closes a tick, SIM_TICK_DONE answers it
 };
 
 enum class FcExit : std::uint8_t { kIdle, kSignal, kNoPlant, kPortError };
@@ -39,6 +45,7 @@ struct FcLockstepResult {
   std::uint64_t steps = 0;
   std::uint64_t truth_grace_expired = 0;  ///< steps run without the tick's truth pair
   std::uint64_t truth_only_steps = 0;     ///< steps run on the tick's truth pair, its snapshot incomplete
+  std::uint64_t tick_done_failures = 0;   ///< real sensors: SIM_TICK_DONE answers the port refused
 };
 
 struct FcRealtimeResult {
@@ -86,6 +93,7 @@ class FcDriver {
     }
   };
 
+  FcExit run_lockstep_real_sensors(const FcDriverSettings& s, app::FlightTask& fc, FcLockstepResult& res);
   void on_frame(const hal::ReceivedFrame& rf) noexcept;
   void pump() noexcept;
   template <typename Ready>

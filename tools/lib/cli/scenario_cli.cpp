@@ -82,6 +82,14 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
     f.options[flag] = app.get_option(flag);
   }
   add_plant_flags(app, f.plant_scale);
+  // The faults against the flight's sensors, once every flag is in (a scenario file's profile
+  // with --fault, or --sensors with a file's faults): sitl::sensor_fault_refusal.
+  app.parse_complete_callback([&f] {
+    const Scenario sc = to_scenario(f);
+    if (const std::string why = sitl::sensor_fault_refusal(sc.faults, sc.sensors); !why.empty()) {
+      throw CLI::ValidationError("--fault", why);
+    }
+  });
   for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
                            "--plant-drag-scale", "--plant-arm-scale"}) {
     f.options[flag] = app.get_option(flag);

@@ -1,13 +1,14 @@
 // The one place that decides whether a flight may use the plant's sensor models
 // (sitl/sensors/): every flying program asks it, for --sensors and for a scenario file's
 // [sensors] profile. The onboard estimator is wired (issue 22: firmware/app/nav_input.*): the
-// lockstep flights (LockstepFlight: windhover-sim, -campaign; and windhover-pil, whose plant is
-// the same PlantNode and whose image takes FlightConfig::nav) send the sensors as DroneCAN
-// messages and fly the controller on nav::Ekf, and windhover-replay replays their traces (the
-// header's sensors=PROFILE). The other programs still need the perfect-state snapshot: the
-// two-process drivers (windhover-fc, -plant) step on its frames and filter its IDs, the fault
-// campaign's freeze and sensor-bias act on the snapshot's frames, and windhover-wcet was not
-// checked with it. They refuse any profile but
+// lockstep flights (LockstepFlight: windhover-sim, -campaign, -faults; and windhover-pil, whose
+// plant is the same PlantNode and whose image takes FlightConfig::nav) send the sensors as
+// DroneCAN messages and fly the controller on nav::Ekf, and windhover-replay replays their
+// traces (the header's sensors=PROFILE). The fault campaign flies the sensor models' own faults
+// there (sitl/fault_spec.hpp; its freeze and sensor-bias, which act on the snapshot's frames,
+// are refused on real sensors by sitl::sensor_fault_refusal). The other programs still need
+// the perfect-state snapshot: the two-process drivers (windhover-fc, -plant) step on its frames
+// and filter its IDs, and windhover-wcet was not checked with it. They refuse any profile but
 // `ideal` rather than fly something else while claiming real sensors.
 #pragma once
 
@@ -23,7 +24,7 @@ inline constexpr bool kOnboardEstimatorWired = true;
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
   kLockstep,  ///< lockstep with the plant's PlantNode (in process, or the image in PIL): real sensors fly
-  kOther,     ///< two processes, the timing runs, the fault campaign: ideal only
+  kOther,     ///< two processes, the timing runs: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
@@ -34,8 +35,8 @@ inline std::string sensor_profile_refusal(sitl::SensorProfile p,
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
            "\" is refused by this program: real sensors fly only in windhover-sim, "
-           "windhover-campaign and windhover-pil, and replay in windhover-replay (the two-process "
-           "drivers, the timing runs and the fault campaign still need the snapshot frames, "
+           "windhover-campaign, windhover-faults and windhover-pil, and replay in windhover-replay "
+           "(the two-process drivers and the timing runs still need the snapshot frames, "
            "docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "firmware/control/vehicle.hpp"
@@ -37,7 +38,32 @@ std::vector<std::string> split_case(const std::string& fault) {
   return specs;
 }
 
+double fault_start_s(const Scenario& sc) {
+  double start = 0.0;
+  for (const sitl::FaultSpec& s : sc.faults) start = std::max(start, s.start_s);
+  return start;
+}
+
+void add_nav(FaultCaseStats& cs, const Scenario& sc, const RunResult& r) {
+  if (!r.nav.enabled) return;
+  cs.nav = true;
+  cs.flags_seen |= r.nav.health_flags_seen;
+  cs.nav_pos_max_m = std::max(cs.nav_pos_max_m, r.nav.pos_max_m);
+  cs.nav_att_max_deg = std::max(cs.nav_att_max_deg, r.nav.att_max_deg);
+  if (r.ground.touched) {
+    ++cs.touched;
+    cs.touchdown_max_mps = std::max(cs.touchdown_max_mps, r.ground.impact_speed_mps);
+  }
+  if (!r.nav.flagged) return;
+  ++cs.flagged;
+  const double delay =
+      static_cast<double>(r.nav.first_flag_tick) * static_cast<double>(control::kTs_s) - fault_start_s(sc);
+  cs.flag_delay_min_s = std::min(cs.flag_delay_min_s, delay);
+  cs.flag_delay_max_s = std::max(cs.flag_delay_max_s, delay);
+}
+
 void add_flight(FaultCaseStats& cs, const Scenario& sc, const RunResult& r) {
+  add_nav(cs, sc, r);
   ++cs.runs;
   cs.mse_t_sum += r.metrics.mse_t;
   cs.max_t_max = std::max(cs.max_t_max, r.metrics.max_t);
@@ -48,9 +74,7 @@ void add_flight(FaultCaseStats& cs, const Scenario& sc, const RunResult& r) {
   cs.ticks += r.ticks;
   if (!r.failsafe.engaged()) return;
   ++cs.engaged;
-  double start = 0.0;
-  for (const sitl::FaultSpec& s : sc.faults) start = std::max(start, s.start_s);
-  const double delay = static_cast<double>(r.failsafe.transition(0).tick) * control::kTs_s - start;
+  const double delay = static_cast<double>(r.failsafe.transition(0).tick) * control::kTs_s - fault_start_s(sc);
   cs.engage_delay_min_s = std::min(cs.engage_delay_min_s, delay);
   cs.engage_delay_max_s = std::max(cs.engage_delay_max_s, delay);
   const std::string reason(safety::name(r.failsafe.transition(0).reason));
@@ -59,6 +83,17 @@ void add_flight(FaultCaseStats& cs, const Scenario& sc, const RunResult& r) {
 }
 
 }  // namespace
+
+std::string nav_flag_names(std::uint32_t flags) {
+  static constexpr std::array<const char*, 9> kNames{"not_init",  "not_aligned", "pos_timeout",
+                                                     "rej_gnss",  "rej_mocap",   "rej_baro",
+                                                     "rej_mag",   "cov_blowup",  "numerical"};
+  std::string out;
+  for (std::size_t i = 0; i < kNames.size(); ++i) {
+    if ((flags & (1u << i)) != 0) out += (out.empty() ? "" : " ") + std::string(kNames[i]);
+  }
+  return out;
+}
 
 double fault_engage_bound_s() {
   const safety::FailsafeLimits limits{};
@@ -98,30 +133,47 @@ std::uint64_t run_fault_campaign(const FaultCampaignConfig& cfg,
 
 void print_fault_campaign_header(std::FILE* out, const FaultCampaignConfig& cfg) {
   std::fprintf(out,
-               "Fault campaign: estimator %s, payload %s, %.0f s, seeds 1..%u; failsafe engagement "
-               "bound %.2f s after the fault's start (sensor timeout + one tick).\n",
-               cfg.estimator.c_str(), cfg.payload.c_str(), cfg.duration_s, cfg.seeds, fault_engage_bound_s());
+               "Fault campaign: estimator %s, payload %s, sensors %s, %.0f s, seeds 1..%u; failsafe "
+               "engagement bound %.2f s after the fault's start (sensor timeout + one tick).\n",
+               cfg.estimator.c_str(), cfg.payload.c_str(), cfg.sensors.c_str(), cfg.duration_s, cfg.seeds,
+               fault_engage_bound_s());
 }
 
 void print_fault_trajectory_table(std::FILE* out, const FaultTrajectoryResult& t) {
   const double base_mse = mean_mse(t.cases[0]);
   const double base_max = t.cases[0].max_t_max;
   std::fprintf(out, "\n#### %s\n\n", t.trajectory.c_str());
+  const bool nav = t.cases[0].nav;
   std::fprintf(out,
                "| fault | MSE_T mean | × fault-free | MAX_T max | × fault-free | predicted ticks | "
                "failsafe engaged | engaged after start [s] | reason | motors stopped | "
-               "bad commands |\n");
-  std::fprintf(out, "|---|---:|---:|---:|---:|---:|---:|---|---|---:|---:|\n");
+               "bad commands |%s\n",
+               nav ? " EKF flagged | flagged after start [s] | flags | EKF max pos err [m] | "
+                     "EKF max att err [°] | touchdown max [m/s] |"
+                   : "");
+  std::fprintf(out, "|---|---:|---:|---:|---:|---:|---:|---|---|---:|---:|%s\n",
+               nav ? "---:|---|---|---:|---:|---:|" : "");
   for (const FaultCaseStats& c : t.cases) {
     const double mse = mean_mse(c);
     const std::string engaged_after =
         c.engaged ? fmt(c.engage_delay_min_s, "%.2f") + "–" + fmt(c.engage_delay_max_s, "%.2f") : "–";
-    std::fprintf(out, "| %s | %s | %s | %s | %s | %s %% | %zu/%zu | %s | %s | %zu/%zu | %llu |\n",
+    std::fprintf(out, "| %s | %s | %s | %s | %s | %s %% | %zu/%zu | %s | %s | %zu/%zu | %llu |",
                  c.fault.empty() ? "none" : c.fault.c_str(), fmt(mse).c_str(), fmt(mse / base_mse, "%.2f").c_str(),
                  fmt(c.max_t_max).c_str(), fmt(c.max_t_max / base_max, "%.2f").c_str(),
                  fmt(100.0 * static_cast<double>(c.predicted) / static_cast<double>(c.ticks), "%.1f").c_str(),
                  c.engaged, c.runs, engaged_after.c_str(), c.reasons.empty() ? "–" : c.reasons.c_str(),
                  c.motor_stops, c.runs, static_cast<unsigned long long>(c.out_of_range + c.non_finite));
+    if (nav) {
+      const std::string flagged_after =
+          c.flagged ? fmt(c.flag_delay_min_s, "%.2f") + "–" + fmt(c.flag_delay_max_s, "%.2f") : "–";
+      const std::string names = nav_flag_names(c.flags_seen);
+      std::fprintf(out, " %zu/%zu | %s | %s | %s | %s | %s |", c.flagged, c.runs, flagged_after.c_str(),
+                   names.empty() ? "–" : names.c_str(), fmt(c.nav_pos_max_m, "%.2f").c_str(),
+                   fmt(c.nav_att_max_deg, "%.1f").c_str(),
+                   c.touched ? (fmt(c.touchdown_max_mps, "%.1f") + " (" + std::to_string(c.touched) + ")").c_str()
+                             : "–");
+    }
+    std::fputc('\n', out);
   }
   std::fflush(out);
 }
@@ -155,6 +207,18 @@ nlohmann::json fault_trajectory_json(const FaultTrajectoryResult& t) {
                            {"commands", c.commands},
                            {"out_of_range_commands", c.out_of_range},
                            {"non_finite_outputs", c.non_finite}});
+    if (c.nav) {
+      nlohmann::json& j = tj["cases"].back();
+      const auto flag_when = [&](double v) { return c.flagged ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      j["nav"] = {{"flagged", c.flagged},
+                  {"flag_delay_min_s", flag_when(c.flag_delay_min_s)},
+                  {"flag_delay_max_s", flag_when(c.flag_delay_max_s)},
+                  {"flags_seen", nav_flag_names(c.flags_seen)},
+                  {"pos_max_m", c.nav_pos_max_m},
+                  {"att_max_deg", c.nav_att_max_deg},
+                  {"touched_ground", c.touched},
+                  {"touchdown_max_mps", c.touchdown_max_mps}};
+    }
   }
   return tj;
 }
@@ -166,6 +230,7 @@ nlohmann::json fault_campaign_json(const FaultCampaignConfig& cfg, const nlohman
   out["estimator"] = cfg.estimator;
   out["payload"] = cfg.payload;
   out["duration_s"] = cfg.duration_s;
+  out["sensors"] = cfg.sensors;
   out["seeds"] = cfg.seeds;
   out["engage_bound_s"] = fault_engage_bound_s();
   out["trajectories"] = trajectories;

@@ -43,7 +43,20 @@ struct FaultCaseStats {
   std::uint64_t commands = 0;
   std::uint64_t predicted = 0;  ///< predicted or late ticks
   std::uint64_t ticks = 0;
+  // Real sensors (--sensors mocap, gnss): the onboard EKF's verdict and errors.
+  bool nav = false;
+  std::size_t flagged = 0;  ///< flights whose EKF raised a health flag
+  double flag_delay_min_s = std::numeric_limits<double>::infinity();  ///< first flag after the start
+  double flag_delay_max_s = -std::numeric_limits<double>::infinity();
+  std::uint32_t flags_seen = 0;  ///< nav::HealthFlag bits raised in any flight
+  double nav_pos_max_m = 0.0;    ///< largest EKF position error of any flight
+  double nav_att_max_deg = 0.0;
+  std::size_t touched = 0;       ///< flights that touched the ground ...
+  double touchdown_max_mps = 0.0;  ///< ... the fastest first touchdown
 };
+
+/// The EKF's health flag bits as short names, space-separated ("pos_timeout rej_baro").
+std::string nav_flag_names(std::uint32_t flags);
 
 struct FaultTrajectoryResult {
   std::string trajectory;

@@ -16,8 +16,14 @@ namespace {
 /// The EKF's estimate of each tick against the plant's state at that tick.
 class NavErrorAccumulator {
  public:
-  void add(const app::NavInput& in, const sitl::State& truth) noexcept {
+  void add(const app::NavInput& in, const sitl::State& truth, std::uint64_t tick) noexcept {
     if (!in.enabled() || !in.initialised()) return;
+    const std::uint32_t flags = in.ekf().health().flags;
+    if (flags != 0 && !flagged_) {
+      flagged_ = true;
+      first_flag_tick_ = tick;
+    }
+    flags_seen_ |= flags;
     const nav::NavState& s = in.ekf().state();
     double dp = 0.0, dv = 0.0;
     for (std::size_t i = 0; i < 3; ++i) {
@@ -53,6 +59,10 @@ class NavErrorAccumulator {
     m.pos_max_m = max_p_;
     m.att_max_deg = max_a_;
     m.health_flags = in.ekf().health().flags;
+    m.health_flags_seen = flags_seen_;
+    m.flagged = flagged_;
+    m.first_flag_tick = first_flag_tick_;
+    m.degraded_ticks = in.counters().degraded_ticks;
     const app::NavInputCounters& c = in.counters();
     m.unhealthy_ticks = c.unhealthy_ticks;
     m.imu_intervals = c.imu;
@@ -70,6 +80,9 @@ class NavErrorAccumulator {
  private:
   double sum_p2_ = 0.0, sum_v2_ = 0.0, sum_a2_ = 0.0, max_p_ = 0.0, max_a_ = 0.0;
   std::uint64_t n_ = 0;
+  bool flagged_ = false;
+  std::uint64_t first_flag_tick_ = 0;
+  std::uint32_t flags_seen_ = 0;
 };
 }  // namespace
 
@@ -143,7 +156,7 @@ RunResult LockstepFlight::run(RunObserver* observer, hal::BusObserver* bus_obser
       break;
     }
     fc_->step();
-    nav.add(fc_->nav(), rec.state);
+    nav.add(fc_->nav(), rec.state, k);
     rec.fc = &fc_->telemetry();
     if (observer != nullptr) observer->on_tick(rec);
     fc_link_.flush();  // delayed commands whose time has come

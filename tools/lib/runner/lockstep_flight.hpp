@@ -64,6 +64,10 @@ struct NavMetrics {
   double pos_rms_m = 0.0, vel_rms_mps = 0.0, att_rms_deg = 0.0;
   double pos_max_m = 0.0, att_max_deg = 0.0;
   std::uint32_t health_flags = 0;  ///< nav::HealthFlag bits at the end
+  std::uint32_t health_flags_seen = 0;  ///< every bit raised on any tick of the flight
+  bool flagged = false;                 ///< a health flag was raised on some tick ...
+  std::uint64_t first_flag_tick = 0;    ///< ... first on this one
+  std::uint32_t degraded_ticks = 0;     ///< ticks flown on a degraded estimate (app::NavInput)
   // The flight task's input counters (app::NavInputCounters) and the EKF's per sensor
   // (nav::SensorCounters, in nav::Sensor order: gnss, mocap, baro, mag), copied so this header
   // stays free of the EKF's.

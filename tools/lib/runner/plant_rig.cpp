@@ -13,6 +13,7 @@ PlantRig::PlantRig(const Scenario& sc) {
   pcfg.sensor_noise.seed = sc.seed ^ 0x5E45'0125'0000'0000ULL;  // not the wind's sequence
   pcfg.sensors = sc.sensors;
   pcfg.sensors.seed = sc.seed ^ 0x5E45'0522'0000'0000ULL;  // the sensor models' own streams
+  pcfg.sensor_faults = sitl::sensor_faults_of(sc.faults);  // injected by the sensor models
   sitl::WindModel* air = &calm_;
   if (sc.wind.profile != sitl::WindProfile::kNone) {
     sitl::WindParams wp = sc.wind;

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "firmware/control/period.hpp"
+
 #include <string>
 
 namespace windhover::tools {
@@ -138,7 +140,11 @@ nlohmann::json nav_json(const NavMetrics& n) {
           {"att_max_deg", n.att_max_deg},
           {"healthy", n.health_flags == 0},
           {"health_flags", n.health_flags},
+          {"health_flags_seen", n.health_flags_seen},
+          {"first_flag_s", n.flagged ? nlohmann::json(static_cast<double>(n.first_flag_tick) * static_cast<double>(control::kTs_s))
+                                     : nlohmann::json(nullptr)},
           {"unhealthy_ticks", n.unhealthy_ticks},
+          {"degraded_ticks", n.degraded_ticks},
           {"imu_intervals", n.imu_intervals},
           {"refused_imu", n.refused_imu},
           {"bad_messages", n.bad_messages},

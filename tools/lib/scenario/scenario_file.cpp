@@ -617,6 +617,8 @@ ScenarioFile read_root(const toml::table& root, const std::string& file) {
   });
   table("estimator", [&](Reader& v) { read_estimator(v, sc); });
   table("campaign", [&](Reader& v) { read_campaign(v, out.campaign); });
+  // A sensor model's fault needs its sensor; freeze and sensor-bias the snapshot frames.
+  if (const std::string why = sitl::sensor_fault_refusal(sc.faults, sc.sensors); !why.empty()) r.fail("faults", why);
   r.finish();
   return out;
 }
