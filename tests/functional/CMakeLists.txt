@@ -30,3 +30,10 @@ windhover_test(windhover_nav_flight_tests
   SOURCES test_nav_flight.cpp
   LIBS windhover_runner
   LABELS functional)
+
+# The faults of the sensor models on real sensors (issue 22, docs/faults.md "Faults of the
+# sensors"): per kind, what the EKF and the failsafe do, through the fault campaign's own flights.
+windhover_test(windhover_sensor_fault_tests
+  SOURCES test_sensor_faults.cpp
+  LIBS windhover_fault_campaign
+  LABELS functional)

@@ -388,6 +388,34 @@ TEST(TwoProcess, NeuroEstimatorsInAWindStepGiveTheSameCommandsAsInProcess) {
   EXPECT_EQ(pj["max_t"], sj["max_t"]);
 }
 
+// Real sensors (issue 22): the plant publishes the gnss profile's DroneCAN messages, the fc flies
+// on its EKF, the truth pair closes each lockstep tick and the fc's SIM_TICK_DONE answers it
+// (fc_driver.hpp); the payload step's commands and metrics are windhover-sim's, bit for bit.
+TEST(TwoProcess, RealSensorsGnssPayloadStepGivesTheSameCommandsAsInProcess) {
+  const fs::path dir = testing::test_dir("real-sensors");
+  const std::vector<std::string> flags = {"--sensors", "gnss", "--duration", "6"};
+  std::vector<std::string> sim = {bin("windhover-sim"), "--trace", (dir / "sim.log").string(), "--json"};
+  sim.insert(sim.end(), flags.begin(), flags.end());
+  ASSERT_EQ(testing::run(sim, dir / "sim.json", dir / "sim.err", seconds(60)), 0) << slurp(dir / "sim.err");
+  Child fc(fc_cmd(dir, "lockstep", flags), dir / "fc.json", dir / "fc.err");
+  ASSERT_TRUE(fc.wait_for_stderr("ready on", seconds(30))) << fc.err();
+  std::vector<std::string> extra = flags;
+  extra.insert(extra.end(), {"--log", (dir / "plant.log").string()});
+  Child plant(plant_cmd("lockstep", extra), dir / "plant.json", dir / "plant.err");
+  ASSERT_EQ(plant.wait(seconds(120)), 0) << plant.err();
+  ASSERT_EQ(fc.wait(seconds(30)), 0) << fc.err();
+  const auto sim_cmds = raw_commands(read_log(dir / "sim.log"));
+  const auto bus_cmds = raw_commands(read_log(dir / "plant.log"));
+  ASSERT_EQ(sim_cmds.size(), 599u);  // ticks 1..599: tick 0 has no IMU interval
+  ASSERT_EQ(bus_cmds.size(), 600u);  // and the answer to the last sample
+  for (std::size_t i = 0; i < sim_cmds.size(); ++i) ASSERT_EQ(bus_cmds[i], sim_cmds[i]) << "command " << i;
+  const nlohmann::json pj = read_json(dir / "plant.json");
+  const nlohmann::json sj = read_json(dir / "sim.json");
+  EXPECT_EQ(pj["mse_t"], sj["mse_t"]);
+  EXPECT_EQ(pj["max_t"], sj["max_t"]);
+  EXPECT_EQ(pj["lockstep"]["command_timeouts"], 0);
+}
+
 // Pre-trained weights reach the firmware process as they reach the in-process run.
 TEST(TwoProcess, FcStartsFromPretrainedWeightsLikeTheInProcessRun) {
   const fs::path dir = testing::test_dir("weights");

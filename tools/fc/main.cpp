@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   const windhover::app::FlightConfig cfg = wt::flight_config(scenario);
   wt::ProcessBus bus;
   if (!wt::open_process_bus(kProgram, s.proc,
-                            wt::flight_controller_filters(cfg.node_id, !s.proc.log_path.empty()),
+                            wt::flight_controller_filters(cfg.node_id, !s.proc.log_path.empty(),
+                                                          scenario.sensors.any()),
                             s.rt_priority, bus)) {
     return kExitSetup;
   }
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
     sum.phase_us = s.drive.phase_us;
     sum.late_us = s.drive.late_us;
   } else {
+    // Real sensors: the truth pair closes a tick and SIM_TICK_DONE answers it (fc_driver.hpp).
+    s.drive.real_sensors = scenario.sensors.any();
     wt::FcLockstepResult ls;
     why = driver.run_lockstep(s.drive, fc, ls);
     sum.steps = ls.steps;

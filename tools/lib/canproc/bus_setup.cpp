@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "firmware/can/dronecan.hpp"
+#include "firmware/can/sensor_messages.hpp"
 #include "firmware/can/signal_table.hpp"
 
 namespace windhover::tools {
@@ -20,6 +21,8 @@ constexpr std::uint32_t kOneSourceMask = 0x00FFFFFFu;
 
 static_assert(can::kIdSensPosXy == 0x100 && can::kSensorFrameCount == 8,
               "the sensor filter assumes the snapshot is 0x100..0x107");
+static_assert(can::kIdMocapPosXy == 0x110 && can::kIdMocapQzTick == 0x113,
+              "the mocap filter assumes 0x110..0x113");
 static_assert(can::kIdSimTruthMass == 0x1F0 && can::kTruthFrameCount == 2,
               "the truth filter assumes 0x1F0..0x1F1");
 
@@ -30,12 +33,20 @@ void add_sensor_and_truth(std::vector<Filter>& f) {
 
 }  // namespace
 
-std::vector<Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames) {
+std::vector<Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames, bool real_sensors) {
   std::vector<Filter> f;
   add_sensor_and_truth(f);
+  if (real_sensors) {
+    for (const std::uint16_t type : {dc::kRawImuType.id, dc::kFix2Type.id, dc::kStaticPressureType.id,
+                                     dc::kMagneticFieldStrength2Type.id}) {
+      f.push_back({dc::message_id(0, type, 0), kAnySourceMask, true});
+    }
+    f.push_back({can::kIdMocapPosXy, 0x7FCu, false});  // 0x110..0x113
+  }
   if (own_frames) {
     f.push_back({dc::message_id(0, dc::kRawCommandTypeId, node_id), kOneSourceMask, true});
     f.push_back({dc::message_id(0, dc::kNodeStatusTypeId, node_id), kOneSourceMask, true});
+    if (real_sensors) f.push_back({kTickDoneId, 0x7FF, false});
   }
   return f;
 }

@@ -28,7 +28,11 @@ struct ProcessFlags {
 
 /// Filters of the flight controller: sensor snapshot 0x100..0x107, truth 0x1F0..0x1F1, and,
 /// when it logs, its own RawCommand and NodeStatus (own frames pass the filters too).
-std::vector<hal::socketcan::Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames);
+/// real_sensors: also the sensor messages of the mocap and gnss profiles (RawIMU, Fix2,
+/// StaticPressure, MagneticFieldStrength2 from any node; the mocap frames 0x110..0x113) and,
+/// when it logs, its own SIM_TICK_DONE.
+std::vector<hal::socketcan::Filter> flight_controller_filters(std::uint8_t node_id, bool own_frames,
+                                                              bool real_sensors = false);
 /// Filters of the plant: RawCommand and NodeStatus from any node (an ESC obeys whoever
 /// commands it; the heartbeat tells whether the flight controller lives), a fault proxy's
 /// SIM_TICK_DONE (tools/lib/canproc/tick_done.hpp), and, when it logs,
