@@ -231,7 +231,7 @@ bool NavInput::take(can::SensorSample& out) noexcept {
     ++cnt_.unhealthy_ticks;
     return false;
   }
-  degraded_ = health_flags_ != 0;
+  degraded_ = (health_flags_ & kHoldFlags) != 0;
   if (degraded_) ++cnt_.degraded_ticks;
   out = sample_of(ekf_.state());
   return true;

@@ -48,14 +48,21 @@ namespace windhover::app {
 /// 50 .. 120 kPa relative to P0 = 101325 Pa (ln through a series, exp through the firmware's).
 [[nodiscard]] Real isa_height_m(Real pressure_pa, Real reference_pa, Real reference_k) noexcept;
 
-/// The EKF's health flags that leave its estimate unfit to fly on (nav::HealthFlag): not
-/// initialised, attitude not aligned, covariance blown up, a non-finite value. A tick with one
-/// of them gives the guard no sample (its prediction, hold and motor stop). The others, a
-/// position source lost (kPositionTimeout) or a sensor refused by its gate (kRejecting*), say
-/// the filter has stopped using a sensor while its estimate still holds from the rest: the
-/// sample flies and the failsafe holds (degraded(), docs/failsafe.md "Estimator health").
+/// The EKF's health flags (nav::HealthFlag) in three classes (docs/failsafe.md, the failsafe's
+/// triggers):
+/// - unfit: not initialised, attitude not aligned, covariance blown up, a non-finite value. The
+///   estimate is not to be flown on: the tick gives the guard no sample (its prediction, hold
+///   and motor stop).
+/// - hold: the position source is lost (no GNSS or mocap fused for 2 s) or refused by its gate.
+///   The estimate still holds its attitude and, for a while, its velocity from the IMU (and the
+///   barometer): the sample flies and the failsafe holds (degraded()), a controlled descent
+///   that needs no position.
+/// - the others, the barometer or the magnetometer refused by its gate: the filter flies on
+///   without a redundant sensor (height from GNSS, heading from the gyro and GNSS velocity);
+///   reported (health_flags()), the flight goes on.
 inline constexpr std::uint32_t kUnfitFlags =
     nav::kNotInitialised | nav::kNotAligned | nav::kCovarianceBlowup | nav::kNumerical;
+inline constexpr std::uint32_t kHoldFlags = nav::kPositionTimeout | nav::kRejectingGnss | nav::kRejectingMocap;
 
 struct NavInputCounters {
   std::uint32_t imu = 0, gnss = 0, mocap = 0, baro = 0, mag = 0;  ///< samples decoded
@@ -64,7 +71,7 @@ struct NavInputCounters {
   std::uint32_t refused_imu = 0;       ///< intervals the EKF refused
   std::uint32_t refused_samples = 0;   ///< aiding samples the EKF refused at once (counted there too)
   std::uint32_t unhealthy_ticks = 0;   ///< ticks the EKF's health withheld the state from the controller
-  std::uint32_t degraded_ticks = 0;    ///< ticks flown on a degraded estimate (kUnfitFlags clear, others set)
+  std::uint32_t degraded_ticks = 0;    ///< ticks flown on a degraded estimate (a kHoldFlags flag, none of kUnfitFlags)
   std::uint32_t init_failures = 0;
 };
 
@@ -84,8 +91,8 @@ class NavInput {
   bool take(can::SensorSample& out) noexcept;
   /// After the command: the EKF's delayed horizon, fusion and covariance (Ekf::update).
   void update() noexcept;
-  /// The last take() gave a sample from an EKF that reports a health flag outside kUnfitFlags
-  /// (a sensor lost or refused): the failsafe is to hold.
+  /// The last take() gave a sample from an EKF that reports one of kHoldFlags (its position
+  /// source lost or refused): the failsafe is to hold.
   [[nodiscard]] bool degraded() const noexcept { return degraded_; }
   /// The flags of the last take()'s EKF (0: healthy).
   [[nodiscard]] std::uint32_t health_flags() const noexcept { return health_flags_; }

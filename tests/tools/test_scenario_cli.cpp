@@ -160,3 +160,31 @@ TEST(ScenarioCli, RealSensorsAreRefusedOutsideTheInProcessFlight) {
   ideal.sensor_flight = wt::SensorFlight::kOther;
   EXPECT_EQ(parse({"--sensors", "ideal"}, ideal), "");
 }
+
+// A sensor model's fault is checked against the flight's sensors once every flag is in: refused
+// under ideal (the default) and on a profile without its sensor, with the reason; taken with it.
+TEST(ScenarioCli, SensorFaultsNeedTheirSensor) {
+  {
+    wt::ScenarioFlags f;
+    const std::string msg = parse({"--fault", "gnss-outage@5-10"}, f);
+    EXPECT_NE(msg.find("--fault: fault 'gnss-outage@5-10' acts on a GNSS receiver, which sensor profile "
+                       "\"ideal\" does not have"),
+              std::string::npos)
+        << msg;
+  }
+  {
+    wt::ScenarioFlags f;
+    const std::string msg = parse({"--sensors", "mocap", "--fault", "mag-interference:0.3"}, f);
+    EXPECT_NE(msg.find("a magnetometer, which sensor profile \"mocap\" does not have"), std::string::npos) << msg;
+  }
+  {
+    wt::ScenarioFlags f;
+    const std::string msg = parse({"--sensors", "gnss", "--fault", "freeze@6-15"}, f);
+    EXPECT_NE(msg.find("snapshot frames"), std::string::npos) << msg;
+  }
+  wt::ScenarioFlags ok;
+  EXPECT_EQ(parse({"--sensors", "gnss", "--fault", "gnss-outage@5-10", "--fault", "gyro-stuck:z@6-7"}, ok), "");
+  const wt::Scenario sc = wt::to_scenario(ok);
+  ASSERT_EQ(sc.faults.size(), 2u);
+  EXPECT_EQ(sc.faults[0].kind, windhover::sitl::FaultKind::kGnssOutage);
+}

@@ -304,6 +304,10 @@ TEST(ScenarioFile, BadSensorValuesNameTheKey) {
       {"[sensors]\nprofile = \"mocap\"\n[sensors.imu]\ngyro_noise = 1\n", "5:1: sensors.imu.gyro_noise: unknown key"},
       {"[sensors]\nprofile = \"mocap\"\n[sensors.imu]\ngyro_scale_error = [0.1, 0]\n", "sensors.imu.gyro_scale_error: expected 3 numbers"},
       {"[sensors]\n[sensors.gnss]\nrate_hz = 5\n", "sensors.gnss: the ideal profile has no sensor models"},
+      // A sensor model's fault needs its sensor; freeze needs the snapshot frames.
+      {"faults = [\"gnss-outage@5-10\"]\n", "faults: fault 'gnss-outage@5-10' acts on a GNSS receiver, which sensor profile \"ideal\" does not have"},
+      {"faults = [\"baro-step:5\"]\n[sensors]\nprofile = \"mocap\"\n", "acts on a barometer, which sensor profile \"mocap\" does not have"},
+      {"faults = [\"freeze@6-15\"]\n[sensors]\nprofile = \"gnss\"\n", "acts on the perfect-state snapshot frames"},
   };
   for (const auto& [body, expected] : cases) {
     try {
@@ -313,6 +317,15 @@ TEST(ScenarioFile, BadSensorValuesNameTheKey) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(ScenarioFile, SensorFaultsFlyWithTheirSensors) {
+  const std::string text = "windhover_scenario = 1\nfaults = [\"gnss-outage@5-10\", \"gyro-stuck:x@6-7\"]\n"
+                           "[sensors]\nprofile = \"gnss\"\n";
+  const tools::ScenarioFile f = tools::parse_scenario_text(text, "outage.toml");
+  ASSERT_EQ(f.scenario.faults.size(), 2u);
+  EXPECT_EQ(f.scenario.faults[0].kind, windhover::sitl::FaultKind::kGnssOutage);
+  EXPECT_EQ(f.scenario.faults[1].kind, windhover::sitl::FaultKind::kGyroStuck);
 }
 
 TEST(ScenarioFile, CampaignRefusesUnwiredSensorProfiles) {

@@ -51,7 +51,7 @@ class FcPeer final : public testing::Peer, public hal::BusObserver {
       fc_->step();
       ++steps;
       next_step_ = kNever;
-      if (real_sensors) port_.send(tick_done_frame());
+      if (real_sensors) (void)port_.send(tick_done_frame());
     }
     return next_step_;
   }
