@@ -132,12 +132,18 @@ std::uint64_t run_fault_campaign(const FaultCampaignConfig& cfg,
 }
 
 void print_fault_campaign_header(std::FILE* out, const FaultCampaignConfig& cfg) {
+  if (cfg.sensors != "ideal") {
+    std::fprintf(out,
+                 "Fault campaign: estimator %s, payload %s, sensors %s (the onboard EKF), %.0f s, seeds "
+                 "1..%u; the failsafe holds when the EKF loses its position source (no position fused for "
+                 "2 s, or 10 consecutive samples gated) and is blind when it is unfit (docs/failsafe.md).\n",
+                 cfg.estimator.c_str(), cfg.payload.c_str(), cfg.sensors.c_str(), cfg.duration_s, cfg.seeds);
+    return;
+  }
   std::fprintf(out,
-               "Fault campaign: estimator %s, payload %s, %s%.0f s, seeds 1..%u; failsafe engagement "
+               "Fault campaign: estimator %s, payload %s, %.0f s, seeds 1..%u; failsafe engagement "
                "bound %.2f s after the fault's start (sensor timeout + one tick).\n",
-               cfg.estimator.c_str(), cfg.payload.c_str(),
-               cfg.sensors == "ideal" ? "" : ("sensors " + cfg.sensors + ", ").c_str(), cfg.duration_s,
-               cfg.seeds, fault_engage_bound_s());
+               cfg.estimator.c_str(), cfg.payload.c_str(), cfg.duration_s, cfg.seeds, fault_engage_bound_s());
 }
 
 void print_fault_trajectory_table(std::FILE* out, const FaultTrajectoryResult& t) {
