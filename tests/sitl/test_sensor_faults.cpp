@@ -89,7 +89,9 @@ TEST(SensorFaults, GnssOutageWithholdsEveryFixOfItsWindowAndNothingElse) {
       withheld += a.fresh ? 1 : 0;
     } else {
       EXPECT_EQ(a.fresh, b.fresh) << k;
-      if (a.fresh) EXPECT_EQ(a.pos_m, b.pos_m) << k;  // the receiver's errors ran on
+      if (a.fresh) {
+        EXPECT_EQ(a.pos_m, b.pos_m) << k;  // the receiver's errors ran on
+      }
     }
     EXPECT_EQ(clean.out[k].baro.altitude_m, out.out[k].baro.altitude_m) << k;
     expect_same_imu(clean.out[k].imu, out.out[k].imu, k);
