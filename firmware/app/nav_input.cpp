@@ -227,7 +227,7 @@ bool NavInput::take(can::SensorSample& out) noexcept {
   fuse_buffered();  // after the prediction: no time of validity is ahead of the EKF's
   health_flags_ = ekf_.health().flags;
   if (!advanced) return false;
-  if ((health_flags_ & kUnfitFlags) != 0) {
+  if (unfit(health_flags_)) {
     ++cnt_.unhealthy_ticks;
     return false;
   }

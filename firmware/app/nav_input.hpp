@@ -60,9 +60,19 @@ namespace windhover::app {
 /// - the others, the barometer or the magnetometer refused by its gate: the filter flies on
 ///   without a redundant sensor (height from GNSS, heading from the gyro and GNSS velocity);
 ///   reported (health_flags()), the flight goes on.
+/// Two or more sensors refused at once are unfit too: independent sensors do not fail together,
+/// so the common cause is the filter's own prediction, i.e. the IMU (a stuck gyro axis tumbles
+/// the estimate within a second; docs/faults.md "Faults of the sensors").
 inline constexpr std::uint32_t kUnfitFlags =
     nav::kNotInitialised | nav::kNotAligned | nav::kCovarianceBlowup | nav::kNumerical;
 inline constexpr std::uint32_t kHoldFlags = nav::kPositionTimeout | nav::kRejectingGnss | nav::kRejectingMocap;
+inline constexpr std::uint32_t kRejectingFlags =
+    nav::kRejectingGnss | nav::kRejectingMocap | nav::kRejectingBaro | nav::kRejectingMag;
+/// The estimate is not to be flown on (the unfit class above).
+[[nodiscard]] constexpr bool unfit(std::uint32_t flags) noexcept {
+  const std::uint32_t r = flags & kRejectingFlags;
+  return (flags & kUnfitFlags) != 0 || (r & (r - 1u)) != 0;  // r has two bits or more
+}
 
 struct NavInputCounters {
   std::uint32_t imu = 0, gnss = 0, mocap = 0, baro = 0, mag = 0;  ///< samples decoded
