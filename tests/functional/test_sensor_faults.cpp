@@ -124,8 +124,9 @@ TEST(SensorFaultFlight, GnssProfile) {
     EXPECT_LE(mse_ratio(t, c), 1.5);
   }
   for (const char* fault : {"gyro-stuck:x@5-15", "gyro-stuck:z@5-15"}) {
-    // A stuck gyro axis tumbles the estimate: barometer and magnetometer are refused together
-    // within 1.5 s, the estimate is unfit, the failsafe goes blind and stops the motors.
+    // A stuck gyro axis tumbles the estimate: flagged within 1.5 s; the barometer and the
+    // magnetometer (and GNSS) refused, two at once make it unfit: the failsafe goes blind and
+    // stops the motors.
     SCOPED_TRACE(fault);
     const FaultCaseStats& c = row(t, fault);
     EXPECT_EQ(c.flagged, c.runs);
