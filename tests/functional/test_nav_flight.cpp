@@ -346,3 +346,34 @@ TEST(NavFlight, IdealFlightsHaveNoNavSummary) {
 
 }  // namespace
 }  // namespace windhover
+
+namespace windhover {
+namespace {
+
+// The three classes of the EKF's health flags the flight task acts on (app/nav_input.hpp):
+// unfit (no sample), hold (flown, the failsafe holds), reported only.
+TEST(NavHealth, FlagClasses) {
+  EXPECT_FALSE(app::unfit(0));
+  for (const std::uint32_t f : {std::uint32_t{nav::kNotInitialised}, std::uint32_t{nav::kNotAligned},
+                                std::uint32_t{nav::kCovarianceBlowup}, std::uint32_t{nav::kNumerical}}) {
+    EXPECT_TRUE(app::unfit(f)) << f;
+  }
+  // One aiding sensor refused: fit; any two: unfit.
+  const std::uint32_t rejecting[] = {nav::kRejectingGnss, nav::kRejectingMocap, nav::kRejectingBaro,
+                                     nav::kRejectingMag};
+  for (const std::uint32_t a : rejecting) {
+    EXPECT_FALSE(app::unfit(a | nav::kPositionTimeout)) << a;
+    for (const std::uint32_t b : rejecting) {
+      if (a != b) {
+        EXPECT_TRUE(app::unfit(a | b)) << a << " " << b;
+      }
+    }
+  }
+  EXPECT_NE(app::kHoldFlags & nav::kPositionTimeout, 0u);
+  EXPECT_NE(app::kHoldFlags & nav::kRejectingGnss, 0u);
+  EXPECT_NE(app::kHoldFlags & nav::kRejectingMocap, 0u);
+  EXPECT_EQ(app::kHoldFlags & (nav::kRejectingBaro | nav::kRejectingMag), 0u);  // reported only
+}
+
+}  // namespace
+}  // namespace windhover
