@@ -147,8 +147,8 @@ TEST(ScenarioCli, SensorsFlagAndTheEstimatorGate) {
   }
 }
 
-// Programs that do not fly in lockstep with the plant node (windhover-fc, -plant, -wcet)
-// keep refusing real sensors, with the reason, and still take ideal.
+// Programs that do not fly in lockstep with the plant node in process (windhover-fc, -plant,
+// -wcet) keep refusing real sensors, with the reason, and still take ideal.
 TEST(ScenarioCli, RealSensorsAreRefusedOutsideTheInProcessFlight) {
   for (const char* p : {"mocap", "gnss"}) {
     wt::ScenarioFlags f;

@@ -14,7 +14,7 @@ CliParse parse_plant_options(int argc, const char* const* argv, PlantOptions& s)
                "same scenario flags as windhover-sim and prints the same summary; start "
                "windhover-fc with the same flags on the same interface."};
   ScenarioFlags sflags;
-  sflags.sensor_flight = SensorFlight::kTwoProcess;  // real sensors in lockstep only (sensor_gate.hpp)
+  sflags.sensor_flight = SensorFlight::kOther;  // real sensors fly in process only (sensor_gate.hpp)
   add_scenario_flags(app, sflags);
   add_process_flags(app, s.proc);
   app.add_option("--start-timeout", s.drive.start_timeout_s,
@@ -49,10 +49,6 @@ CliParse parse_plant_options(int argc, const char* const* argv, PlantOptions& s)
   for (const char* flag : {"--log"}) app.get_option(flag)->check(file_name());
   CliParse p = parse_cli(app, argc, argv);
   if (p.run) s.scenario = to_scenario(sflags);
-  if (p.run && s.scenario.sensors.any() && s.proc.process_mode() == ProcessMode::kRealtime) {
-    return cli_error(2, "windhover-plant: sensor profile \"" + std::string(sitl::name(s.scenario.sensors.profile)) +
-                            "\" flies in --mode lockstep only (the real-time drivers arm on the snapshot frames)");
-  }
   s.proc.inputs = {{"--scenario", sflags.scenario_file}};
   return p;
 }

@@ -229,7 +229,7 @@ TEST(FcDriverLockstep, OnRealSensorsTheTruthPairClosesTheTickAndTheCommandsAreTh
   for (const sitl::SensorProfile p : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
     SCOPED_TRACE(std::string(sitl::name(p)));
     Scenario sc = short_flight();
-    sc.duration_s = 1.0;
+    sc.duration_s = 6.0;  // past the transfer IDs' wrap (32 RawIMU) and a dozen GNSS fixes
     sc.sensors = sitl::sensor_profile_params(p);
     FcWorld w(sc);
     FcDriverSettings s;

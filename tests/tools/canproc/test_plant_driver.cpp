@@ -148,7 +148,7 @@ std::array<double, 3> run_scenario_final_position(const Scenario& sc) {
 TEST(PlantDriverLockstep, OnRealSensorsFliesTheInProcessFlightToTheLastDigit) {
   for (const sitl::SensorProfile p : {sitl::SensorProfile::kMocap, sitl::SensorProfile::kGnss}) {
     SCOPED_TRACE(std::string(sitl::name(p)));
-    Scenario sc = short_flight(1.0);
+    Scenario sc = short_flight(6.0);  // past the transfer IDs' wrap and a dozen GNSS fixes
     sc.sensors = sitl::sensor_profile_params(p);
     PlantWorld w(sc);
     w.fc.real_sensors = true;

@@ -6,11 +6,13 @@
 // DroneCAN messages and fly the controller on nav::Ekf, and windhover-replay replays their
 // traces (the header's sensors=PROFILE). The fault campaign flies the sensor models' own faults
 // there (sitl/fault_spec.hpp; its freeze and sensor-bias, which act on the snapshot's frames,
-// are refused on real sensors by sitl::sensor_fault_refusal). The two-process drivers
-// (windhover-fc, -plant) fly them in lockstep (FcDriverSettings::real_sensors: the truth pair
-// closes the tick, SIM_TICK_DONE answers it; tests/tools/canproc), not in real time, whose
-// drivers arm on the snapshot frames. windhover-wcet was not checked with it: it refuses any
-// profile but `ideal` rather than fly something else while claiming real sensors.
+// are refused on real sensors by sitl::sensor_fault_refusal). The two-process drivers fly them
+// in lockstep on the in-memory bus (FcDriverSettings::real_sensors: the truth pair closes the
+// tick, SIM_TICK_DONE answers it; tests/tools/canproc, bit-exact), but over vcan the fc's
+// commands still part from windhover-sim's after a few hundred ticks (docs/socketcan.md "Real
+// sensors"), so windhover-fc and -plant stay closed, as windhover-wcet, which was not checked
+// with them: they refuse any profile but `ideal` rather than fly something else while
+// claiming real sensors.
 #pragma once
 
 #include <cstdint>
@@ -25,20 +27,19 @@ inline constexpr bool kOnboardEstimatorWired = true;
 /// How a program flies its scenario.
 enum class SensorFlight : std::uint8_t {
   kLockstep,  ///< lockstep with the plant's PlantNode (in process, or the image in PIL): real sensors fly
-  kTwoProcess,  ///< windhover-fc, -plant: real sensors in lockstep (their options refuse real time)
-  kOther,     ///< the timing runs: ideal only
+  kOther,     ///< two processes, the timing runs: ideal only
 };
 
 /// Empty when a flight may use the profile, otherwise the one-line reason.
 inline std::string sensor_profile_refusal(sitl::SensorProfile p,
                                           SensorFlight how = SensorFlight::kLockstep) {
   if (p == sitl::SensorProfile::kIdeal) return {};
-  if (kOnboardEstimatorWired && (how == SensorFlight::kLockstep || how == SensorFlight::kTwoProcess)) return {};
+  if (kOnboardEstimatorWired && how == SensorFlight::kLockstep) return {};
   if (kOnboardEstimatorWired) {
     return "sensor profile \"" + std::string(sitl::name(p)) +
            "\" is refused by this program: real sensors fly only in windhover-sim, "
-           "windhover-campaign, windhover-faults, windhover-pil and windhover-fc/-plant in lockstep, "
-           "and replay in windhover-replay (the timing runs still need the snapshot frames, "
+           "windhover-campaign, windhover-faults and windhover-pil, and replay in windhover-replay "
+           "(the two-process drivers and the timing runs still need the snapshot frames, "
            "docs/estimator.md)";
   }
   return "sensor profile \"" + std::string(sitl::name(p)) +
