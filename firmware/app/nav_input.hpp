@@ -52,6 +52,32 @@ namespace windhover::app {
 /// 50 .. 120 kPa relative to P0 = 101325 Pa (ln through a series, exp through the firmware's).
 [[nodiscard]] Real isa_height_m(Real pressure_pa, Real reference_pa, Real reference_k) noexcept;
 
+/// The EKF's health flags (nav::HealthFlag) in three classes (docs/failsafe.md, the failsafe's
+/// triggers):
+/// - unfit: not initialised, attitude not aligned, covariance blown up, a non-finite value. The
+///   estimate is not to be flown on: the tick gives the guard no sample (its prediction, hold
+///   and motor stop).
+/// - hold: the position source is lost (no GNSS or mocap fused for 2 s) or refused by its gate.
+///   The estimate still holds its attitude and, for a while, its velocity from the IMU (and the
+///   barometer): the sample flies and the failsafe holds (degraded()), a controlled descent
+///   that needs no position.
+/// - the others, the barometer or the magnetometer refused by its gate: the filter flies on
+///   without a redundant sensor (height from GNSS, heading from the gyro and GNSS velocity);
+///   reported (health_flags()), the flight goes on.
+/// Two or more sensors refused at once are unfit too: independent sensors do not fail together,
+/// so the common cause is the filter's own prediction, i.e. the IMU (a stuck gyro axis tumbles
+/// the estimate within a second; docs/faults.md "Faults of the sensors").
+inline constexpr std::uint32_t kUnfitFlags =
+    nav::kNotInitialised | nav::kNotAligned | nav::kCovarianceBlowup | nav::kNumerical;
+inline constexpr std::uint32_t kHoldFlags = nav::kPositionTimeout | nav::kRejectingGnss | nav::kRejectingMocap;
+inline constexpr std::uint32_t kRejectingFlags =
+    nav::kRejectingGnss | nav::kRejectingMocap | nav::kRejectingBaro | nav::kRejectingMag;
+/// The estimate is not to be flown on (the unfit class above).
+[[nodiscard]] constexpr bool unfit(std::uint32_t flags) noexcept {
+  const std::uint32_t r = flags & kRejectingFlags;
+  return (flags & kUnfitFlags) != 0 || (r & (r - 1u)) != 0;  // r has two bits or more
+}
+
 struct NavInputCounters {
   std::uint32_t imu = 0, gnss = 0, mocap = 0, baro = 0, mag = 0;  ///< samples decoded
   std::uint32_t bad_messages = 0;      ///< transfers of the accepted types that failed to decode
@@ -60,6 +86,7 @@ struct NavInputCounters {
   std::uint32_t held_imu = 0;          ///< ticks without a RawIMU, predicted with the last interval
   std::uint32_t refused_samples = 0;   ///< aiding samples the EKF refused at once (counted there too)
   std::uint32_t unhealthy_ticks = 0;   ///< ticks the EKF's health withheld the state from the controller
+  std::uint32_t degraded_ticks = 0;    ///< ticks flown on a degraded estimate (a kHoldFlags flag, none of kUnfitFlags)
   std::uint32_t init_failures = 0;
 };
 
@@ -87,6 +114,11 @@ class NavInput {
     probe_ = probe;
     ekf_.set_stage_probe(probe);
   }
+  /// The last take() gave a sample from an EKF that reports one of kHoldFlags (its position
+  /// source lost or refused): the failsafe is to hold.
+  [[nodiscard]] bool degraded() const noexcept { return degraded_; }
+  /// The flags of the last take()'s EKF (0: healthy).
+  [[nodiscard]] std::uint32_t health_flags() const noexcept { return health_flags_; }
 
   [[nodiscard]] const nav::Ekf& ekf() const noexcept { return ekf_; }
   [[nodiscard]] bool initialised() const noexcept { return initialised_; }
@@ -121,6 +153,8 @@ class NavInput {
   nav::FixedQueue<hal::ReceivedFrame, kAidingFrames> aiding_frames_{};  ///< reassembled in update()
   nav::FixedQueue<Real, kBuffer> baro_{};        ///< heights, valid at the tick they came in
   nav::FixedQueue<nav::Vec3, kBuffer> mag_{};    ///< fields, valid at the tick they came in
+  bool degraded_ = false;
+  std::uint32_t health_flags_ = 0;
   NavInputCounters cnt_{};
   hal::StageProbe* probe_ = nullptr;
 };

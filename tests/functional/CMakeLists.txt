@@ -39,3 +39,10 @@ add_test(NAME nav_consistency
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/scripts/campaign/nav_consistency.py
           --bin $<TARGET_FILE_DIR:windhover-navlog> --seeds 20 --jobs 2 --check)
 set_tests_properties(nav_consistency PROPERTIES LABELS "functional" TIMEOUT 600)
+
+# The faults of the sensor models on real sensors (issue 22, docs/faults.md "Faults of the
+# sensors"): per kind, what the EKF and the failsafe do, through the fault campaign's own flights.
+windhover_test(windhover_sensor_fault_tests
+  SOURCES test_sensor_faults.cpp
+  LIBS windhover_fault_campaign
+  LABELS functional)
