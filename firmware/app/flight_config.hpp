@@ -21,16 +21,17 @@ struct FlightConfig {
   control::CascadeGains gains{};
   trajectory::Path trajectory = trajectory::Kind::kHelicalLemniscate;
   estimation::Mode estimator = estimation::Mode::kNominal;
-  estimation::BankConfig estimators{};  ///< the neural estimators (neuro mode)
+  estimation::BankConfig estimators{};  ///< the neural estimators (neuro mode) and their bootstrap
   Real yaw_ref_rad = 0.0;          ///< the paper flies with yaw 0
   std::uint8_t node_id = 10;         ///< DroneCAN node ID of the flight controller
   std::uint8_t esc_priority = 8;     ///< RawCommand priority (0 = highest)
   std::uint8_t status_priority = 24; ///< NodeStatus priority
   std::uint32_t status_every_ticks = 100;  ///< NodeStatus period: 1 s
   /// Bumpless hand-over of the Z integrator when the mass estimate's source changes (nominal
-  /// value <-> trained network); false (the default) flies the paper's law as printed
-  /// (docs/model.md, "Hand-over of the Z integrator").
-  bool mass_handover = false;
+  /// value <-> trained network, or the failsafe's nominal values); true (the default) since
+  /// issue 23, false flies the paper's law as printed (docs/model.md, "Hand-over of the Z
+  /// integrator").
+  bool mass_handover = true;
   safety::FailsafeLimits failsafe{};
   std::uint32_t failsafe_status_every_ticks = 10;  ///< 0x120 period while engaged: 100 ms
   Real hold_descent_mps = 1.0;      ///< hold: controlled descent speed [m/s]

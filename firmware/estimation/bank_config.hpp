@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/bootstrap.hpp"
 #include "firmware/estimation/parameter_models.hpp"
 #include "firmware/estimation/schedule.hpp"
 #include "firmware/estimation/work_costs.hpp"
@@ -42,6 +43,11 @@ struct BankConfig {
   int online_trials_per_tick = kDefaultSchedule.online_trials_per_tick;
   nn::LmConfig lm{};
   std::uint64_t seed = 1;
+  /// What supplies the estimates while a network collects and trains (bootstrap.hpp), and the
+  /// blend into a trained network's estimate [ticks; 0: at once]. The estimator slot uses them
+  /// (estimator_slot.hpp); the bank itself does not.
+  Bootstrap bootstrap = kDefaultBootstrap;
+  int bootstrap_blend_ticks = kDefaultBootstrapBlendTicks;
 
   [[nodiscard]] Real nominal_mass_kg() const noexcept { return vehicle.mass_kg; }
   [[nodiscard]] Real mass_min_kg() const noexcept { return mass_min_factor * vehicle.mass_kg; }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string_view>
 
+#include "firmware/estimation/bootstrap.hpp"
 #include "firmware/estimation/disturbance_observer.hpp"
 #include "firmware/estimation/estimates.hpp"
 #include "firmware/estimation/estimator_bank.hpp"
@@ -27,7 +28,11 @@ class EstimatorSlot {
   /// rules; docs/estimators.md).
   EstimatorSlot(Mode mode, const BankConfig& bank, const DobConfig& dob = DobConfig{},
                 const RlsConfig& rls = RlsConfig{}) noexcept
-      : mode_(mode), nominal_{bank.nominal_mass_kg(), Real(0.0), Real(0.0)}, bank_(bank) {
+      : mode_(mode),
+        bootstrap_(mode == Mode::kNeuro ? bank.bootstrap : Bootstrap::kNone),
+        blend_ticks_(bank.bootstrap_blend_ticks > 0 ? bank.bootstrap_blend_ticks : 1),
+        nominal_{bank.nominal_mass_kg(), Real(0.0), Real(0.0)},
+        bank_(bank) {
     dob_.configure(bank, dob);
     rls_.configure(bank, rls);
   }
@@ -55,7 +60,12 @@ class EstimatorSlot {
     if (mode_ == Mode::kNominal) return nominal_;
     if (mode_ == Mode::kNeuro) {
       const BankEstimates b = period != nullptr ? bank_.estimate(*period) : bank_.hold();
-      return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready};
+      if (bootstrap_ == Bootstrap::kNone) {
+        return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready, b.mass_ready ? Real(1.0) : Real(0.0)};
+      }
+      return bootstrapped(b, bootstrap_ == Bootstrap::kRls
+                                 ? (period != nullptr ? rls_.step(*period) : rls_.hold())
+                                 : (period != nullptr ? dob_.step(*period) : dob_.hold()));
     }
     if (mode_ == Mode::kDob) return from(period != nullptr ? dob_.step(*period) : dob_.hold());
     if (mode_ == Mode::kRls) return from(period != nullptr ? rls_.step(*period) : rls_.hold());
@@ -73,6 +83,10 @@ class EstimatorSlot {
   }
 
   [[nodiscard]] Mode mode() const noexcept { return mode_; }
+  /// neuro: what covers the networks' collection (none in the other modes).
+  [[nodiscard]] Bootstrap bootstrap() const noexcept { return bootstrap_; }
+  /// neuro with a bootstrap: each network's share of its estimate (mass, X, Y), 0 .. 1.
+  [[nodiscard]] const std::array<Real, 3>& network_share() const noexcept { return share_; }
   [[nodiscard]] std::uint32_t oracle_fallbacks() const noexcept { return oracle_fallbacks_; }
   /// The neural estimators (used in neuro mode only).
   [[nodiscard]] const EstimatorBank& bank() const noexcept { return bank_; }
@@ -80,10 +94,10 @@ class EstimatorSlot {
   /// The classic baselines (used in dob and rls mode only).
   [[nodiscard]] const DisturbanceObserver& dob() const noexcept { return dob_; }
   [[nodiscard]] const RlsEstimator& rls() const noexcept { return rls_; }
-  /// The counters of the active baseline (zero in the other modes).
+  /// The counters of the active baseline (zero in the other modes; neuro: its bootstrap's).
   [[nodiscard]] BaselineCounters baseline_counters() const noexcept {
-    if (mode_ == Mode::kDob) return dob_.counters();
-    if (mode_ == Mode::kRls) return rls_.counters();
+    if (mode_ == Mode::kDob || (mode_ == Mode::kNeuro && bootstrap_ == Bootstrap::kDob)) return dob_.counters();
+    if (mode_ == Mode::kRls || (mode_ == Mode::kNeuro && bootstrap_ == Bootstrap::kRls)) return rls_.counters();
     return BaselineCounters{};
   }
 
@@ -92,7 +106,32 @@ class EstimatorSlot {
     return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2};
   }
 
+  /// The bootstrap's blend (bootstrap.hpp): each channel counts its blend ticks up (to
+  /// blend_ticks_) while its network is ready and down (to 0) while it is not, one per control
+  /// sample; its network share is w = count / blend_ticks_ and the estimate the classic one plus
+  /// w times the difference. The classic estimate adapts from the first period, so the mass is
+  /// never the nominal value's stand-in: mass_learned from the first sample, and the Z
+  /// integrator needs no hand-over (the blend is continuous).
+  Estimates bootstrapped(const BankEstimates& net, const BaselineEstimates& classic) noexcept {
+    const bool ready[3] = {net.mass_ready, net.dist_x_ready, net.dist_y_ready};
+    const Real n[3] = {net.mass_kg, net.dist_x_mps2, net.dist_y_mps2};
+    const Real c[3] = {classic.mass_kg, classic.dist_x_mps2, classic.dist_y_mps2};
+    Real out[3] = {};
+    for (std::size_t i = 0; i < 3; ++i) {
+      int& t = blend_[i];
+      t = ready[i] ? (t < blend_ticks_ ? t + 1 : t) : (t > 0 ? t - 1 : t);
+      share_[i] = static_cast<Real>(t) / static_cast<Real>(blend_ticks_);
+      // Exact at both ends: the classic estimate alone at 0, the network's alone at 1.
+      out[i] = t == blend_ticks_ ? n[i] : (t == 0 ? c[i] : c[i] + share_[i] * (n[i] - c[i]));
+    }
+    return {out[0], out[1], out[2], true, share_[0]};
+  }
+
   Mode mode_;
+  Bootstrap bootstrap_;
+  int blend_ticks_;                 ///< samples from the classic estimate to a network's (>= 1)
+  std::array<int, 3> blend_{};      ///< each channel's blend count, 0 .. blend_ticks_ (mass, X, Y)
+  std::array<Real, 3> share_{};     ///< the networks' shares, blend_ / blend_ticks_
   Estimates nominal_;
   EstimatorBank bank_;
   DisturbanceObserver dob_{};

@@ -64,6 +64,12 @@ ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) 
     cfg.mass_handover = value == "1";
     return ConfigStatus::kOk;
   }
+  if (key == "bootstrap") {
+    const auto b = estimation::bootstrap_from_name(value);
+    if (!b) return ConfigStatus::kBadValue;
+    cfg.estimators.bootstrap = *b;
+    return ConfigStatus::kOk;
+  }
   if (key == "schedule") {
     const auto s = estimation::schedule_from_name(value);
     if (!s) return ConfigStatus::kBadValue;

@@ -2,7 +2,7 @@
 // (start-up only): space-separated key=value tokens after the program name.
 //
 //   trajectory=<name>   estimator=<nominal|neuro|dob|rls|oracle>   seed=<decimal>
-//   reversible=<0|1>   mass_handover=<0|1>
+//   reversible=<0|1>   mass_handover=<0|1>   bootstrap=<none|rls|dob>   (estimation/bootstrap.hpp)
 //   schedule=<period|coarse>                    the learning's schedule (estimation/schedule.hpp)
 //   batch_units= batch_rows= batch_trial_rows= batch_factor_macs= batch_tick_budget=
 //   online_trials=     decimal: the schedule's fields one by one (after schedule=, they override it)

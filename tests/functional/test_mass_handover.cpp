@@ -1,6 +1,7 @@
 // The Z integrator's hand-over (docs/model.md): with a plant 20 % heavier than the firmware
-// believes, the collective u1 is continuous when the trained mass estimate takes over, and the
-// flight tracks better than with the paper's law, which jumps there and climbs.
+// believes and no bootstrap, the collective u1 is continuous when the trained mass estimate
+// takes over, and the flight tracks better than with the paper's law, which jumps there and
+// climbs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,6 +39,9 @@ Flown fly(bool handover) {
   sc.estimator = estimation::Mode::kNeuro;
   sc.plant = sitl::scaled(sc.plant, sitl::AirframeScale{1.2});
   sc.estimator_settings.mass_handover = handover;
+  // The nominal mass covers the collection (the paper's rule): the hand-over is what then
+  // bridges to the trained estimate (with a bootstrap the blend does, test_bootstrap.cpp).
+  sc.estimator_settings.bootstrap = estimation::Bootstrap::kNone;
   Recorder rec;
   Flown f;
   f.result = tools::run_scenario(sc, &rec);
@@ -70,9 +74,14 @@ TEST(MassHandover, CollectiveIsContinuousWhenTheTrainedEstimateTakesOver) {
   EXPECT_LT(on.result.metrics.mse_t, off.result.metrics.mse_t);
 }
 
-TEST(MassHandover, OffByDefaultSoThePapersLawIsFlown) {
-  EXPECT_FALSE(app::FlightConfig{}.mass_handover);
-  EXPECT_FALSE(tools::flight_config(tools::Scenario{}).mass_handover);
+// On by default since issue 23 (a vehicle whose mass is not known exactly); the paper's law
+// as printed stays selectable (--mass-handover off, mass_handover = false).
+TEST(MassHandover, OnByDefault) {
+  EXPECT_TRUE(app::FlightConfig{}.mass_handover);
+  EXPECT_TRUE(tools::flight_config(tools::Scenario{}).mass_handover);
+  tools::Scenario paper;
+  paper.estimator_settings.mass_handover = false;
+  EXPECT_FALSE(tools::flight_config(paper).mass_handover);
 }
 
 }  // namespace

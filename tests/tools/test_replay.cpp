@@ -369,23 +369,35 @@ TEST(TraceHeader, RoundTripsAndRefusesBadValues) {
   EXPECT_EQ(back.duration_s, 2.5);
   EXPECT_FALSE(back.vehicle.reversible_rotors);
   EXPECT_EQ(back.estimator_settings.schedule, estimation::Schedule::kPeriod);
-  EXPECT_FALSE(back.estimator_settings.mass_handover);
+  EXPECT_TRUE(back.estimator_settings.mass_handover);  // the defaults since issue 23
+  EXPECT_EQ(back.estimator_settings.bootstrap, estimation::Bootstrap::kRls);
   EXPECT_LT(trace_header(sc).size(), 390u) << "canplayer's comment buffer";
-  // The schedule and the hand-over travel; a v1 header means what it was recorded under.
+  // The schedule, the hand-over and the bootstrap travel; v1 and v2 headers mean what they
+  // were recorded under.
   sc.estimator_settings.schedule = estimation::Schedule::kCoarse;
-  sc.estimator_settings.mass_handover = true;
+  sc.estimator_settings.mass_handover = false;
+  sc.estimator_settings.bootstrap = estimation::Bootstrap::kDob;
   ScenarioFlags c;
   ASSERT_TRUE(read_trace_header({trace_header(sc)}, c, found, error)) << error;
   EXPECT_EQ(to_scenario(c).estimator_settings.schedule, estimation::Schedule::kCoarse);
-  EXPECT_TRUE(to_scenario(c).estimator_settings.mass_handover);
+  EXPECT_FALSE(to_scenario(c).estimator_settings.mass_handover);
+  EXPECT_EQ(to_scenario(c).estimator_settings.bootstrap, estimation::Bootstrap::kDob);
   ScenarioFlags v1;
   ASSERT_TRUE(read_trace_header({"windhover-trace v1 estimator=neuro seed=3"}, v1, found, error)) << error;
   EXPECT_EQ(to_scenario(v1).estimator_settings.schedule, estimation::Schedule::kCoarse);
   EXPECT_FALSE(to_scenario(v1).estimator_settings.mass_handover);
-  for (const char* bad : {"windhover-trace v3 seed=1", "windhover-trace v2 seed=x", "windhover-trace v2 colour=red",
+  EXPECT_EQ(to_scenario(v1).estimator_settings.bootstrap, estimation::Bootstrap::kNone);
+  ScenarioFlags v2;
+  ASSERT_TRUE(read_trace_header({"windhover-trace v2 estimator=neuro seed=3 mass-handover=on schedule=period"}, v2,
+                                found, error))
+      << error;
+  EXPECT_TRUE(to_scenario(v2).estimator_settings.mass_handover);
+  EXPECT_EQ(to_scenario(v2).estimator_settings.bootstrap, estimation::Bootstrap::kNone);
+  for (const char* bad : {"windhover-trace v4 seed=1", "windhover-trace v2 seed=x", "windhover-trace v2 colour=red",
                           "windhover-trace v2 estimator=magic", "windhover-trace v2 seed",
                           "windhover-trace v2 schedule=fast", "windhover-trace v2 mass-handover=yes",
-                          "windhover-trace v1 schedule=period"}) {
+                          "windhover-trace v1 schedule=period", "windhover-trace v2 bootstrap=rls",
+                          "windhover-trace v3 bootstrap=magic", "windhover-trace v3 bootstrap="}) {
     ScenarioFlags g;
     EXPECT_FALSE(read_trace_header({bad}, g, found, error)) << bad;
     EXPECT_FALSE(error.empty());

@@ -111,6 +111,31 @@ mass_handover = true
   EXPECT_TRUE(tools::flight_config(differs).mass_handover);
 }
 
+// [estimator] bootstrap and mass_handover (issue 23): unset, the defaults (rls, on); a file may
+// pin the paper's rule; a name the registry does not hold is refused, naming the key.
+TEST(ScenarioFile, EstimatorBootstrapAndHandOver) {
+  const auto unset = tools::parse_scenario_text("windhover_scenario = 1\n", "unset.toml").scenario;
+  EXPECT_EQ(tools::flight_config(unset).estimators.bootstrap, estimation::Bootstrap::kRls);
+  EXPECT_TRUE(tools::flight_config(unset).mass_handover);
+  const auto paper = tools::parse_scenario_text(R"(windhover_scenario = 1
+[estimator]
+mode = "neuro"
+bootstrap = "none"
+mass_handover = false
+)", "paper.toml").scenario;
+  EXPECT_EQ(tools::flight_config(paper).estimators.bootstrap, estimation::Bootstrap::kNone);
+  EXPECT_FALSE(tools::flight_config(paper).mass_handover);
+  const auto dob = tools::parse_scenario_text("windhover_scenario = 1\n[estimator]\nbootstrap = \"dob\"\n",
+                                              "dob.toml").scenario;
+  EXPECT_EQ(dob.estimator_settings.bootstrap, estimation::Bootstrap::kDob);
+  try {
+    (void)tools::parse_scenario_text("windhover_scenario = 1\n[estimator]\nbootstrap = \"oracle\"\n", "bad.toml");
+    ADD_FAILURE() << "an unknown bootstrap was accepted";
+  } catch (const tools::ScenarioFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("bootstrap"), std::string::npos) << e.what();
+  }
+}
+
 // The offline training's cut and packing (docs/timing.md) reach the bank; unset, the default
 // schedule (period) is flown.
 TEST(ScenarioFile, TimingFilesSetTheTrainingSchedule) {

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   if (o.given_duration) cfg.duration_s = o.duration_s;
   if (o.given_esc) cfg.reversible_rotors = o.esc == "reversible";
   if (o.given_mass_handover) cfg.mass_handover = o.mass_handover == "on";
+  if (o.given_bootstrap) cfg.bootstrap = windhover::estimation::bootstrap_from_name(o.bootstrap);
   if (o.given_sensors) cfg.sensors = windhover::sitl::sensor_profile_from_name(o.sensors);
   cfg.all_seeds = all_seeds;
   if (o.given_plant_scale) cfg.plant_scale = o.plant_scale;

@@ -10,6 +10,7 @@
 #include <exception>
 #include <thread>
 
+#include "firmware/estimation/bootstrap.hpp"
 #include "firmware/estimation/mode.hpp"
 #include "tools/lib/cli/scenario_cli.hpp"
 #include "tools/lib/scenario/names.hpp"
@@ -49,8 +50,18 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
                            ->check(finite_range(0.01, 3600.0));
   auto* handover_opt = app.add_option("--mass-handover", o.mass_handover,
                                       "on/off: bumpless Z-integrator hand-over when the trained mass "
-                                      "estimate takes over (default: each file's, off)")
+                                      "estimate takes over (default: each file's, on)")
                            ->check(CLI::IsMember({"on", "off"}));
+  std::string bootstrap_names;
+  for (const std::string_view n : estimation::kBootstrapNames) {
+    bootstrap_names += (bootstrap_names.empty() ? "" : ", ") + std::string(n);
+  }
+  auto* bootstrap_opt =
+      app.add_option("--bootstrap", o.bootstrap,
+                     "neuro: what supplies the estimates while the networks collect and train, " +
+                         bootstrap_names + " (default: each file's, " +
+                         std::string(estimation::name(estimation::kDefaultBootstrap)) + "; docs/estimators.md)")
+          ->check(CLI::IsMember(names_of(estimation::kBootstrapNames)));
   auto* esc_opt = app.add_option("--esc", o.esc, "ESC model: reversible or forward-only (see docs/model.md)")
                       ->check(CLI::IsMember({"reversible", "forward-only"}));
   app.add_flag("--all-seeds", o.all_seeds,
@@ -80,6 +91,7 @@ CliParse parse_campaign_options(int argc, const char* const* argv, CampaignOptio
   o.given_duration = duration_opt->count() > 0;
   o.given_esc = esc_opt->count() > 0;
   o.given_mass_handover = handover_opt->count() > 0;
+  o.given_bootstrap = bootstrap_opt->count() > 0;
   o.given_sensors = app.get_option("--sensors")->count() > 0;
   for (const char* flag : {"--plant-mass-scale", "--plant-inertia-scale", "--plant-thrust-scale",
                            "--plant-drag-scale", "--plant-arm-scale"}) {

@@ -22,6 +22,7 @@ struct CampaignOptions {
   double duration_s = 15.0;
   std::string esc = "reversible";
   std::string mass_handover;
+  std::string bootstrap;
   bool json = false;
   bool all_seeds = false;
   unsigned jobs = 1;  ///< default: the machine's cores
@@ -37,6 +38,7 @@ struct CampaignOptions {
   bool given_duration = false;
   bool given_esc = false;
   bool given_mass_handover = false;
+  bool given_bootstrap = false;
   std::string sensors = "ideal";
   bool given_sensors = false;
   bool given_plant_scale = false;

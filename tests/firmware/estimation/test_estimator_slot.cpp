@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 
 namespace windhover::estimation {
@@ -80,7 +82,9 @@ TEST(EstimatorSlot, OracleFallsBackToNominalUntilTruthArrivesAndCountsIt) {
 }
 
 TEST(EstimatorSlot, NeuroHoldsTheNominalMassWhileCollectingAndLearnsOnlyFromPeriods) {
-  const auto slot = std::make_unique<EstimatorSlot>(Mode::kNeuro, BankConfig{});
+  BankConfig paper;
+  paper.bootstrap = Bootstrap::kNone;  // the paper's rule: the nominal values while collecting
+  const auto slot = std::make_unique<EstimatorSlot>(Mode::kNeuro, paper);
   slot->set_truth({9.0, 9.0, 9.0, 9.0});  // ignored: the networks never see the truth
   const Estimates held = slot->current(nullptr);
   EXPECT_EQ(held.mass_kg, 0.52);
@@ -93,6 +97,109 @@ TEST(EstimatorSlot, NeuroHoldsTheNominalMassWhileCollectingAndLearnsOnlyFromPeri
   EXPECT_EQ(e.mass_kg, 0.52);  // still collecting the offline set
   EXPECT_EQ(slot->bank().snapshot_counters().mass.samples, 1u);
   EXPECT_EQ(slot->oracle_fallbacks(), 0u);
+}
+
+/// A hover-like period of a vehicle of true mass m_kg (no wind), the thrust varied a little so
+/// that the networks see some excitation; mass_est_kg: what the controller used.
+PeriodData hover(double m_kg, double t_s, double mass_est_kg) {
+  const double b = control::VehicleParams{}.thrust_coeff_Ns2;
+  PeriodData p;
+  p.roll_start_rad = p.roll_end_rad = 0.02 * std::sin(3 * t_s);
+  p.pitch_start_rad = p.pitch_end_rad = 0.02 * std::cos(2 * t_s);
+  p.u1_rad2ps2 = (m_kg * control::kGravity_mps2 + 0.3 * std::sin(5 * t_s)) / b;
+  p.mass_est_kg = mass_est_kg;
+  const double f = b * p.u1_rad2ps2 / m_kg;
+  p.acc_mps2[0] = -std::sin(p.pitch_start_rad) * std::cos(p.roll_start_rad) * f;
+  p.acc_mps2[1] = std::sin(p.roll_start_rad) * f;
+  p.acc_mps2[2] = -control::kGravity_mps2 + std::cos(p.pitch_start_rad) * std::cos(p.roll_start_rad) * f;
+  return p;
+}
+
+TEST(EstimatorSlot, BootstrapNamesComeFromOneTable) {
+  ASSERT_EQ(kBootstrapNames.size(), 3u);
+  for (const BootstrapInfo& b : kBootstraps) {
+    EXPECT_EQ(bootstrap_from_name(b.name), b.bootstrap);
+    EXPECT_EQ(name(b.bootstrap), b.name);
+  }
+  EXPECT_FALSE(bootstrap_from_name("nominal").has_value());
+  EXPECT_EQ(BankConfig{}.bootstrap, Bootstrap::kRls);  // the default (docs/estimators.md)
+}
+
+// With a bootstrap the classic estimator gives the estimates while the networks collect: the
+// same numbers, bit for bit, as that estimator alone fed the same periods; the mass counts as
+// an adapting estimate from the first sample (no Z hand-over needed), the network share is 0.
+TEST(EstimatorSlot, BootstrapSuppliesTheClassicEstimatesWhileTheNetworksCollect) {
+  for (const Bootstrap bs : {Bootstrap::kRls, Bootstrap::kDob}) {
+    BankConfig cfg;
+    cfg.bootstrap = bs;
+    const auto neuro = std::make_unique<EstimatorSlot>(Mode::kNeuro, cfg);
+    const auto classic = std::make_unique<EstimatorSlot>(bs == Bootstrap::kRls ? Mode::kRls : Mode::kDob, cfg);
+    EXPECT_EQ(neuro->bootstrap(), bs);
+    EXPECT_EQ(classic->bootstrap(), Bootstrap::kNone);
+    Estimates e;
+    for (int k = 0; k < 150; ++k) {
+      const PeriodData p = hover(1.56, 0.01 * k, k == 0 ? 0.52 : e.mass_kg);  // three times the belief
+      e = neuro->current(&p);
+      const Estimates c = classic->current(&p);
+      ASSERT_EQ(e.mass_kg, c.mass_kg) << k;
+      ASSERT_EQ(e.dist_x_mps2, c.dist_x_mps2) << k;
+      ASSERT_EQ(e.dist_y_mps2, c.dist_y_mps2) << k;
+      ASSERT_TRUE(e.mass_learned) << k;
+      ASSERT_EQ(e.mass_network_share, 0.0) << k;
+    }
+    EXPECT_NEAR(e.mass_kg, 1.56, 0.05) << name(bs);  // read long before the networks could
+    EXPECT_EQ(neuro->baseline_counters().mass.samples, 150u);
+    EXPECT_EQ(neuro->bank().snapshot_counters().mass.samples, 150u);  // the networks collect meanwhile
+  }
+}
+
+// Once a network has trained, its estimate takes over linearly over bootstrap_blend_ticks:
+// estimate = classic + w (network - classic), w growing by 1 / blend ticks per sample, checked
+// against a bootstrap-free neuro slot and an rls slot fed the same periods; no sample moves the
+// estimate by more than the two sources' own moves plus 1 / blend ticks of their difference.
+TEST(EstimatorSlot, TrainedNetworkTakesOverByALinearBlend) {
+  BankConfig cfg;
+  cfg.bootstrap = Bootstrap::kRls;
+  cfg.bootstrap_blend_ticks = 50;
+  BankConfig none = cfg;
+  none.bootstrap = Bootstrap::kNone;
+  const auto slot = std::make_unique<EstimatorSlot>(Mode::kNeuro, cfg);
+  const auto net = std::make_unique<EstimatorSlot>(Mode::kNeuro, none);
+  const auto rls = std::make_unique<EstimatorSlot>(Mode::kRls, cfg);
+  Estimates e, n, c, e0, n0, c0;
+  int ready_at = -1;
+  int full_at = -1;
+  double worst_excess_kg = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    const PeriodData p = hover(0.78, 0.01 * k, k == 0 ? 0.52 : e.mass_kg);  // 1.5 times the belief
+    e0 = e;
+    n0 = n;
+    c0 = c;
+    e = slot->current(&p);
+    n = net->current(&p);
+    c = rls->current(&p);
+    const bool ready = slot->bank().mass().ready();
+    ASSERT_EQ(ready, net->bank().mass().ready()) << k;  // the same networks, the same data
+    if (ready && ready_at < 0) ready_at = k;
+    if (ready_at < 0) {
+      ASSERT_EQ(e.mass_kg, c.mass_kg) << k;
+      continue;
+    }
+    const double w = std::min(1.0, (k - ready_at + 1) / 50.0);
+    ASSERT_NEAR(e.mass_network_share, w, 1e-12) << k;
+    ASSERT_NEAR(e.mass_kg, c.mass_kg + w * (n.mass_kg - c.mass_kg), 1e-12) << k;
+    if (w == 1.0 && full_at < 0) full_at = k;
+    if (k > ready_at) {
+      const double bound = std::fabs(n.mass_kg - n0.mass_kg) + std::fabs(c.mass_kg - c0.mass_kg) +
+                           std::fabs(n0.mass_kg - c0.mass_kg) / 50.0;
+      worst_excess_kg = std::max(worst_excess_kg, std::fabs(e.mass_kg - e0.mass_kg) - bound);
+    }
+  }
+  ASSERT_GT(ready_at, 199);  // after the 2 s of collection
+  EXPECT_EQ(full_at, ready_at + 49);
+  EXPECT_LE(worst_excess_kg, 1e-12);
+  EXPECT_EQ(e.mass_kg, n.mass_kg);  // the network's alone once the blend is complete
+  EXPECT_NEAR(e.mass_kg, 0.78, 0.03);
 }
 
 }  // namespace

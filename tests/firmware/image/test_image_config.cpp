@@ -28,10 +28,15 @@ TEST(ImageConfig, CarriesTheLearningSchedule) {
   FlightConfig cfg;
   EXPECT_EQ(cfg.estimators.batch_schedule.tick_budget, est::kPeriodTickBudget);
   std::string_view bad;
-  ASSERT_EQ(wb::apply_command_line("fw schedule=coarse mass_handover=1", cfg, bad), wb::ConfigStatus::kOk);
+  EXPECT_TRUE(cfg.mass_handover);  // the defaults since issue 23
+  EXPECT_EQ(cfg.estimators.bootstrap, est::Bootstrap::kRls);
+  ASSERT_EQ(wb::apply_command_line("fw schedule=coarse mass_handover=0 bootstrap=none", cfg, bad), wb::ConfigStatus::kOk);
   EXPECT_FALSE(cfg.estimators.batch_schedule.fine());
   EXPECT_EQ(cfg.estimators.online_trials_per_tick, 0);
-  EXPECT_TRUE(cfg.mass_handover);
+  EXPECT_FALSE(cfg.mass_handover);
+  EXPECT_EQ(cfg.estimators.bootstrap, est::Bootstrap::kNone);
+  ASSERT_EQ(wb::apply_command_line("fw bootstrap=dob", cfg, bad), wb::ConfigStatus::kOk);
+  EXPECT_EQ(cfg.estimators.bootstrap, est::Bootstrap::kDob);
   ASSERT_EQ(wb::apply_command_line("fw batch_units=2 batch_rows=5 batch_trial_rows=7 batch_factor_macs=9000 "
                                    "batch_tick_budget=1200000 online_trials=3",
                                    cfg, bad),
@@ -88,7 +93,7 @@ TEST(ImageConfig, RefusesBadTokensAndNamesThem) {
   const char* lines[] = {"fw estimator=psychic", "fw seed=-1", "fw seed=12x", "fw mass=1.5",
                          "fw mass=3FF800000000000", "fw reversible=2", "fw colour=blue",
                          "fw trajectory", "fw schedule=fast", "fw batch_rows=51", "fw mass_handover=yes",
-                         "fw online_trials=x"};
+                         "fw online_trials=x", "fw bootstrap=neuro", "fw bootstrap="};
   for (const char* line : lines) {
     FlightConfig cfg;
     const FlightConfig before = cfg;

@@ -190,6 +190,7 @@ std::vector<CampaignCase> campaign_cases(const Experiment& e, std::size_t index,
       if (cfg.duration_s) sc.duration_s = *cfg.duration_s;
       if (cfg.reversible_rotors) set_reversible_escs(sc, *cfg.reversible_rotors);
       if (cfg.mass_handover) sc.estimator_settings.mass_handover = *cfg.mass_handover;
+      if (cfg.bootstrap) sc.estimator_settings.bootstrap = *cfg.bootstrap;
       if (cfg.sensors && *cfg.sensors != sc.sensors.profile) sc.sensors = sitl::sensor_profile_params(*cfg.sensors);
       if (cfg.plant_scale) sc.plant = sitl::scaled(sc.plant, *cfg.plant_scale);
       // A flight the seed does not change is flown once: the first seed only.

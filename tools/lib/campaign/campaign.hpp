@@ -79,6 +79,7 @@ struct CampaignConfig {
   std::optional<double> duration_s;      ///< overrides the scenario's (15 s in the paper's)
   std::optional<bool> reversible_rotors; ///< overrides the scenario's ESC model
   std::optional<bool> mass_handover;     ///< overrides the scenario's hand-over setting
+  std::optional<estimation::Bootstrap> bootstrap;  ///< overrides the scenario's bootstrap (neuro)
   std::optional<sitl::SensorProfile> sensors;  ///< overrides the scenario's sensor profile
   bool all_seeds = false;  ///< fly every seed even where it changes nothing
   /// Applies to the experiment's own grid: when false, the experiment's [campaign] estimators

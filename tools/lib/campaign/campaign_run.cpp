@@ -41,7 +41,7 @@ CampaignPlan plan_campaign(std::vector<Experiment> experiments, const CampaignCo
     for (const CampaignCase& c : v) plan.flat.push_back(&c);
   }
   plan.settings = RunSettings{cfg.duration_s, cfg.reversible_rotors, cfg.all_seeds, cfg.plant_scale, cfg.mass_handover,
-                              cfg.sensors};
+                              cfg.sensors, cfg.bootstrap};
   return plan;
 }
 

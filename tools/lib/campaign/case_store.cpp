@@ -23,6 +23,11 @@ std::string settings_key(const Experiment& e, const RunSettings& s) {
   }
   if (s.mass_handover) k << ";handover=" << (*s.mass_handover ? "on" : "off");
   if (s.sensors) k << ";sensors=" << sitl::name(*s.sensors);
+  if (s.bootstrap) k << ";bootstrap=" << estimation::name(*s.bootstrap);
+  // The defaults a file that names neither flies with (issue 23 changed both): a case file
+  // flown under other defaults is flown again, not taken.
+  const EstimatorSettings d{};
+  k << ";defaults=handover:" << (d.mass_handover ? "on" : "off") << ",bootstrap:" << estimation::name(d.bootstrap);
   return k.str();
 }
 

@@ -19,6 +19,7 @@ struct RunSettings {
   std::optional<sitl::AirframeScale> plant_scale;  ///< --plant-*-scale (none: the files' plants)
   std::optional<bool> mass_handover;               ///< --mass-handover (none: the files')
   std::optional<sitl::SensorProfile> sensors;      ///< --sensors (none: the files')
+  std::optional<estimation::Bootstrap> bootstrap;  ///< --bootstrap (none: the files')
 };
 
 /// DIR/cases/<id with '/' as '__'>.json

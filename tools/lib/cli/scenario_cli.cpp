@@ -61,10 +61,20 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
       ->check(finite_range(0.01, 3600.0))
       ->capture_default_str();
   app.add_option("--mass-handover", f.mass_handover,
-                 "on: the Z integrator is handed over bumplessly when the trained mass estimate "
-                 "takes over from the nominal mass (or gives back), for a vehicle whose mass is "
-                 "not known exactly; off: the paper's law as printed")
+                 "on (the default): the Z integrator is handed over bumplessly when the mass "
+                 "estimate's source changes (the nominal mass <-> a trained network), for a "
+                 "vehicle whose mass is not known exactly; off: the paper's law as printed")
       ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  std::string bootstraps;
+  for (const estimation::BootstrapInfo& b : estimation::kBootstraps) {
+    bootstraps += (bootstraps.empty() ? "" : "; ") + std::string(b.name) + ": " + std::string(b.summary);
+  }
+  app.add_option("--bootstrap", f.bootstrap,
+                 "--estimator neuro: what supplies the estimates while the networks collect and train: " +
+                     bootstraps + " (default " + std::string(estimation::name(estimation::kDefaultBootstrap)) +
+                     "; docs/estimators.md)")
+      ->check(CLI::IsMember(names_of(estimation::kBootstrapNames)))
       ->capture_default_str();
   std::string schedules;
   for (const estimation::ScheduleInfo& s : estimation::kSchedules) {
@@ -78,7 +88,7 @@ void add_scenario_flags(CLI::App& app, ScenarioFlags& f) {
   add_sensors_flag(app, f.sensors, &f.sensor_flight);
   add_fault_flag(app, f.faults, "replaces a scenario file's faults");
   for (const char* flag : {"--trajectory", "--payload", "--wind", "--estimator", "--esc", "--seed", "--duration",
-                           "--mass-handover", "--schedule", "--sensors", "--fault"}) {
+                           "--mass-handover", "--bootstrap", "--schedule", "--sensors", "--fault"}) {
     f.options[flag] = app.get_option(flag);
   }
   add_plant_flags(app, f.plant_scale);
@@ -138,6 +148,10 @@ Scenario to_scenario(const ScenarioFlags& f) {
   if (given("--seed")) sc.seed = f.seed;
   if (given("--duration")) sc.duration_s = f.duration_s;
   if (given("--mass-handover")) sc.estimator_settings.mass_handover = f.mass_handover == "on";
+  if (given("--bootstrap")) {
+    sc.estimator_settings.bootstrap =
+        estimation::bootstrap_from_name(f.bootstrap).value_or(sc.estimator_settings.bootstrap);
+  }
   // A profile other than the file's replaces its sensors with that profile's defaults.
   if (given("--sensors")) {
     const sitl::SensorProfile p = sitl::sensor_profile_from_name(f.sensors).value_or(sc.sensors.profile);

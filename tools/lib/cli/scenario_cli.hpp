@@ -25,7 +25,8 @@ struct ScenarioFlags {
   std::string esc = "reversible";
   std::uint64_t seed = 1;
   double duration_s = 15.0;
-  std::string mass_handover = "off";
+  std::string mass_handover = "on";
+  std::string bootstrap{estimation::name(estimation::kDefaultBootstrap)};
   std::string sensors = "ideal";       ///< --sensors PROFILE (sitl/sensors/sensor_params.hpp)
   std::string schedule{estimation::kDefaultSchedule.name};
   std::string scenario_file;            ///< --scenario FILE (docs/scenario-format.md)
@@ -48,7 +49,7 @@ void add_plant_flags(CLI::App& app, sitl::AirframeScale& scale);
 void add_sensors_flag(CLI::App& app, std::string& profile, const SensorFlight* how = nullptr);
 
 /// Adds --scenario --trajectory --payload --wind --estimator --esc --seed --duration
-/// --mass-handover --schedule --sensors --fault and
+/// --mass-handover --bootstrap --schedule --sensors --fault and
 /// the plant flags to app, with checks that admit only valid values (CLI11 reports the rest and
 /// exits non-zero). A bad scenario file is reported the same way, naming the file, line and key.
 void add_scenario_flags(CLI::App& app, ScenarioFlags& flags);

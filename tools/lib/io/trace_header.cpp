@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "firmware/estimation/bootstrap.hpp"
 #include "firmware/estimation/mode.hpp"
 #include "firmware/estimation/schedule.hpp"
 #include "firmware/trajectory/trajectory.hpp"
@@ -29,6 +30,7 @@ std::string trace_header(const Scenario& sc) {
   // The schedule's name; a scenario file's own cut keys are not recorded (docs/replay.md).
   s += " schedule=" +
        std::string(estimation::name(sc.estimator_settings.schedule.value_or(estimation::kDefaultSchedule.schedule)));
+  s += " bootstrap=" + std::string(estimation::name(sc.estimator_settings.bootstrap));
   // Real sensors change what the flight task is configured with (FlightConfig::nav); ideal
   // traces keep the header they always had.
   if (sc.sensors.profile != sitl::SensorProfile::kIdeal) {
@@ -47,9 +49,9 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
     if (tag != kTraceHeaderTag) continue;
     found = true;
     words >> version;
-    if (version != kTraceHeaderVersion && version != kTraceHeaderVersion1) {
+    if (version != kTraceHeaderVersion && version != kTraceHeaderVersion2 && version != kTraceHeaderVersion1) {
       error = "trace header version '" + version + "' is not " + std::string(kTraceHeaderVersion) + " (or " +
-              std::string(kTraceHeaderVersion1) + ")";
+              std::string(kTraceHeaderVersion2) + ", " + std::string(kTraceHeaderVersion1) + ")";
       return false;
     }
     ScenarioFlags f = flags;
@@ -57,6 +59,9 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
       f.schedule = estimation::name(estimation::Schedule::kCoarse);
       f.mass_handover = "off";
     }
+    // v1 and v2 traces were recorded before the bootstrap: the nominal values covered the
+    // networks' collection.
+    if (version != kTraceHeaderVersion) f.bootstrap = estimation::name(estimation::Bootstrap::kNone);
     std::string kv;
     while (words >> kv) {
       const auto eq = kv.find('=');
@@ -99,6 +104,9 @@ bool read_trace_header(const std::vector<std::string>& comments, ScenarioFlags& 
       } else if (key == "schedule" && version != kTraceHeaderVersion1) {
         ok = estimation::schedule_from_name(value).has_value();
         f.schedule = value;
+      } else if (key == "bootstrap" && version == kTraceHeaderVersion) {
+        ok = estimation::bootstrap_from_name(value).has_value();
+        f.bootstrap = value;
       } else if (key == "sensors" && version != kTraceHeaderVersion1) {
         ok = sitl::sensor_profile_from_name(value).has_value();
         f.sensors = value;

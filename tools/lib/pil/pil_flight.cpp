@@ -48,6 +48,7 @@ std::vector<std::string> image_args(const app::FlightConfig& cfg) {
     a.push_back(std::string(f.key) + "=" + hex_bits(static_cast<double>(cfg.vehicle.*f.member)));
   }
   a.push_back(std::string("mass_handover=") + (cfg.mass_handover ? "1" : "0"));
+  a.push_back("bootstrap=" + std::string(estimation::name(cfg.estimators.bootstrap)));
   if (cfg.nav.enabled) {  // real sensors (the ideal command line stays as it was)
     a.push_back("nav=1");
     a.push_back("nav_horizon=" + std::to_string(cfg.nav.horizon_periods));

@@ -33,6 +33,10 @@ nlohmann::json scenario_json(const Scenario& sc) {
   j["esc"] = sc.vehicle.reversible_rotors ? "reversible" : "forward-only";
   j["seed"] = sc.seed;
   j["duration_s"] = sc.duration_s;
+  j["mass_handover"] = sc.estimator_settings.mass_handover;
+  if (sc.estimator == estimation::Mode::kNeuro) {
+    j["bootstrap"] = std::string(estimation::name(sc.estimator_settings.bootstrap));
+  }
   j["plant"] = plant_json(sc);
   if (!sc.faults.empty()) j["faults"] = fault_specs_json(sc.faults);
   return j;
@@ -167,7 +171,13 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
       {"rx_overflows", r.rx_overflows},      {"stale_commands", r.plant.stale_commands}};
-  if (sc.estimator == estimation::Mode::kNeuro) j["estimators"] = estimators_json(r.estimators);
+  if (sc.estimator == estimation::Mode::kNeuro) {
+    j["estimators"] = estimators_json(r.estimators);
+    // The classic estimator that covered the collection (and still runs beside the networks).
+    if (sc.estimator_settings.bootstrap != estimation::Bootstrap::kNone) {
+      j["estimators"]["bootstrap"] = baseline_json(r.baseline);
+    }
+  }
   if (sc.estimator == estimation::Mode::kDob || sc.estimator == estimation::Mode::kRls) {
     j["estimators"] = baseline_json(r.baseline);
   }

@@ -46,6 +46,7 @@ app::FlightConfig flight_config(const Scenario& sc) {
   b.dist_max_mps2 = es.dist_max_mps2.value_or(b.dist_max_mps2);
   b.dist_step_mps2 = es.dist_step_mps2.value_or(b.dist_step_mps2);
   fcfg.mass_handover = es.mass_handover;
+  b.bootstrap = es.bootstrap;
   b.collect_ticks = es.collect_ticks.value_or(b.collect_ticks);
   if (es.schedule) estimation::apply_schedule(b, *es.schedule);
   b.batch_units_per_tick = es.batch_units_per_tick.value_or(b.batch_units_per_tick);

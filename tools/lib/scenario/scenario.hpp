@@ -11,6 +11,7 @@
 
 #include "firmware/app/flight_config.hpp"
 #include "firmware/control/vehicle.hpp"
+#include "firmware/estimation/bootstrap.hpp"
 #include "firmware/estimation/mode.hpp"
 #include "firmware/estimation/schedule.hpp"
 #include "firmware/trajectory/trajectory.hpp"
@@ -34,7 +35,9 @@ struct EstimatorSettings {
   std::optional<estimation::Schedule> schedule;
   std::optional<int> batch_rows, batch_trial_rows, batch_factor_macs, online_trials_per_tick;
   std::optional<long> batch_tick_budget;
-  bool mass_handover = false;  ///< app::FlightConfig::mass_handover
+  bool mass_handover = true;  ///< app::FlightConfig::mass_handover
+  /// neuro: what covers the networks' collection (estimation/bootstrap.hpp; BankConfig::bootstrap)
+  estimation::Bootstrap bootstrap = estimation::kDefaultBootstrap;
 };
 
 struct Scenario {

@@ -407,6 +407,9 @@ void read_estimator(Reader& r, Scenario& sc) {
   if (auto v = r.integer("batch_tick_budget", 1, 100000000)) e.batch_tick_budget = static_cast<long>(*v);
   if (auto v = r.integer("online_trials_per_tick", 1, 100)) e.online_trials_per_tick = static_cast<int>(*v);
   if (auto v = r.boolean("mass_handover")) e.mass_handover = *v;
+  if (auto b = r.choice("bootstrap", names_of(estimation::kBootstrapNames))) {
+    e.bootstrap = *estimation::bootstrap_from_name(*b);
+  }
   if (auto s = r.choice("schedule", names_of(estimation::kScheduleNames))) {
     e.schedule = *estimation::schedule_from_name(*s);
   }
