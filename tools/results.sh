@@ -19,6 +19,8 @@ campaign=build/bin/windhover-campaign
   --out "$out/forward-only" --stats >/dev/null
 "$campaign" "${jobs[@]}" tools/scenarios/examples/heavy-quad-survey.toml --out "$out/example" --stats >/dev/null
 /usr/bin/python3 tools/scripts/campaign/plant_mismatch.py "$campaign" "${jobs[@]}" >"$out/plant-mismatch.md"
+/usr/bin/python3 tools/scripts/campaign/mismatch_phases.py build/bin/windhover-sim "${jobs[@]}" >"$out/mismatch-phases.md"
+/usr/bin/python3 tools/scripts/campaign/takeoff_mismatch.py build/bin/windhover-sim "${jobs[@]}" >"$out/takeoff-mismatch.md"
 /usr/bin/python3 tools/scripts/campaign/frame_loss.py build/bin/windhover-sim "${jobs[@]}" >"$out/frame-loss.md"
 /usr/bin/python3 tools/scripts/campaign/sensors_table.py --bin build/bin "${jobs[@]}" >"$out/sensors.md"
 tools/scripts/wcet/cost_table.sh "$out/cost" >/dev/null

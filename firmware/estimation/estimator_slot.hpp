@@ -111,7 +111,8 @@ class EstimatorSlot {
   /// sample; its network share is w = count / blend_ticks_ and the estimate the classic one plus
   /// w times the difference. The classic estimate adapts from the first period, so the mass is
   /// never the nominal value's stand-in: mass_learned from the first sample, and the Z
-  /// integrator needs no hand-over (the blend is continuous).
+  /// integrator needs no hand-over (the blend is continuous). A network ready at the first
+  /// sample (weights from a host tool) gives the estimate from the start: nothing to blend from.
   Estimates bootstrapped(const BankEstimates& net, const BaselineEstimates& classic) noexcept {
     const bool ready[3] = {net.mass_ready, net.dist_x_ready, net.dist_y_ready};
     const Real n[3] = {net.mass_kg, net.dist_x_mps2, net.dist_y_mps2};
@@ -119,11 +120,17 @@ class EstimatorSlot {
     Real out[3] = {};
     for (std::size_t i = 0; i < 3; ++i) {
       int& t = blend_[i];
-      t = ready[i] ? (t < blend_ticks_ ? t + 1 : t) : (t > 0 ? t - 1 : t);
+      if (!blend_started_) {
+        const bool loaded = i == 0 ? bank_.mass().ready() : (i == 1 ? bank_.dist_x().ready() : bank_.dist_y().ready());
+        t = loaded ? blend_ticks_ : 0;
+      } else {
+        t = ready[i] ? (t < blend_ticks_ ? t + 1 : t) : (t > 0 ? t - 1 : t);
+      }
       share_[i] = static_cast<Real>(t) / static_cast<Real>(blend_ticks_);
       // Exact at both ends: the classic estimate alone at 0, the network's alone at 1.
       out[i] = t == blend_ticks_ ? n[i] : (t == 0 ? c[i] : c[i] + share_[i] * (n[i] - c[i]));
     }
+    blend_started_ = true;
     return {out[0], out[1], out[2], true, share_[0]};
   }
 
@@ -132,6 +139,7 @@ class EstimatorSlot {
   int blend_ticks_;                 ///< samples from the classic estimate to a network's (>= 1)
   std::array<int, 3> blend_{};      ///< each channel's blend count, 0 .. blend_ticks_ (mass, X, Y)
   std::array<Real, 3> share_{};     ///< the networks' shares, blend_ / blend_ticks_
+  bool blend_started_ = false;      ///< a bootstrapped estimate has been given
   Estimates nominal_;
   EstimatorBank bank_;
   DisturbanceObserver dob_{};

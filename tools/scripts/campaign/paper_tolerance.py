@@ -5,7 +5,7 @@ tools/lib/campaign/paper_tables.hpp), per experiment and estimator column, from
 windhover-campaign --json (mean over the seeds).
 
   tools/scripts/campaign/paper_tolerance.py [--bin build/bin] [--seeds 3] [--jobs 2]
-      [--experiments payload-step,wind-step] [--json]
+      [--experiments payload-step,wind-step] [--campaign-args "--bootstrap none"] [--save FILE] [--json]
 
 Tables 3-4 are the payload step (MSE, MAX), Tables 5-6 the wind step; each has a PID (nominal)
 and a Neuro column of 6 trajectories x 8 cells = 48 cells.
@@ -13,6 +13,7 @@ and a Neuro column of 6 trajectories x 8 cells = 48 cells.
 import argparse
 import json
 import os
+import shlex
 import subprocess
 import sys
 
@@ -31,12 +32,20 @@ def main():
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--experiments", default="payload-step,wind-step")
+    ap.add_argument("--campaign-args", default="",
+                    help="more windhover-campaign flags, e.g. \"--bootstrap none --mass-handover off\" (the defaults "
+                         "before issue 23)")
+    ap.add_argument("--save", help="also write windhover-campaign's JSON (the means, per row) to this file")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     a = ap.parse_args()
     out = subprocess.run([os.path.join(a.bin, "windhover-campaign"), "--experiments", a.experiments,
                           "--estimators", "nominal,neuro", "--seeds", str(a.seeds), "--jobs",
-                          str(a.jobs), "--json"], check=True, capture_output=True, text=True)
+                          str(a.jobs), "--json"] + shlex.split(a.campaign_args), check=True, capture_output=True,
+                         text=True)
     j = json.loads(out.stdout)
+    if a.save:
+        with open(a.save, "w") as f:
+            f.write(out.stdout)
     result = {}
     for e in j["experiments"]:
         for row in e["rows"]:
@@ -54,7 +63,8 @@ def main():
     if a.json:
         print(json.dumps(result, indent=1))
         return 0
-    print(f"seeds 1..{a.seeds}; cells within the paper's tolerance (mean over the seeds)")
+    flags = f" {a.campaign_args}" if a.campaign_args else ""
+    print(f"seeds 1..{a.seeds}{flags}; cells within the paper's tolerance (mean over the seeds)")
     for key, r in result.items():
         print(f'{key}: {r["within"]} of {r["cells"]}')
         for o in r["outside"]:
