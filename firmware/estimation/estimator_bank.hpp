@@ -88,6 +88,13 @@ class EstimatorBank {
   void learn(bool offline_on_hold = true) noexcept;
   /// A tick without period data (a missed snapshot): the estimates are held.
   BankEstimates hold() noexcept;
+  /// The estimates the controller used this tick (a bootstrap's, or its blend): the reference
+  /// of each network's rate limit while it is not ready (NeuralEstimator::follow).
+  void follow(Real mass_kg, Real dist_x_mps2, Real dist_y_mps2) noexcept {
+    mass_.follow(mass_kg);
+    dist_x_.follow(dist_x_mps2);
+    dist_y_.follow(dist_y_mps2);
+  }
 
   [[nodiscard]] const BankCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] BankCounters snapshot_counters() const noexcept;

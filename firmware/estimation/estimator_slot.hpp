@@ -131,6 +131,7 @@ class EstimatorSlot {
       out[i] = t == blend_ticks_ ? n[i] : (t == 0 ? c[i] : c[i] + share_[i] * (n[i] - c[i]));
     }
     blend_started_ = true;
+    bank_.follow(out[0], out[1], out[2]);
     return {out[0], out[1], out[2], true, share_[0]};
   }
 

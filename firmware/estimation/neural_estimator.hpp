@@ -141,6 +141,13 @@ class NeuralEstimator {
     return r.trials;
   }
 
+  /// While the network is not ready, the estimate the controller used in its place (a
+  /// bootstrap's, estimation/bootstrap.hpp) becomes the reference of the rate limit, so that the
+  /// network's first estimate is limited against what was flown, not against the nominal value.
+  void follow(Real used) noexcept {
+    if (phase_ != EstimatorPhase::kOnline) last_ = used;
+  }
+
   [[nodiscard]] bool awaiting_batch() const noexcept { return phase_ == EstimatorPhase::kAwaitBatch; }
 
   /// Hands the offline data set to the (shared) batch trainer.

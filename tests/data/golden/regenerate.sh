@@ -17,10 +17,11 @@ fly() {
   "$sim" "$@" --trace "$here/$name.log" --json > /dev/null
   echo "$name.log: $(head -n1 "$here/$name.log")"
 }
-# The three estimators, undisturbed (3 s; neuro 5 s: the networks collect for 2 s, and the
-# default period schedule trains them by 4.6 s, then they learn online).
+# The three estimators, undisturbed (3 s; neuro 6 s: the networks collect for 2 s on the default
+# rls bootstrap, the default period schedule trains them by 4.6 s and the last one's blend from
+# the bootstrap ends 0.5 s later, then they learn online).
 fly nominal --payload none --estimator nominal --duration 3
-fly neuro --payload none --estimator neuro --duration 5
+fly neuro --payload none --estimator neuro --duration 6
 fly oracle --payload none --estimator oracle --duration 3
 # The payload tripled at 4 s (34) and the wind step at 4 s, with the neural estimators.
 fly payload-step --payload step --estimator neuro --duration 6

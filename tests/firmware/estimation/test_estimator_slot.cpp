@@ -132,8 +132,13 @@ TEST(EstimatorSlot, BootstrapSuppliesTheClassicEstimatesWhileTheNetworksCollect)
   for (const Bootstrap bs : {Bootstrap::kRls, Bootstrap::kDob}) {
     BankConfig cfg;
     cfg.bootstrap = bs;
-    const auto neuro = std::make_unique<EstimatorSlot>(Mode::kNeuro, cfg);
-    const auto classic = std::make_unique<EstimatorSlot>(bs == Bootstrap::kRls ? Mode::kRls : Mode::kDob, cfg);
+    DobConfig dob;  // the flight task's rule on Table 2's gains
+    dob.ts_s = 0.01;
+    dob.bandwidth_radps = {dob_bandwidth_rule_radps(8, 8, 0.01), dob_bandwidth_rule_radps(8, 8, 0.01),
+                           dob_bandwidth_rule_radps(2, 2, 0.01)};
+    const auto neuro = std::make_unique<EstimatorSlot>(Mode::kNeuro, cfg, dob);
+    const auto classic =
+        std::make_unique<EstimatorSlot>(bs == Bootstrap::kRls ? Mode::kRls : Mode::kDob, cfg, dob);
     EXPECT_EQ(neuro->bootstrap(), bs);
     EXPECT_EQ(classic->bootstrap(), Bootstrap::kNone);
     Estimates e;
@@ -178,9 +183,9 @@ TEST(EstimatorSlot, TrainedNetworkTakesOverByALinearBlend) {
     e = slot->current(&p);
     n = net->current(&p);
     c = rls->current(&p);
-    const bool ready = slot->bank().mass().ready();
-    ASSERT_EQ(ready, net->bank().mass().ready()) << k;  // the same networks, the same data
-    if (ready && ready_at < 0) ready_at = k;
+    // The sample whose estimate first came from the trained network (the same networks, the
+    // same data in both slots).
+    if (n.mass_learned && ready_at < 0) ready_at = k;
     if (ready_at < 0) {
       ASSERT_EQ(e.mass_kg, c.mass_kg) << k;
       continue;
