@@ -36,7 +36,10 @@ std::vector<CampaignRow> neuro_rows(const std::vector<CampaignRow>& rows) {
 
 // Neuro <= nominal in every MSE_T and MAX_T cell (means over the seeds), as the paper claims
 // for Tables 3-6. Equality is allowed: before the estimators are trained both fly the same
-// flight, and the MAX_T of a trajectory starting 5 m off is its t = 0 error.
+// flight, and the MAX_T of a trajectory starting 5 m off is its t = 0 error. The MAX_T bound
+// allows 1e-8 m: with the rls bootstrap (the default) the estimates of the first periods are
+// rls's, not the nominal values, and the start error of circular under the wind step comes out
+// 2e-9 m larger (5.4797841711 against 5.4797841691 m).
 // The same neuro flights are the stability matrix's row for this disturbance: no run of the ten
 // seeds diverges or emits a non-finite command (test::expect_bounded_and_finite, below).
 TEST_P(NeuroTables, NeuroNoWorseThanNominalInEveryTotalCell) {
@@ -50,7 +53,7 @@ TEST_P(NeuroTables, NeuroNoWorseThanNominalInEveryTotalCell) {
     const CampaignRow& neu = find(rows, k, estimation::Mode::kNeuro);
     const std::string where = std::string(trajectory::name(k));
     EXPECT_LE(neu.stats.mean[kMseT], nom.stats.mean[kMseT]) << where;
-    EXPECT_LE(neu.stats.mean[kMaxT], nom.stats.mean[kMaxT] + 1e-9) << where;
+    EXPECT_LE(neu.stats.mean[kMaxT], nom.stats.mean[kMaxT] + 1e-8) << where;
     EXPECT_EQ(neu.stats.non_finite_commands, 0u) << where;
   }
   test::expect_bounded_and_finite(neuro_rows(rows), 10);

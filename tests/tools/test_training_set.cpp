@@ -29,6 +29,9 @@ class RecordedNeuroFlight : public ::testing::Test {
     sc.payload = sitl::PayloadProfile::kStep;
     sc.wind = sitl::WindProfile::kStep;
     sc.duration_s = 6.0;
+    // The bank's own estimates are what the CSV records (no bootstrap blended into them), so
+    // that the firmware bank replayed below must reproduce them.
+    sc.estimator_settings.bootstrap = estimation::Bootstrap::kNone;
     const auto path = test::temp_path("training_flight.csv");
     {
       CsvLog log(path.string());
