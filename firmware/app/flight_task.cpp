@@ -98,6 +98,29 @@ void FlightTask::drain_port() noexcept {
 
 void FlightTask::step() noexcept {
   if (probe_ != nullptr) probe_->begin_tick();
+  control_part();
+  (void)learning_part();
+  if (probe_ != nullptr) probe_->end_tick();
+}
+
+bool FlightTask::learning_part() noexcept {
+  PeriodJob job;
+  learning_busy_ = true;
+  if (!learning_.pop(job)) {
+    learning_busy_ = false;
+    return false;
+  }
+  // Above nominal the failsafe has stopped the learning: no offline units on held ticks either.
+  estimator_.learn(job.estimator, job.offline_on_hold);
+  if (job.nav_update) nav_.update();  // the EKF's horizon and covariance, after the command
+  learning_busy_ = false;
+  return true;
+}
+
+void FlightTask::control_part() noexcept {
+  // The learning of an earlier period still under way (pre-empted) or waiting: counted; this
+  // tick's estimates come from the weights last published (flight_task.hpp).
+  if (learning_busy_ || !learning_.empty()) ++cnt_.learning_behind;
   hal::enter_stage(probe_, hal::Stage::kDecode);
   drain_port();
   tel_.tick = tick_;
@@ -135,14 +158,16 @@ void FlightTask::step() noexcept {
   }
   hal::enter_stage(probe_, hal::Stage::kEncode);
   if (cfg_.status_every_ticks != 0 && tick_ % cfg_.status_every_ticks == 0) send_node_status();
-  // The command is out: now the estimators learn the period (online LM, offline training
-  // units). Nothing the command depended on changes, so the command's latency is the tick up
-  // to here (docs/timing.md, "Learning after the command").
-  // Above nominal the failsafe has stopped the learning: no offline units on held ticks either.
-  estimator_.learn(plan.level == safety::Level::kNominal);
-  nav_.update();  // the EKF's horizon and covariance, after the command as the learning
+  // The command is out: the period's learning (online LM, offline training units) goes to the
+  // learning part. Nothing the command depended on changes, so the command's latency is the
+  // tick up to here (docs/timing.md, "Learning after the command").
+  PeriodJob job;
+  job.estimator = estimator_.take_job();
+  job.offline_on_hold = plan.level == safety::Level::kNominal;
+  job.nav_update = !background_learning_;
+  if (background_learning_) nav_.update();
+  if (!learning_.push(job)) ++cnt_.learning_dropped;
   ++tick_;
-  if (probe_ != nullptr) probe_->end_tick();
 }
 
 void FlightTask::control(const safety::TickPlan& plan) noexcept {

@@ -7,6 +7,27 @@
 // (their online iterations and offline training units run after the command has gone out, so
 // they add to the period's work, not to the command's latency). No allocation, no exceptions,
 // no OS calls.
+//
+// Two entry points (docs/timing.md, "Pre-emptible learning"): control_part() is everything the
+// command depends on (decode, the estimates' forward passes, the laws, the mixer, encode,
+// send); learning_part() is what comes after it (the neural estimators' online LM iterations
+// and offline units, the EKF's update). The control part of tick k hands the learning the
+// period's data in a fixed-size PeriodJob through a queue of kLearningQueueDepth jobs;
+// step() is control_part() then learning_part(), each period's learning with its full counted
+// budget before the next control, as every lockstep caller (sim, fc, replay, PIL, wcet) runs.
+//
+// Synchronisation, for a learning part that runs in the background (the image's main loop)
+// and is pre-empted by the control part (its timer interrupt), on one core:
+// - the control part never reads what the learning writes half-way: the networks' forward
+//   passes use the weights the learning last published with one index store
+//   (estimation/neural_estimator.hpp), the period's data travel by value in the job;
+// - the control part never waits for the learning: when the learning of an earlier period is
+//   still running or queued at a tick's start, counters().learning_behind counts the tick;
+//   when the queue is full, the period's job is dropped and counters().learning_dropped counts
+//   it. Either way the command goes out on time, from the last published weights;
+// - the control part is never pre-empted by the learning, and learning_part() must not be
+//   called from two contexts. With set_background_learning(true) the EKF's update moves to the
+//   end of the control part (after the command), since its input arrives there.
 #pragma once
 
 #include <array>
@@ -14,6 +35,7 @@
 
 #include "firmware/app/flight_config.hpp"
 #include "firmware/app/flight_telemetry.hpp"
+#include "firmware/app/learning_queue.hpp"
 #include "firmware/app/nav_input.hpp"
 #include "firmware/app/period_recorder.hpp"
 #include "firmware/can/dronecan.hpp"
@@ -36,8 +58,27 @@ class FlightTask {
  public:
   FlightTask(const FlightConfig& config, hal::CanPort& port) noexcept;
 
-  /// One control period. Call at the fixed rate 1 / Ts.
+  /// What the learning of one period needs, captured by the control part of its tick.
+  struct PeriodJob {
+    estimation::LearningJob estimator{};  ///< the neural estimators' period (or held tick)
+    bool offline_on_hold = true;  ///< false above nominal: the failsafe has stopped the learning
+    bool nav_update = true;       ///< the EKF's update is this job's (not the control part's)
+  };
+  /// The hand-off's depth: the periods that may wait for the learning.
+  static constexpr std::size_t kLearningQueueDepth = 2;
+
+  /// One control period: control_part(), then learning_part(). Call at the fixed rate 1 / Ts.
   void step() noexcept;
+  /// The control part of one period (the command goes out); queues the period's learning.
+  void control_part() noexcept;
+  /// The learning part: the oldest queued period, with its full counted budget; false if no
+  /// period was waiting.
+  bool learning_part() noexcept;
+  /// The learning runs in another context than the control part (the image's timer mode):
+  /// the EKF's update stays in the control part. Set before the first tick.
+  void set_background_learning(bool on) noexcept { background_learning_ = on; }
+  /// Periods waiting for the learning (the one running not included).
+  [[nodiscard]] std::size_t learning_queued() const noexcept { return learning_.size(); }
 
   [[nodiscard]] const FlightTelemetry& telemetry() const noexcept { return tel_; }
   [[nodiscard]] const FlightCounters& counters() const noexcept { return cnt_; }
@@ -100,6 +141,12 @@ class FlightTask {
   FlightTelemetry tel_{};
   FlightCounters cnt_{};
   hal::StageProbe* probe_ = nullptr;
+  LearningQueue<PeriodJob, kLearningQueueDepth> learning_{};
+  volatile bool learning_busy_ = false;  ///< learning_part() is running a job
+  bool background_learning_ = false;
 };
+
+// The hand-off carries a period's data (PeriodData, the networks' three inputs), never weights.
+static_assert(sizeof(FlightTask::PeriodJob) <= 256, "a period's learning job stays small");
 
 }  // namespace windhover::app

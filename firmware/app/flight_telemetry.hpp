@@ -45,6 +45,11 @@ struct FlightCounters {
   std::uint64_t send_failures = 0;
   std::uint64_t mass_handovers = 0;    ///< Z integrator handed over (mass estimate's source changed)
   std::uint64_t status_frames = 0;     ///< failsafe status frames (0x120) sent
+  /// Ticks whose control part began while the learning of an earlier period was still running
+  /// or queued (FlightTask::learning_part() in the background; 0 in lockstep).
+  std::uint64_t learning_behind = 0;
+  /// Periods whose learning was dropped: the hand-off queue was full (never a late command).
+  std::uint64_t learning_dropped = 0;
 };
 
 }  // namespace windhover::app

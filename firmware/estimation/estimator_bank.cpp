@@ -1,5 +1,6 @@
 #include "firmware/estimation/estimator_bank.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "firmware/math/elementary.hpp"
@@ -86,19 +87,37 @@ EstimatorBank::EstimatorBank(const BankConfig& cfg) noexcept : cfg_(cfg), limits
   mass_.configure(mass_estimator_config(cfg));
   dist_x_.configure(dist_estimator_config(cfg, cfg.seed + 1));
   dist_y_.configure(dist_estimator_config(cfg, cfg.seed + 2));
+  // One publication of the three at the end of each learn(job): a control part pre-empting
+  // the learning sees the networks of one period, never some of them a period ahead.
+  mass_.set_auto_publish(false);
+  dist_x_.set_auto_publish(false);
+  dist_y_.set_auto_publish(false);
+  publish();
+}
+
+void EstimatorBank::publish() noexcept {
+  const std::uint8_t back = static_cast<std::uint8_t>(front_ ^ 1u);
+  mass_.stage(back);
+  dist_x_.stage(back);
+  dist_y_.stage(back);
+  std::atomic_signal_fence(std::memory_order_release);  // the copies before the index
+  front_ = back;
+  mass_.on_published();
+  dist_x_.on_published();
+  dist_y_.on_published();
 }
 
 bool EstimatorBank::load_weights(const EstimatorNet::Params& m, const EstimatorNet::Params& x,
                                  const EstimatorNet::Params& y) noexcept {
   if (!m.allFinite() || !x.allFinite() || !y.allFinite()) return false;
-  return mass_.load_weights(m) && dist_x_.load_weights(x) && dist_y_.load_weights(y);
+  const bool ok = mass_.load_weights(m) && dist_x_.load_weights(x) && dist_y_.load_weights(y);
+  publish();
+  return ok;
 }
 
 BankEstimates EstimatorBank::hold() noexcept {
-  learn();
-  ++cnt_.held_ticks;
-  held_ = true;
-  return last_;
+  learn();  // a job estimate() or hold() kept and nobody learnt
+  return hold(pending_);
 }
 
 BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
@@ -108,54 +127,82 @@ BankEstimates EstimatorBank::step(const PeriodData& p) noexcept {
 }
 
 BankEstimates EstimatorBank::estimate(const PeriodData& p) noexcept {
-  learn();  // a period estimate() kept and nobody learnt
+  learn();  // a job estimate() or hold() kept and nobody learnt
+  return estimate(p, pending_);
+}
+
+void EstimatorBank::learn(bool offline_on_hold) noexcept {
+  const LearningJob job = pending_;
+  pending_.kind = LearningJob::Kind::kNone;
+  learn(job, offline_on_hold);
+}
+
+BankEstimates EstimatorBank::hold(LearningJob& job) noexcept {
+  ++cnt_.held_ticks;
+  job.kind = LearningJob::Kind::kHeld;
+  job.tick = tick_;
+  // The networks' clock is control ticks from the first period on, with or without a sample:
+  // the collection lasts collect_ticks of flight (2 s), however many samples frame loss leaves.
+  if (have_period_) ++tick_;
+  return last_;
+}
+
+BankEstimates EstimatorBank::estimate(const PeriodData& p, LearningJob& job) noexcept {
   const InputTaps::Inputs in = taps_.push(p);
 
   // Simulate first (the estimates for this tick; learn() teaches them after the command) ...
+  // The networks the learning last published: one read of the index for the three.
+  const std::uint8_t slot = front_;
+  std::atomic_signal_fence(std::memory_order_acquire);
   BankEstimates e;
   hal::enter_stage(probe_, hal::Stage::kMassForward);
-  e.mass_kg = mass_.estimate(in.mass, tick_);
+  e.mass_kg = mass_.forward(in.mass, tick_, slot);
   hal::enter_stage(probe_, hal::Stage::kDistXForward);
-  e.dist_x_mps2 = dist_x_.estimate(in.dist_x, tick_);
+  e.dist_x_mps2 = dist_x_.forward(in.dist_x, tick_, slot);
   hal::enter_stage(probe_, hal::Stage::kDistYForward);
-  e.dist_y_mps2 = dist_y_.estimate(in.dist_y, tick_);
-  e.mass_ready = mass_.ready();
-  e.dist_x_ready = dist_x_.ready();
-  e.dist_y_ready = dist_y_.ready();
-  pending_ = p;
-  have_pending_ = true;
+  e.dist_y_mps2 = dist_y_.forward(in.dist_y, tick_, slot);
+  e.mass_ready = mass_.published_ready(slot);
+  e.dist_x_ready = dist_x_.published_ready(slot);
+  e.dist_y_ready = dist_y_.published_ready(slot);
+  job.kind = LearningJob::Kind::kPeriod;
+  job.period = p;
+  job.x_mass = mass_.input();
+  job.x_dist_x = dist_x_.input();
+  job.x_dist_y = dist_y_.input();
+  job.tick = tick_;
   have_period_ = true;
+  ++tick_;
   last_ = e;
   return e;
 }
 
-void EstimatorBank::learn(bool offline_on_hold) noexcept {
-  if (!have_pending_) {
+void EstimatorBank::learn(const LearningJob& job, bool offline_on_hold) noexcept {
+  // A reset the control requested (a non-finite output) first: in lockstep it is this job's.
+  bool changed = mass_.settle(job.tick);
+  changed = dist_x_.settle(job.tick) || changed;
+  changed = dist_y_.settle(job.tick) || changed;
+  if (job.kind != LearningJob::Kind::kPeriod) {
     // A tick without a learning sample still advances an offline training under way: its data
     // set is complete, and a training that waited for sample ticks would stall for as long as
     // samples are scarce (frame loss), with the networks untrained.
-    if (held_ && offline_on_hold) schedule_batch(0);
-    // The networks' clock is control ticks from the first period on, with or without a sample:
-    // the collection lasts collect_ticks of flight (2 s), however many samples frame loss leaves.
-    if (held_ && have_period_) ++tick_;
-    held_ = false;
+    if (job.kind == LearningJob::Kind::kHeld && offline_on_hold) changed = schedule_batch(0) || changed;
+    // A training under way is not published before it ends (its network is not online).
+    if (changed) publish();
     return;
   }
-  have_pending_ = false;
-  held_ = false;
-  const PeriodData& p = pending_;
+  const PeriodData& p = job.period;
   // ... then teach the element of the period that just ended (Pseudocode 1).
   // With a shared trial budget, each network gets what the earlier ones left (at least one).
   int left = cfg_.online_trials_per_tick;
   const auto budget = [&left]() noexcept { return left > 0 ? left : (left == 0 ? 0 : 1); };
   hal::enter_stage(probe_, hal::Stage::kMassLearn);
-  const int t_mass = mass_.learn(mass_target(p, limits_), mass_trainer_, budget());
+  const int t_mass = mass_.learn(mass_target(p, limits_), job.x_mass, job.tick, mass_trainer_, budget());
   if (left > 0) left = left - t_mass > 0 ? left - t_mass : -1;
   hal::enter_stage(probe_, hal::Stage::kDistXLearn);
-  const int t_x = dist_x_.learn(dist_x_target(p, limits_), dist_trainer_, budget());
+  const int t_x = dist_x_.learn(dist_x_target(p, limits_), job.x_dist_x, job.tick, dist_trainer_, budget());
   if (left > 0) left = left - t_x > 0 ? left - t_x : -1;
   hal::enter_stage(probe_, hal::Stage::kDistYLearn);
-  const int t_y = dist_y_.learn(dist_y_target(p, limits_), dist_trainer_, budget());
+  const int t_y = dist_y_.learn(dist_y_target(p, limits_), job.x_dist_y, job.tick, dist_trainer_, budget());
 
   // Packing: what this tick's online learning cost, counted from its trials.
   const WorkCosts& wc = cfg_.work_costs;
@@ -163,11 +210,11 @@ void EstimatorBank::learn(bool offline_on_hold) noexcept {
   if (t_mass > 0) online_cost += wc.mass_online + t_mass * wc.mass_trial;
   if (t_x > 0) online_cost += wc.dist_online + t_x * wc.dist_trial;
   if (t_y > 0) online_cost += wc.dist_online + t_y * wc.dist_trial;
-  schedule_batch(online_cost);
-  ++tick_;
+  (void)schedule_batch(online_cost);
+  publish();
 }
 
-void EstimatorBank::schedule_batch(long online_cost) noexcept {
+bool EstimatorBank::schedule_batch(long online_cost) noexcept {
   const bool idle = batch_owner_ < 0;
   if (batch_owner_ < 0) {
     if (mass_.awaiting_batch()) {
@@ -181,7 +228,7 @@ void EstimatorBank::schedule_batch(long online_cost) noexcept {
       batch_owner_ = 2;
     }
   }
-  if (batch_owner_ < 0) return;
+  if (batch_owner_ < 0) return false;
   const nn::BatchSchedule& bs = cfg_.batch_schedule;
   if (bs.tick_budget > 0) {
     // Packing: units while their counted cost fits what the tick has left (none if nothing fits).
@@ -207,7 +254,7 @@ void EstimatorBank::schedule_batch(long online_cost) noexcept {
       (void)batch_.work(1);
     }
   }
-  if (!batch_.done()) return;
+  if (!batch_.done()) return false;
   const bool ok = batch_.stats().last != nn::LmOutcome::kNonFinite &&
                   batch_.stats().last != nn::LmOutcome::kMuLimit;
   if (batch_owner_ == 0) mass_.finish_batch(ok);
@@ -215,6 +262,7 @@ void EstimatorBank::schedule_batch(long online_cost) noexcept {
   if (batch_owner_ == 2) dist_y_.finish_batch(ok);
   batch_owner_ = -1;
   batch_.reset();
+  return true;
 }
 
 BankCounters EstimatorBank::snapshot_counters() const noexcept {

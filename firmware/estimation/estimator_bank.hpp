@@ -67,6 +67,32 @@ struct BankEstimates {
   bool dist_y_ready = false;
 };
 
+/// What the learning of one period needs, captured by the control part of its tick: the
+/// fixed-size hand-off between EstimatorBank's two sides (estimate()/hold() fill it, learn()
+/// takes it; docs/timing.md, "Pre-emptible learning"). Everything by value: the control part
+/// of the next tick may run before this job is learnt.
+struct LearningJob {
+  enum class Kind : std::uint8_t {
+    kNone,    ///< nothing to learn (no estimate this tick, or not neuro)
+    kPeriod,  ///< the period that ended: online iterations, then offline units
+    kHeld,    ///< a tick without period data: offline units only
+  };
+  Kind kind = Kind::kNone;
+  PeriodData period{};
+  /// The networks' normalised inputs the control simulated for this period (the samples).
+  EstimatorNet::Input x_mass = EstimatorNet::Input::Zero();
+  EstimatorNet::Input x_dist_x = EstimatorNet::Input::Zero();
+  EstimatorNet::Input x_dist_y = EstimatorNet::Input::Zero();
+  std::uint32_t tick = 0;  ///< the networks' clock at this period
+};
+
+/// Two sides (docs/timing.md, "Pre-emptible learning"): the control side, estimate(period, job)
+/// and hold(job), runs the networks' forward passes on their published weights and fills the
+/// period's LearningJob; the learning side, learn(job), runs the online LM iterations and the
+/// offline units and publishes the trained weights. The two touch disjoint state except
+/// through the job and each network's publication (neural_estimator.hpp), so the control of a
+/// later tick may pre-empt a learn() on one core. The one-context API (estimate(period),
+/// learn(), hold(), step()) keeps a job inside and calls both sides.
 class EstimatorBank {
  public:
   explicit EstimatorBank(const BankConfig& cfg = BankConfig{}) noexcept;
@@ -89,11 +115,21 @@ class EstimatorBank {
   /// A tick without period data (a missed snapshot): the estimates are held.
   BankEstimates hold() noexcept;
 
+  /// The control side of estimate(period): the forward passes; job: the period's learning.
+  BankEstimates estimate(const PeriodData& period, LearningJob& job) noexcept;
+  /// The control side of hold(): the estimates held; job: the tick's offline units.
+  BankEstimates hold(LearningJob& job) noexcept;
+  /// The learning side: the job of one tick (a reset the control requested first; learn()'s
+  /// offline_on_hold for a held tick).
+  void learn(const LearningJob& job, bool offline_on_hold = true) noexcept;
+
   [[nodiscard]] const BankCounters& counters() const noexcept { return cnt_; }
   [[nodiscard]] BankCounters snapshot_counters() const noexcept;
   [[nodiscard]] const MassEstimator& mass() const noexcept { return mass_; }
   [[nodiscard]] const DistEstimator& dist_x() const noexcept { return dist_x_; }
   [[nodiscard]] const DistEstimator& dist_y() const noexcept { return dist_y_; }
+  /// The copy of the networks the control side reads (NeuralEstimator::published()).
+  [[nodiscard]] std::uint8_t published_slot() const noexcept { return front_; }
   /// Weights from a host tool (pretrained); false if any is not finite.
   bool load_weights(const EstimatorNet::Params& mass, const EstimatorNet::Params& dist_x,
                     const EstimatorNet::Params& dist_y) noexcept;
@@ -105,7 +141,9 @@ class EstimatorBank {
   }
 
  private:
-  void schedule_batch(long online_cost) noexcept;  ///< online_cost: packing (WorkCosts)
+  /// online_cost: packing (WorkCosts); true when a training ended (its network changed phase).
+  bool schedule_batch(long online_cost) noexcept;
+  void publish() noexcept;  ///< the three networks' weights to the control side, at once
 
   BankConfig cfg_;
   ModelLimits limits_{};
@@ -116,14 +154,14 @@ class EstimatorBank {
   nn::WindowTrainer<EstimatorNet, kDistWindow> dist_trainer_{};
   nn::BatchTrainer<EstimatorNet, kBatchRowsPerUnit> batch_{};
   int batch_owner_ = -1;  ///< 0 mass, 1 X, 2 Y, -1 idle
+  // The control side's state.
   InputTaps taps_{};
-  PeriodData pending_{};        ///< the period estimate() kept for learn()
-  bool have_pending_ = false;
-  bool held_ = false;           ///< hold() this tick: learn() runs only offline units
+  LearningJob pending_{};       ///< the one-context API's job (estimate() kept it for learn())
+  volatile std::uint8_t front_ = 0;  ///< the networks' published copy; written by publish() only
   bool have_period_ = false;    ///< a period has been given (tick_ counts every tick from then)
-  std::uint32_t tick_ = 0;
+  std::uint32_t tick_ = 0;      ///< the networks' clock
   BankEstimates last_{};
-  BankCounters cnt_{};
+  BankCounters cnt_{};          ///< held_ticks: control side; batch_units: learning side
   hal::StageProbe* probe_ = nullptr;
 };
 

@@ -48,13 +48,15 @@ class EstimatorSlot {
     return e;
   }
 
-  /// current() in two halves: estimate() gives this sample's estimates, learn() then teaches
-  /// the neural estimators the period (the flight task calls it after the rotor command is
-  /// sent). The baselines learn inside estimate(): their update is a few hundred instructions.
+  /// current() in two halves: estimate() gives this sample's estimates (the control side) and
+  /// keeps the period's learning job, learn() then teaches the neural estimators the period
+  /// (the flight task calls it after the rotor command is sent, or hands take_job() to its
+  /// learning part). The baselines learn inside estimate(): their update is a few hundred
+  /// instructions.
   Estimates estimate(const PeriodData* period) noexcept {
     if (mode_ == Mode::kNominal) return nominal_;
     if (mode_ == Mode::kNeuro) {
-      const BankEstimates b = period != nullptr ? bank_.estimate(*period) : bank_.hold();
+      const BankEstimates b = period != nullptr ? bank_.estimate(*period, job_) : bank_.hold(job_);
       return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready};
     }
     if (mode_ == Mode::kDob) return from(period != nullptr ? dob_.step(*period) : dob_.hold());
@@ -68,8 +70,18 @@ class EstimatorSlot {
 
   /// offline_on_hold: a tick without period data still advances an offline training under
   /// way (false: it does not, e.g. while the failsafe has stopped the learning).
-  void learn(bool offline_on_hold = true) noexcept {
-    if (mode_ == Mode::kNeuro) bank_.learn(offline_on_hold);
+  void learn(bool offline_on_hold = true) noexcept { learn(take_job(), offline_on_hold); }
+
+  /// The control part's hand-off: the learning job the last estimate() kept (kind kNone if
+  /// none), which is then cleared.
+  LearningJob take_job() noexcept {
+    const LearningJob j = job_;
+    job_.kind = LearningJob::Kind::kNone;
+    return j;
+  }
+  /// The learning part: the neural estimators learn one job (estimator_bank.hpp).
+  void learn(const LearningJob& job, bool offline_on_hold) noexcept {
+    if (mode_ == Mode::kNeuro) bank_.learn(job, offline_on_hold);
   }
 
   [[nodiscard]] Mode mode() const noexcept { return mode_; }
@@ -97,6 +109,7 @@ class EstimatorSlot {
   EstimatorBank bank_;
   DisturbanceObserver dob_{};
   RlsEstimator rls_{};
+  LearningJob job_{};  ///< estimate()'s job, until take_job() or learn()
   Truth truth_{};
   bool have_truth_ = false;
   std::uint32_t oracle_fallbacks_ = 0;

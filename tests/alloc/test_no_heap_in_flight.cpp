@@ -73,6 +73,39 @@ TEST(NoHeapInFlight, TenThousandTicksOfOnlineLearningAllocateNothing) {
   EXPECT_EQ(fc->counters().snapshots, kTicks);
 }
 
+// The two entry points with a learning that falls behind (one period's learning every third
+// tick: the hand-off queue fills, periods are dropped): nothing allocated either.
+TEST(NoHeapInFlight, ControlAndLearningPartsFallingBehindAllocateNothing) {
+  tools::Scenario sc;
+  sc.payload = sitl::PayloadProfile::kStep;
+  sc.wind = sitl::WindProfile::kStep;
+  sc.estimator = estimation::Mode::kNeuro;
+  sc.seed = 5;
+  hal::SimClock clock;
+  hal::MemoryBus bus(clock);
+  hal::MemoryBus::Port* plant_port = bus.attach();
+  hal::MemoryBus::Port* fc_port = bus.attach();
+  tools::PlantRig rig(sc);
+  sitl::PlantNode node(rig.plant(), *plant_port, /*publish_truth=*/false);
+  auto fc = std::make_unique<app::FlightTask>(tools::flight_config(sc), *fc_port);
+
+  constexpr std::uint64_t kTicks = 3'000;
+  test::arm_allocation_counter();
+  for (std::uint64_t k = 0; k < kTicks; ++k) {
+    clock.set_us(k * 10'000u);
+    node.publish();
+    fc->control_part();
+    if (k % 3 == 2) (void)fc->learning_part();
+    node.receive();
+    node.advance(clock.now_us());
+  }
+  test::disarm_allocation_counter();
+
+  EXPECT_EQ(test::counted_allocations(), 0u);
+  EXPECT_GT(fc->counters().learning_dropped, 0u);
+  EXPECT_EQ(fc->counters().snapshots, kTicks);
+}
+
 // The same on real sensors (gnss: RawIMU, Fix2, StaticPressure, MagneticFieldStrength2 over the
 // bus, reassembled and fused by the flight task's EKF; firmware/app/nav_input.*): nothing
 // allocated after init, on either side of the bus.

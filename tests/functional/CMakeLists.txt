@@ -24,6 +24,13 @@ add_test(NAME functional_sensor_noise
           --trajectories helical-lemniscate,cyclic-helical --bound 1.30 --check)
 set_tests_properties(functional_sensor_noise PROPERTIES LABELS "functional" TIMEOUT 120)
 
+# The flight task's control and learning parts (docs/timing.md, "Pre-emptible learning"):
+# equivalent to step(), a learning that falls behind, a control that pre-empts the learning.
+windhover_test(windhover_learning_split_tests
+  SOURCES test_learning_split.cpp
+  LIBS windhover_runner
+  LABELS functional)
+
 # Flying on real sensors through the onboard EKF (firmware/app/nav_input.*, issue 22): the frame
 # convention and noise-free flights checked against the plant's truth.
 windhover_test(windhover_nav_flight_tests

@@ -18,6 +18,7 @@ void hard_fault_handler();
 void systick_handler();
 void uart0_rx_handler();
 void __cxa_pure_virtual();
+void board_call_on_psp(std::uint32_t* top);
 }
 
 namespace windhover::board {
@@ -42,6 +43,10 @@ constexpr std::uint32_t kUart0RxIrq = 0;  // QEMU mps2: UART0 RX is interrupt 0
 constexpr std::uint32_t kStateTxFull = 1u << 0;
 constexpr std::uint32_t kStateRxFull = 1u << 1;
 
+constexpr std::uintptr_t kShpr3 = 0xE000ED20u;   // SysTick priority in bits 31:24
+constexpr std::uintptr_t kNvicIpr0 = 0xE000E400u;  // IRQ0's priority in bits 7:0
+constexpr std::uintptr_t kIcsr = 0xE000ED04u;
+constexpr std::uint32_t kIcsrPendStSet = 1u << 26;
 constexpr std::uintptr_t kSystCsr = 0xE000E010u;
 constexpr std::uintptr_t kSystRvr = 0xE000E014u;
 constexpr std::uintptr_t kSystCvr = 0xE000E018u;
@@ -108,7 +113,27 @@ void start_systick(std::uint32_t period_us) noexcept {
   reg(kSystCsr) = 7;  // processor clock, interrupt, enable
 }
 
+void stop_systick() noexcept { reg(kSystCsr) = 0; }
+
 std::uint32_t systick_count() noexcept { return g_systicks; }
+
+std::uint32_t systick_elapsed_cycles() noexcept { return reg(kSystRvr) - reg(kSystCvr); }
+
+bool systick_pending() noexcept { return (reg(kIcsr) & kIcsrPendStSet) != 0; }
+
+void set_interrupt_priorities() noexcept {
+  reg(kShpr3) = (reg(kShpr3) & 0x00FFFFFFu) | (static_cast<std::uint32_t>(kSysTickPriority) << 24);
+  reg(kNvicIpr0) = (reg(kNvicIpr0) & 0xFFFFFF00u) | kUart0RxPriority;
+}
+
+void interrupts_off() noexcept { asm volatile("cpsid i" ::: "memory"); }
+void interrupts_on() noexcept { asm volatile("cpsie i" ::: "memory"); }
+
+std::size_t painted_unused_bytes(const std::uint32_t* base, std::size_t words) noexcept {
+  const std::uint32_t* p = base;
+  while (p < base + words && *p == kStackPaint) ++p;
+  return static_cast<std::size_t>(p - base) * sizeof(std::uint32_t);
+}
 
 void wait_for_interrupt() noexcept { asm volatile("wfi" ::: "memory"); }
 
@@ -126,6 +151,11 @@ std::size_t stack_unused_bytes() noexcept {
   const std::uint32_t* p = __stack_limit;
   while (p < __stack_top && *p == kStackPaint) ++p;
   return static_cast<std::size_t>(p - __stack_limit) * sizeof(std::uint32_t);
+}
+
+void run_on_process_stack(std::uint32_t* base, std::size_t words) noexcept {
+  for (std::size_t i = 0; i < words; ++i) base[i] = kStackPaint;
+  board_call_on_psp(base + words);
 }
 
 std::size_t stack_size_bytes() noexcept {
@@ -258,11 +288,39 @@ void __cxa_pure_virtual() {
   windhover::board::semihosting::exit(5);
 }
 
-void uart0_rx_handler() {
-  windhover::board::reg(windhover::board::kUartIntClear) = windhover::board::kIntRx;
+// Thread mode on the process stack (CONTROL.SPSEL = 1) from top, then back on the main stack.
+// The FPU's automatic state preservation (FPCCR.ASPEN, on from reset) stacks the thread's FP
+// context on an exception, so a handler that computes in floating point pre-empts safely.
+__attribute__((naked)) void board_call_on_psp([[maybe_unused]] std::uint32_t* top) {
+  asm volatile(
+      "push {r4, lr}\n"  // on the main stack
+      "msr psp, r0\n"
+      "mrs r1, control\n"
+      "orr r1, r1, #2\n"
+      "msr control, r1\n"
+      "isb\n"
+      "bl board_thread_main\n"
+      "mrs r1, control\n"
+      "bic r1, r1, #2\n"
+      "msr control, r1\n"
+      "isb\n"
+      "pop {r4, pc}\n");
 }
 
-void systick_handler() { windhover::board::g_systicks = windhover::board::g_systicks + 1; }
+__attribute__((weak)) void board_systick_hook() {}
+__attribute__((weak)) void board_uart0_rx_hook() {}
+__attribute__((weak)) void board_thread_main() {}
+
+void uart0_rx_handler() {
+  // Cleared before the hook reads the byte: a byte that arrives after that raises it again.
+  windhover::board::reg(windhover::board::kUartIntClear) = windhover::board::kIntRx;
+  board_uart0_rx_hook();
+}
+
+void systick_handler() {
+  windhover::board::g_systicks = windhover::board::g_systicks + 1;
+  board_systick_hook();
+}
 
 // Cortex-M vector table: initial stack pointer, then the 15 system exceptions, then the
 // board's 32 interrupts (none used).

@@ -33,7 +33,28 @@ Uart& uart0() noexcept;
 
 /// SysTick every period_us [us] of the 25 MHz core clock; ticks() counts the interrupts.
 void start_systick(std::uint32_t period_us) noexcept;
+void stop_systick() noexcept;
 std::uint32_t systick_count() noexcept;
+/// Core clock cycles since the SysTick's last reload (the tick's start), and whether the next
+/// SysTick interrupt is already pending (read inside the handler: the tick's work overran).
+std::uint32_t systick_elapsed_cycles() noexcept;
+bool systick_pending() noexcept;
+
+/// Exception priorities (0 highest; QEMU's NVIC keeps at least the top bits): SysTick and
+/// UART0 RX share one, so their handlers never pre-empt each other; thread mode runs below both.
+/// PendSV is not used.
+inline constexpr std::uint8_t kSysTickPriority = 0x80;
+inline constexpr std::uint8_t kUart0RxPriority = 0x80;
+void set_interrupt_priorities() noexcept;
+void interrupts_off() noexcept;  ///< PRIMASK set (a pending interrupt still ends a WFI)
+void interrupts_on() noexcept;
+
+/// Runs board_thread_main() (below) in thread mode on the process stack [base, base + words)
+/// (painted first), the handlers staying on the main stack (the linker script's .stack), and
+/// returns on the main stack when it returns. 8-byte aligned base, words even.
+void run_on_process_stack(std::uint32_t* base, std::size_t words) noexcept;
+/// Bytes of a stack painted by run_on_process_stack() never written, from its bottom.
+std::size_t painted_unused_bytes(const std::uint32_t* base, std::size_t words) noexcept;
 /// Sleeps until the next interrupt (WFI).
 void wait_for_interrupt() noexcept;
 /// Sleeps until UART0 has a byte (or another interrupt, e.g. SysTick, comes); returns at once
@@ -76,3 +97,12 @@ void close(std::int32_t handle) noexcept;
 }  // namespace semihosting
 
 }  // namespace windhover::board
+
+// Hooks a program may define (weak defaults that do nothing are in the board runtime): called
+// by the SysTick and UART0 RX handlers after their own work, and by run_on_process_stack().
+// Direct calls, so that the image's stack report follows them.
+extern "C" {
+void board_systick_hook();
+void board_uart0_rx_hook();
+void board_thread_main();
+}

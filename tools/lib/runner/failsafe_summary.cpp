@@ -15,7 +15,8 @@ nlohmann::json flight_counters_json(const windhover::app::FlightCounters& c) {
           {"tilt_singular", c.tilt_singular},   {"roll_guarded", c.roll_guarded},
           {"pitch_guarded", c.pitch_guarded},   {"saturated_rotors", c.saturated_rotors},
           {"clipped_commands", c.clipped_commands}, {"send_failures", c.send_failures},
-          {"status_frames", c.status_frames}};
+          {"status_frames", c.status_frames},   {"learning_behind", c.learning_behind},
+          {"learning_dropped", c.learning_dropped}};
 }
 
 nlohmann::json failsafe_json(const safety::Failsafe& fs, const safety::GuardCounters& g) {

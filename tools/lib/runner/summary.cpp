@@ -164,6 +164,7 @@ nlohmann::json run_json(const Scenario& sc, const RunResult& r) {
       {"roll_guarded", r.fc.roll_guarded},   {"pitch_guarded", r.fc.pitch_guarded},
       {"saturated_rotors", r.fc.saturated_rotors}, {"clipped_commands", r.fc.clipped_commands},
       {"mass_handovers", r.fc.mass_handovers},
+      {"learning_behind", r.fc.learning_behind}, {"learning_dropped", r.fc.learning_dropped},
       {"sensor_clipped_fields", r.plant.clipped_fields}, {"esc_commands", r.plant.commands},
       {"esc_timeouts", r.esc_timeouts},      {"bus_frames", r.bus_frames},
       {"rx_overflows", r.rx_overflows},      {"stale_commands", r.plant.stale_commands}};
