@@ -71,7 +71,10 @@ extern "C" void board_systick_hook() {
   ++g_timer.ticks;
   // The command is out; the next tick's interrupt already pending means this one overran.
   const std::uint32_t cycles = wb::systick_elapsed_cycles();
-  if (wb::systick_pending()) ++g_timer.late_commands;
+  if (wb::systick_pending()) {
+    ++g_timer.late_commands;
+    g_task->note_deadline_overrun();  // counted by the failsafe, as windhover-fc does
+  }
   if (cycles > g_timer.control_max_cycles) g_timer.control_max_cycles = cycles;
 }
 
