@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -223,6 +224,8 @@ TEST(LearningSplit, ControlPreemptingTheLearningReadsOnlyPublishedWeights) {
   int differing = 0;
   for (std::size_t i = 0; i < ref_out.size(); ++i) differing += same(ref_out[i], pre_out[i]) ? 0 : 1;
   EXPECT_EQ(differing, 0);
+  std::printf("pre-emptions %d of %d learning parts, %d with the mass network's shadow ahead\n",
+              preempted, kTicks - 1, shadow_ahead);
   EXPECT_GT(preempted, kTicks / 2);
   // The pre-emptions really fell inside updates: the shadow had moved on in many of them.
   EXPECT_GT(shadow_ahead, 100);
