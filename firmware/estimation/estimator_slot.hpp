@@ -56,9 +56,8 @@ class EstimatorSlot {
   Estimates estimate(const PeriodData* period) noexcept {
     if (mode_ == Mode::kNominal) return nominal_;
     if (mode_ == Mode::kNeuro) {
-      // A job nobody took or learnt is learnt first (one-context callers; the flight task
-      // always takes it, so its control part never learns here).
-      if (job_.kind != LearningJob::Kind::kNone) learn();
+      // No learning here, not even of a job nobody took (it is replaced): the control part
+      // never reaches the learning (the image's stack report walks it from the SysTick).
       const BankEstimates b = period != nullptr ? bank_.estimate(*period, job_) : bank_.hold(job_);
       return {b.mass_kg, b.dist_x_mps2, b.dist_y_mps2, b.mass_ready};
     }

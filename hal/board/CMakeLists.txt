@@ -3,7 +3,7 @@
 
 # Board runtime: start-up, linker script, UART, SysTick, semihosting. A library so that other
 # programs for these boards (firmware/image: the flight and timing images, probes) link it.
-add_library(windhover_board_mps2 STATIC mps2/board.cpp)
+add_library(windhover_board_mps2 STATIC mps2/board.cpp mps2/board_hooks.cpp)
 target_include_directories(windhover_board_mps2 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_board_mps2 PUBLIC windhover_hal_slcan
   PRIVATE windhover_firmware_flags windhover_warnings)

@@ -307,10 +307,6 @@ __attribute__((naked)) void board_call_on_psp([[maybe_unused]] std::uint32_t* to
       "pop {r4, pc}\n");
 }
 
-__attribute__((weak)) void board_systick_hook() {}
-__attribute__((weak)) void board_uart0_rx_hook() {}
-__attribute__((weak)) void board_thread_main() {}
-
 void uart0_rx_handler() {
   // Cleared before the hook reads the byte: a byte that arrives after that raises it again.
   windhover::board::reg(windhover::board::kUartIntClear) = windhover::board::kIntRx;

@@ -98,7 +98,7 @@ void close(std::int32_t handle) noexcept;
 
 }  // namespace windhover::board
 
-// Hooks a program may define (weak defaults that do nothing are in the board runtime): called
+// Hooks a program may define (weak defaults that do nothing: board_hooks.cpp): called
 // by the SysTick and UART0 RX handlers after their own work, and by run_on_process_stack().
 // Direct calls, so that the image's stack report follows them.
 extern "C" {
