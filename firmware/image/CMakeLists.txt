@@ -61,6 +61,12 @@ if(WINDHOVER_QEMU)
     COMMAND ${PROJECT_SOURCE_DIR}/tools/cmake/boot_test.sh ${WINDHOVER_QEMU} ${WINDHOVER_BOARD}
             $<TARGET_FILE:windhover-fw>)
   set_tests_properties(image.boot_and_close PROPERTIES LABELS "image" TIMEOUT 60)
+  # Timer mode without a plant (docs/timing.md, "Pre-emptible learning"): the SysTick runs the
+  # control part, the main loop the learning on its own stack; 200 ticks counted, then a close.
+  add_test(NAME image.timer_mode
+    COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/cmake/timer_mode_test.py ${WINDHOVER_QEMU}
+            ${WINDHOVER_BOARD} $<TARGET_FILE:windhover-fw>)
+  set_tests_properties(image.timer_mode PROPERTIES LABELS "image" TIMEOUT 120)
 endif()
 
 # windhover-wcet-image: the flight task (windhover_flight, as in the flight image) timed on the
