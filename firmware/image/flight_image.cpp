@@ -140,7 +140,8 @@ extern "C" int app_main() {
   const wa::FlightCounters& c = task.counters();
   const wh::SlcanCounters& s = port.counters();
   std::uint64_t resets = 0;
-  const auto& b = task.estimator().bank().counters();
+  // snapshot_counters(): counters() leaves the per-network counters empty (always 0 resets).
+  const auto b = task.estimator().bank().snapshot_counters();
   for (const auto* e : {&b.mass, &b.dist_x, &b.dist_y}) {
     resets += e->resets_non_finite + e->resets_divergence + e->resets_mu_limit;
   }
