@@ -104,23 +104,19 @@ void FlightTask::step() noexcept {
 }
 
 bool FlightTask::learning_part() noexcept {
-  PeriodJob job;
-  learning_busy_ = true;
-  if (!learning_.pop(job)) {
-    learning_busy_ = false;
-    return false;
-  }
+  const PeriodJob* job = learning_.front();  // learnt in its slot, released at the end
+  if (job == nullptr) return false;
   // Above nominal the failsafe has stopped the learning: no offline units on held ticks either.
-  estimator_.learn(job.estimator, job.offline_on_hold);
-  if (job.nav_update) nav_.update();  // the EKF's horizon and covariance, after the command
-  learning_busy_ = false;
+  estimator_.learn(job->estimator, job->offline_on_hold);
+  if (job->nav_update) nav_.update();  // the EKF's horizon and covariance, after the command
+  learning_.release();
   return true;
 }
 
 void FlightTask::control_part() noexcept {
-  // The learning of an earlier period still under way (pre-empted) or waiting: counted; this
-  // tick's estimates come from the weights last published (flight_task.hpp).
-  if (learning_busy_ || !learning_.empty()) ++cnt_.learning_behind;
+  // The learning of an earlier period still under way (pre-empted: its job holds its slot) or
+  // waiting: counted; this tick's estimates come from the weights last published.
+  if (!learning_.empty()) ++cnt_.learning_behind;
   hal::enter_stage(probe_, hal::Stage::kDecode);
   drain_port();
   tel_.tick = tick_;
@@ -161,12 +157,17 @@ void FlightTask::control_part() noexcept {
   // The command is out: the period's learning (online LM, offline training units) goes to the
   // learning part. Nothing the command depended on changes, so the command's latency is the
   // tick up to here (docs/timing.md, "Learning after the command").
-  PeriodJob job;
-  job.estimator = estimator_.take_job();
-  job.offline_on_hold = plan.level == safety::Level::kNominal;
-  job.nav_update = !background_learning_;
   if (background_learning_) nav_.update();
-  if (!learning_.push(job)) ++cnt_.learning_dropped;
+  PeriodJob* job = learning_.claim();  // filled in place: one copy of the period's data
+  if (job != nullptr) {
+    estimator_.take_job(job->estimator);
+    job->offline_on_hold = plan.level == safety::Level::kNominal;
+    job->nav_update = !background_learning_;
+    learning_.commit();
+  } else {
+    estimator_.take_job();  // dropped
+    ++cnt_.learning_dropped;
+  }
   ++tick_;
 }
 

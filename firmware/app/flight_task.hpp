@@ -64,7 +64,8 @@ class FlightTask {
     bool offline_on_hold = true;  ///< false above nominal: the failsafe has stopped the learning
     bool nav_update = true;       ///< the EKF's update is this job's (not the control part's)
   };
-  /// The hand-off's depth: the periods that may wait for the learning.
+  /// The hand-off's depth: the periods that may wait for the learning, the one being learnt
+  /// included.
   static constexpr std::size_t kLearningQueueDepth = 2;
 
   /// One control period: control_part(), then learning_part(). Call at the fixed rate 1 / Ts.
@@ -77,7 +78,7 @@ class FlightTask {
   /// The learning runs in another context than the control part (the image's timer mode):
   /// the EKF's update stays in the control part. Set before the first tick.
   void set_background_learning(bool on) noexcept { background_learning_ = on; }
-  /// Periods waiting for the learning (the one running not included).
+  /// Periods waiting for the learning, the one being learnt included (it keeps its slot).
   [[nodiscard]] std::size_t learning_queued() const noexcept { return learning_.size(); }
 
   [[nodiscard]] const FlightTelemetry& telemetry() const noexcept { return tel_; }
@@ -142,7 +143,6 @@ class FlightTask {
   FlightCounters cnt_{};
   hal::StageProbe* probe_ = nullptr;
   LearningQueue<PeriodJob, kLearningQueueDepth> learning_{};
-  volatile bool learning_busy_ = false;  ///< learning_part() is running a job
   bool background_learning_ = false;
 };
 

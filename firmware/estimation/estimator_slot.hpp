@@ -81,6 +81,15 @@ class EstimatorSlot {
     job_.kind = LearningJob::Kind::kNone;
     return j;
   }
+  /// take_job() into out, copying the period's data only when there is a job.
+  void take_job(LearningJob& out) noexcept {
+    if (job_.kind == LearningJob::Kind::kNone) {
+      out.kind = LearningJob::Kind::kNone;
+      return;
+    }
+    out = job_;
+    job_.kind = LearningJob::Kind::kNone;
+  }
   /// The learning part: the neural estimators learn one job (estimator_bank.hpp).
   void learn(const LearningJob& job, bool offline_on_hold) noexcept {
     if (mode_ == Mode::kNeuro) bank_.learn(job, offline_on_hold);
