@@ -19,7 +19,7 @@ set(WINDHOVER_STACK_BUDGET 102400)  # largest stack one control tick may use [by
 find_program(WINDHOVER_QEMU qemu-system-arm)
 
 # The flight image.
-add_executable(windhover-fw flight_image.cpp)
+add_executable(windhover-fw flight_image.cpp tick_stamp_port.cpp)
 set_target_properties(windhover-fw PROPERTIES SUFFIX ".elf")
 target_link_libraries(windhover-fw PRIVATE windhover_image_config windhover_flight
   windhover_board_mps2 windhover_firmware_flags windhover_warnings)
@@ -41,10 +41,11 @@ add_custom_command(TARGET windhover-fw POST_BUILD
           --root _ZN9windhover3app10FlightTask4stepEv
           --entry board_start --isr systick_handler --isr uart0_rx_handler
           --budget ${WINDHOVER_STACK_BUDGET}
-          # The image's CanPort is the SLCAN port; its SerialLink the UART. The stage probe
-          # (timing builds) is not set in the flight image. The start-up's call through
-          # .init_array has no target (the image has no static constructors; checked).
-          --indirect "FlightTask|EstimatorBank|app_main=_ZN9windhover3hal9SlcanPort(4send|7receive)E"
+          # The image's CanPort is the tick-stamping port around the SLCAN port; its
+          # SerialLink the UART. The stage probe (timing builds) is not set in the flight
+          # image. The start-up's call through .init_array has no target (the image has no
+          # static constructors; checked).
+          --indirect "FlightTask|EstimatorBank|app_main=_ZN9windhover(3hal9SlcanPort|5board13TickStampPort)(4send|7receive)E"
           --indirect "SlcanPort|app_main=_ZN9windhover5board4Uart(9read_byte|5write)E"
           --indirect "board_start=-"
           --out ${PROJECT_BINARY_DIR}/image-report.json

@@ -11,6 +11,7 @@
 
 #include "firmware/app/flight_task.hpp"
 #include "firmware/image/image_config.hpp"
+#include "firmware/image/tick_stamp_port.hpp"
 #include "hal/board/mps2/board.hpp"
 #include "hal/slcan/slcan_port.hpp"
 
@@ -23,6 +24,7 @@ namespace {
 // Static storage, built once in app_main and never destroyed (no exit-time registration, which
 // would reach newlib's atexit). The flight task carries the estimators' workspace (~300 KiB).
 alignas(wh::SlcanPort) unsigned char g_port_storage[sizeof(wh::SlcanPort)];
+alignas(wb::TickStampPort) unsigned char g_stamp_storage[sizeof(wb::TickStampPort)];
 alignas(wa::FlightTask) unsigned char g_task_storage[sizeof(wa::FlightTask)];
 wa::FlightConfig g_config;
 
@@ -47,7 +49,10 @@ extern "C" int app_main() {
     return 2;
   }
   wh::SlcanPort& g_port = *new (g_port_storage) wh::SlcanPort(wb::uart0());
-  wa::FlightTask& task = *new (g_task_storage) wa::FlightTask(g_config, g_port);
+  // The task's port: the SLCAN port, which in timer mode also stamps each tick's RawCommand
+  // (tick_stamp_port.hpp; windhover-pil --realtime reads the stamps).
+  wb::TickStampPort& stamp_port = *new (g_stamp_storage) wb::TickStampPort(g_port, wb::uart0());
+  wa::FlightTask& task = *new (g_task_storage) wa::FlightTask(g_config, stamp_port);
   wb::semihosting::write("windhover-fw: ready (");
   wb::semihosting::write(sizeof(windhover::Real) == sizeof(double) ? "double" : "float");
   wb::semihosting::write(", estimator ");
@@ -73,6 +78,7 @@ extern "C" int app_main() {
       }
       if (wb::systick_count() != ticks_done) {
         ++ticks_done;
+        stamp_port.begin_tick(ticks_done);
         task.step();
         ++steps;
       }

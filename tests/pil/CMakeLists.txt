@@ -47,3 +47,21 @@ foreach(case IN ITEMS "sine;sine" "step;step")
   set_tests_properties(pil.replay_image_60s_${payload}_payload_${wind}_wind PROPERTIES
     LABELS "pil;replay;slow" TIMEOUT 1800)
 endforeach()
+
+# The real-time PIL run (docs/timing.md, "Real-time PIL"): the image in timer mode (one control
+# step per 10 ms SysTick), the plant on the host's clock, the 15 s neuro payload step, then the
+# lockstep PIL run of the same flight. Bounds (check_realtime.py): no late command by the
+# image's own SysTick stamps, every tick commanded once, at least 1350 of 1500 ticks on time by
+# the host's clock too (measured: see timing.md; the margin is for a loaded machine), MSE_T
+# within a factor 1.5 of the lockstep run's. RUN_SERIAL: a wall-clock test shares the machine
+# with no other test.
+add_test(NAME pil.realtime_payload_step
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_realtime.py $<TARGET_FILE:windhover-pil>
+          --min-on-time 1350 --mse-factor 1.5 --estimator neuro --payload step --duration 15)
+set_tests_properties(pil.realtime_payload_step PROPERTIES LABELS "pil" TIMEOUT 400 COST 90 RUN_SERIAL TRUE)
+
+# windhover-pil --realtime's summary (tools/lib/pil/realtime_flight.hpp) on hand-made records.
+windhover_test(windhover_pil_tests
+  SOURCES test_realtime_summary.cpp
+  LIBS windhover_pil
+  LABELS unit)

@@ -22,9 +22,27 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
       ->check(CLI::IsMember({"mps2-an500", "mps2-an386"}))
       ->capture_default_str();
   app.add_option("--icount", qemu.icount_shift,
-                 "run QEMU with -icount shift=N,sleep=off (virtual time from instruction counts); "
-                 "lockstep needs no clock, so this only changes speed")
+                 "run QEMU with -icount shift=N (virtual time from instruction counts, 2^N ns each): "
+                 "sleep=off in lockstep, which needs no clock, so this only changes speed; sleep=on "
+                 "with --realtime, so that an idle guest's clock follows the host's")
       ->transform(int_range(0, 10));
+  app.add_flag("--icount-align", qemu.icount_align,
+               "with --icount: align=on (QEMU holds back a guest that runs ahead of the host)");
+  app.add_flag("--realtime", o.realtime,
+               "real time instead of lockstep: the image in timer mode (one control step per 10 ms "
+               "SysTick), the plant on the host's clock locked to the image's ticks, taking the "
+               "latest rotor command at each period (docs/timing.md, \"Real-time PIL\")");
+  app.add_option("--plant-phase", o.plant_phase,
+                 "with --realtime: where in the image's period the plant takes the latest command "
+                 "and sends the next sensor frames, as a fraction of Ts after the SysTick interrupt")
+      ->check(finite_range(0.05, 0.95))
+      ->capture_default_str();
+  app.add_flag("--compare-lockstep", o.compare_lockstep,
+               "with --realtime: also fly the lockstep PIL run of the same flags and report the "
+               "metrics' and rotor commands' differences");
+  app.add_option("--ticks-csv", o.ticks_csv_path,
+                 "with --realtime: write one row per SysTick tick (stamped latencies, host arrival "
+                 "times) to FILE (tools/scripts/pil/realtime_figures.py plots it)");
   app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
       ->check(finite_range(0.1, 600.0))
       ->capture_default_str();
@@ -34,8 +52,13 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                "a rotor command differs");
   app.add_flag("--json", o.json, "print one JSON summary object on stdout");
   app.add_flag("--verbose", o.verbose, "when the image fails, print QEMU's output too (otherwise one line)");
-  for (const char* flag : {"--trace", "--image", "--qemu"}) app.get_option(flag)->check(file_name());
+  for (const char* flag : {"--trace", "--image", "--qemu", "--ticks-csv"}) app.get_option(flag)->check(file_name());
+  for (const char* flag : {"--plant-phase", "--compare-lockstep", "--ticks-csv"}) {
+    app.get_option(flag)->needs(app.get_option("--realtime"));
+  }
+  app.get_option("--icount-align")->needs(app.get_option("--icount"));
   CliParse p = parse_cli(app, argc, argv);
+  o.qemu.icount_sleep = o.realtime;
   if (p.run) o.scenario = to_scenario(flags);
   o.scenario_path = flags.scenario_file;
   return p;

@@ -19,6 +19,11 @@ struct PilOptions {
   bool verbose = false;       ///< QEMU's own output on stderr when the image fails
   std::string scenario_path;  ///< --scenario FILE (an input no output may overwrite)
   double tick_timeout_s = 10.0;
+  /// --realtime: the image in timer mode, the plant on the wall clock (realtime_flight.hpp).
+  bool realtime = false;
+  double plant_phase = 0.5;        ///< --plant-phase
+  bool compare_lockstep = false;   ///< --compare-lockstep: also fly the lockstep PIL run
+  std::string ticks_csv_path;      ///< --ticks-csv FILE: one row per SysTick tick
 };
 
 /// Parses windhover-pil's argv into o (default_image: --image's default); nothing is printed,

@@ -46,6 +46,8 @@ constexpr std::uintptr_t kSystCsr = 0xE000E010u;
 constexpr std::uintptr_t kSystRvr = 0xE000E014u;
 constexpr std::uintptr_t kSystCvr = 0xE000E018u;
 constexpr std::uintptr_t kFpgaCounter = 0x40028018u;
+constexpr std::uintptr_t kScbIcsr = 0xE000ED04u;
+constexpr std::uint32_t kIcsrPendStSet = 1u << 26;  // a SysTick exception is pending
 
 constexpr std::uint32_t kStackPaint = 0xA5A5A5A5u;
 
@@ -109,6 +111,24 @@ void start_systick(std::uint32_t period_us) noexcept {
 }
 
 std::uint32_t systick_count() noexcept { return g_systicks; }
+
+SystickTime systick_now() noexcept {
+  // The counter reloads between any two reads: read until the handler's count and the pending
+  // bit are the same before and after the counter, so that counter and count belong together.
+  for (;;) {
+    const std::uint32_t ticks = g_systicks;
+    const bool pending = (reg(kScbIcsr) & kIcsrPendStSet) != 0;
+    const std::uint32_t current = reg(kSystCvr);
+    const bool pending_after = (reg(kScbIcsr) & kIcsrPendStSet) != 0;
+    if (ticks == g_systicks && pending == pending_after) {
+      return {ticks + (pending ? 1u : 0u), reg(kSystRvr) - current};  // SYST_CVR counts down
+    }
+  }
+}
+
+std::uint32_t systick_period_counts() noexcept {
+  return (reg(kSystCsr) & 1u) != 0 ? reg(kSystRvr) + 1u : 0u;
+}
 
 void wait_for_interrupt() noexcept { asm volatile("wfi" ::: "memory"); }
 

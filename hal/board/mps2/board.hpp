@@ -34,6 +34,16 @@ Uart& uart0() noexcept;
 /// SysTick every period_us [us] of the 25 MHz core clock; ticks() counts the interrupts.
 void start_systick(std::uint32_t period_us) noexcept;
 std::uint32_t systick_count() noexcept;
+/// A consistent reading of the SysTick: the interrupts so far (a reload that is pending, not
+/// yet counted by the handler, included) and the core-clock counts [1/25 MHz = 40 ns] since
+/// the last reload. The time since interrupt n is (ticks - n) * period_counts + counts.
+struct SystickTime {
+  std::uint32_t ticks = 0;
+  std::uint32_t counts = 0;
+};
+SystickTime systick_now() noexcept;
+/// Core-clock counts of one SysTick period (the reload value + 1); 0 before start_systick.
+std::uint32_t systick_period_counts() noexcept;
 /// Sleeps until the next interrupt (WFI).
 void wait_for_interrupt() noexcept;
 /// Sleeps until UART0 has a byte (or another interrupt, e.g. SysTick, comes); returns at once

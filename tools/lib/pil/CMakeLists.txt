@@ -1,6 +1,6 @@
 # Processor-in-the-loop: the plant on the host, the firmware image in QEMU, SLCAN over the
 # emulated UART.
-add_library(windhover_pil STATIC pil_flight.cpp qemu_process.cpp image_link.cpp)
+add_library(windhover_pil STATIC pil_flight.cpp realtime_flight.cpp qemu_process.cpp image_link.cpp)
 target_include_directories(windhover_pil PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_pil PUBLIC windhover_runner windhover_hal_slcan windhover_image_config windhover_image_path
   PRIVATE windhover_warnings)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "hal/slcan/slcan_codec.hpp"
@@ -115,6 +116,47 @@ bool ImageLink::tick(const std::vector<hal::CanFrame>& in, std::vector<hal::CanF
     }
     out.push_back(f);
   }
+}
+
+bool ImageLink::send_text(const std::string& text, double timeout_s, std::string& error) {
+  if (write_all(text, timeout_s, error)) return true;
+  error += "; image output: " + first_line(output());
+  return false;
+}
+
+bool ImageLink::read_lines(double timeout_s, std::vector<std::string>& lines, std::string& error) {
+  pollfd p{qemu_.fd(), POLLIN, 0};
+  const double wait_s = timeout_s > 0.0 ? timeout_s : 0.0;
+  timespec wait{};
+  wait.tv_sec = static_cast<time_t>(wait_s);
+  wait.tv_nsec = static_cast<long>((wait_s - static_cast<double>(wait.tv_sec)) * 1e9);
+  const int ready = ::ppoll(&p, 1, &wait, nullptr);
+  if (ready < 0 && errno != EINTR) {
+    error = std::string("UART poll: ") + std::strerror(errno);
+    return false;
+  }
+  for (;;) {
+    char tmp[4096];
+    const ssize_t n = ::read(qemu_.fd(), tmp, sizeof tmp);
+    if (n == 0) {
+      error = "the image closed its UART; image output: " + first_line(output());
+      return false;
+    }
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+      if (errno == EINTR) continue;
+      error = std::string("UART read: ") + std::strerror(errno);
+      return false;
+    }
+    rx_.append(tmp, static_cast<std::size_t>(n));
+  }
+  for (std::size_t cr; (cr = rx_.find('\r')) != std::string::npos;) {
+    std::string line = rx_.substr(0, cr);
+    rx_.erase(0, cr + 1);
+    if (!line.empty() && line.front() == '\n') line.erase(0, 1);
+    if (!line.empty()) lines.push_back(std::move(line));
+  }
+  return true;
 }
 
 bool ImageLink::close(double timeout_s, std::string& error) {

@@ -23,6 +23,12 @@ class ImageLink {
   /// link or a frame SLCAN cannot carry.
   bool tick(const std::vector<hal::CanFrame>& in, std::vector<hal::CanFrame>& out, double timeout_s,
             std::string& error);
+  /// Free running (windhover-pil --realtime): writes text as it is (SLCAN lines, "O\r").
+  bool send_text(const std::string& text, double timeout_s, std::string& error);
+  /// Free running: waits up to timeout_s for bytes from the image, reads all there are and
+  /// appends each completed line (without its CR) to lines. false with error set when the link
+  /// closed or failed; a timeout is no error (no line added).
+  bool read_lines(double timeout_s, std::vector<std::string>& lines, std::string& error);
   /// Sends "C" and waits for the image to exit; false unless it exited with 0 and reported.
   bool close(double timeout_s, std::string& error);
 

@@ -126,7 +126,22 @@ PilResult run_pil(const Scenario& sc, const QemuOptions& qemu_in, double tick_ti
   if (!closed) return res;
   RunResult& r = res.run;
   r.metrics = acc.result();
-  auto get = [&](const char* key) { return res.image_counters[key]; };
+  image_counters_to_run(res.image_counters, r);
+  r.plant = node.counters();
+  r.esc_timeouts = node.escs().timeouts();
+  r.bus_frames = bus.frames_sent();
+  r.rx_overflows += plant_port->rx_overflows() + link_port->rx_overflows();
+  r.ticks = last + 1;
+  r.ground = plant.ground();
+  res.ok = true;
+  return res;
+}
+
+void image_counters_to_run(const std::map<std::string, std::uint64_t>& c, RunResult& r) {
+  auto get = [&](const char* key) {
+    const auto it = c.find(key);
+    return it == c.end() ? std::uint64_t{0} : it->second;
+  };
   r.fc.snapshots = get("snapshots");
   r.fc.missed_snapshots = get("missed_snapshots");
   r.fc.rejected_frames = get("rejected_frames");
@@ -138,14 +153,7 @@ PilResult run_pil(const Scenario& sc, const QemuOptions& qemu_in, double tick_ti
   r.fc.clipped_commands = get("clipped_commands");
   r.fc.send_failures = get("send_failures");
   r.estimator_resets = get("estimator_resets");
-  r.plant = node.counters();
-  r.esc_timeouts = node.escs().timeouts();
-  r.bus_frames = bus.frames_sent();
-  r.rx_overflows = plant_port->rx_overflows() + link_port->rx_overflows() + get("slcan_rx_overflows");
-  r.ticks = last + 1;
-  r.ground = plant.ground();
-  res.ok = true;
-  return res;
+  r.rx_overflows = get("slcan_rx_overflows");
 }
 
 namespace {

@@ -38,6 +38,10 @@ struct PilResult {
   std::string image_output;  ///< what the image printed (semihosting)
 };
 
+/// The flight-task counters of r (and the image's receive overflows) from the image's closing
+/// report; a key the image did not report counts 0.
+void image_counters_to_run(const std::map<std::string, std::uint64_t>& counters, RunResult& r);
+
 PilResult run_pil(const Scenario& scenario, const QemuOptions& qemu, double tick_timeout_s,
                   hal::BusObserver* bus_observer = nullptr);
 

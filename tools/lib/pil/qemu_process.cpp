@@ -44,7 +44,9 @@ bool QemuProcess::start(const QemuOptions& opt, std::string& error) {
                                    "-serial", "unix:" + sock + ",server=on,wait=on",
                                    "-semihosting-config", semi, "-kernel", opt.image};
   if (opt.icount_shift >= 0) {
-    argv.insert(argv.end(), {"-icount", "shift=" + std::to_string(opt.icount_shift) + ",sleep=off"});
+    argv.insert(argv.end(), {"-icount", "shift=" + std::to_string(opt.icount_shift) +
+                                            (opt.icount_sleep ? ",sleep=on" : ",sleep=off") +
+                                            (opt.icount_align ? ",align=on" : "")});
   }
   const std::string log = dir_ + "/qemu.log";
   pid_ = ::fork();

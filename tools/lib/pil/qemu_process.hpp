@@ -15,6 +15,10 @@ struct QemuOptions {
   std::string image;
   std::vector<std::string> image_args;  ///< the image's command line (image_config.hpp)
   int icount_shift = -1;                ///< -icount shift=N,sleep=off; < 0: off
+  /// With icount: sleep=on (an idle guest's virtual clock follows the host's; real-time runs)
+  /// instead of sleep=off (it jumps to the next timer: deterministic, faster than real time).
+  bool icount_sleep = false;
+  bool icount_align = false;  ///< with icount: align=on (QEMU holds a guest that runs ahead)
 };
 
 class QemuProcess {
