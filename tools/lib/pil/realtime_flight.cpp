@@ -1,6 +1,7 @@
 #include "tools/lib/pil/realtime_flight.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -97,8 +98,15 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
   const auto open = Steady::now();
   auto since_open = [&open] { return std::chrono::duration<double>(Steady::now() - open).count(); };
 
-  // Interrupt 1 on the host's clock: a period after "O" until the first stamp says better.
+  // Where the image's interrupt 1 lies on the host's clock, were its SysTick exactly Ts apart:
+  // a period after "O" until the first stamp says better, then the least delayed estimate of
+  // the last kPhaseWindow stamps (the host's read delay only ever adds; the window follows a
+  // guest clock that drifts from the host's, as it does under -icount).
+  constexpr std::size_t kPhaseWindow = 16;
+  std::array<double, kPhaseWindow> phase_estimates{};
+  std::size_t phase_count = 0;
   double first_interrupt = ts;
+  double earliest_interrupt = 0.0;  // the least delayed estimate of the whole run
   bool phased = false;
   hal::CanFrame pending{};  // the last RawCommand, until its stamp names its tick
   bool have_pending = false;
@@ -120,11 +128,12 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
         t.arrival_s = pending_arrival;
         std::array<std::int16_t, 4> cmd{};
         if (raw_command(pending, cmd)) res.commands[stamp.tick - 1] = cmd;
-        // The least delayed arrival places the SysTick best (the guest's clock is the host's
-        // without -icount: one phase for the whole run).
         const double interrupt_1 = pending_arrival - static_cast<double>(stamp.command_counts) * kCountToSeconds -
                                    static_cast<double>(stamp.tick - 1) * ts;
-        if (!phased || interrupt_1 < first_interrupt) first_interrupt = interrupt_1;
+        phase_estimates[phase_count++ % kPhaseWindow] = interrupt_1;
+        const std::size_t n = std::min(phase_count, kPhaseWindow);
+        first_interrupt = *std::min_element(phase_estimates.begin(), phase_estimates.begin() + static_cast<long>(n));
+        if (!phased || interrupt_1 < earliest_interrupt) earliest_interrupt = interrupt_1;
         phased = true;
       }
       have_pending = false;
@@ -173,7 +182,7 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
       return fail("tick " + std::to_string(k) + ": " + res.error);
     }
   }
-  out.first_interrupt_s = first_interrupt;
+  out.first_interrupt_s = earliest_interrupt;
   bus.set_observer(nullptr);
   const bool closed = image.close(30.0, res.error);
   res.wall_time_s = std::chrono::duration<double>(Steady::now() - t0).count();

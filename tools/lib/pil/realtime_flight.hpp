@@ -3,10 +3,11 @@
 // flight_image.cpp), the plant on the host on the wall clock.
 //
 // The design, as a real-time HIL rig runs it: the plant does not wait for the firmware. Its
-// periods are fixed on the host's steady clock and locked to the image's SysTick: boundary k
+// periods are deadlines on the host's steady clock, locked to the image's SysTick: boundary k
 // (k = 1 .. last) lies `plant_phase` of a period after the image's interrupt k, as the host
-// sees that interrupt (a command's arrival minus the latency the image stamped on it; the
-// earliest such estimate fixes the phase). At boundary k the plant takes the latest RawCommand
+// sees that interrupt (a command's arrival minus the latency the image stamped on it; the least
+// delayed of the last 16 such estimates, so the lock follows a guest clock that drifts from
+// the host's, as under -icount). At boundary k the plant takes the latest RawCommand
 // that reached it (the ESCs hold the last one, as real ESCs do), integrates [t_{k-1}, t_k] and
 // sends the sensor frames of t_k, which the image's interrupt k+1 samples. When every command
 // arrives before its boundary the frames and commands are those of the lockstep run (sensors
@@ -52,7 +53,7 @@ struct RealtimePilResult {
   std::vector<RealtimeTick> ticks;  ///< ticks[n - 1] for SysTick tick n = 1 .. last
   double period_s = 0.0;
   double plant_phase = 0.0;
-  double first_interrupt_s = 0.0;  ///< interrupt 1 on the host's clock [s from "O"]
+  double first_interrupt_s = 0.0;  ///< interrupt 1 on the host's clock, least delayed estimate [s from "O"]
   std::uint64_t stamps_beyond = 0;  ///< stamps of ticks after the last one (the image ran on)
   std::uint64_t unknown_lines = 0;  ///< lines from the image that were neither frame nor stamp
 };
