@@ -158,13 +158,16 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
     for (;;) {
       boundary = first_interrupt + (static_cast<double>(k - 1) + o.plant_phase) * ts;
       const double now = since_open();
-      if (now >= boundary) break;
+      // The plant's clock starts with the image's: no boundary before the first stamp.
+      if (phased && now >= boundary) break;
       if (!phased && now > o.start_timeout_s) {
         return fail("the image sent no stamped RawCommand within " + std::to_string(o.start_timeout_s) +
                     " s of \"O\" (an image without timer-mode stamps?)");
       }
       lines.clear();
-      if (!image.read_lines(boundary - now, lines, res.error)) return fail("tick " + std::to_string(k) + ": " + res.error);
+      if (!image.read_lines(phased ? boundary - now : ts, lines, res.error)) {
+        return fail("tick " + std::to_string(k) + ": " + res.error);
+      }
       const double arrival = since_open();
       for (const std::string& line : lines) take_line(line, arrival);
     }
