@@ -2,8 +2,9 @@
 # The real-time PIL run of docs/timing.md ("Real-time PIL"): the 15 s neuro payload step with
 # the image in timer mode and the plant on the host's clock, against the lockstep PIL run of
 # the same flight; its JSON in OUT/realtime.json, its ticks in OUT/ticks.csv and the figures
-# OUT/realtime_latency.png, OUT/realtime_jitter.png.
-# usage: tools/scripts/pil/realtime_run.sh [OUT (default build/realtime)] [extra windhover-pil flags]
+# FIGURES/realtime_latency.png, FIGURES/realtime_jitter.png (FIGURES: default OUT; the docs'
+# are FIGURES=docs/figures). Prints the figures of docs/timing.md as one JSON object.
+# usage: [FIGURES=DIR] tools/scripts/pil/realtime_run.sh [OUT (default build/realtime)] [extra windhover-pil flags]
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 out=${1:-build/realtime}
@@ -11,7 +12,7 @@ shift || true
 mkdir -p "$out"
 "${PIL:-build/bin/windhover-pil}" --realtime --compare-lockstep --estimator neuro --payload step \
   --duration 15 --ticks-csv "$out/ticks.csv" --json "$@" >"$out/realtime.json"
-/usr/bin/python3 tools/scripts/pil/realtime_figures.py "$out/ticks.csv" "$out/realtime"
+/usr/bin/python3 tools/scripts/pil/realtime_figures.py "$out/ticks.csv" "${FIGURES:-$out}/realtime"
 python3 -c '
 import json, sys
 j = json.load(open(sys.argv[1])); p = j["pil"]; r = p["realtime"]; c = p["compare_lockstep"]
