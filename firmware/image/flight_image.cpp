@@ -27,6 +27,7 @@ alignas(wh::SlcanPort) unsigned char g_port_storage[sizeof(wh::SlcanPort)];
 alignas(wb::TickStampPort) unsigned char g_stamp_storage[sizeof(wb::TickStampPort)];
 alignas(wa::FlightTask) unsigned char g_task_storage[sizeof(wa::FlightTask)];
 wa::FlightConfig g_config;
+wb::ImageOptions g_image;
 
 void report(std::string_view key, std::uint64_t value) {
   wb::semihosting::write(" ");
@@ -40,7 +41,7 @@ void report(std::string_view key, std::uint64_t value) {
 extern "C" int app_main() {
   wb::uart0().init();
   std::string_view bad;
-  const wb::ConfigStatus st = wb::apply_command_line(wb::semihosting::command_line(), g_config, bad);
+  const wb::ConfigStatus st = wb::apply_command_line(wb::semihosting::command_line(), g_config, g_image, bad);
   if (st != wb::ConfigStatus::kOk) {
     wb::semihosting::write("windhover-fw: ");
     wb::semihosting::write(st == wb::ConfigStatus::kUnknownKey ? "unknown argument '" : "bad value in '");
@@ -73,7 +74,7 @@ extern "C" int app_main() {
       g_port.send_poll_reply();
     } else if (g_port.opened()) {
       if (!timer_started) {
-        wb::start_systick(10'000);
+        wb::start_systick(g_image.timer_period_us);
         timer_started = true;
       }
       if (wb::systick_count() != ticks_done) {

@@ -151,6 +151,13 @@ void set_nav_field(app::NavConfig& n, std::uint8_t slot, double v) noexcept {
 
 ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg,
                                 std::string_view& bad_token) noexcept {
+  ImageOptions ignored;
+  return apply_command_line(line, cfg, ignored, bad_token);
+}
+
+ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg, ImageOptions& image,
+                                std::string_view& bad_token) noexcept {
+  constexpr std::string_view kTimerPeriod = "timer_period_us=";
   bool first = true;
   while (!line.empty()) {
     const std::size_t start = line.find_first_not_of(' ');
@@ -163,7 +170,19 @@ ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg,
       first = false;  // the program name
       continue;
     }
-    const ConfigStatus st = apply_config_token(token, cfg);
+    ConfigStatus st = ConfigStatus::kOk;
+    // (no compare(pos, ...) or substr: they may throw; the length is checked first)
+    if (token.size() >= kTimerPeriod.size() && std::string_view(token.data(), kTimerPeriod.size()) == kTimerPeriod) {
+      std::uint64_t v = 0;
+      const std::string_view value(token.data() + kTimerPeriod.size(), token.size() - kTimerPeriod.size());
+      if (parse_decimal(value, v) && v >= 1000u && v <= 1'000'000u) {
+        image.timer_period_us = static_cast<std::uint32_t>(v);
+      } else {
+        st = ConfigStatus::kBadValue;
+      }
+    } else {
+      st = apply_config_token(token, cfg);
+    }
     if (st != ConfigStatus::kOk) {
       bad_token = token;
       return st;

@@ -28,8 +28,20 @@ enum class ConfigStatus : std::uint8_t { kOk, kUnknownKey, kBadValue };
 /// Applies one key=value token to cfg; cfg is unchanged unless kOk.
 ConfigStatus apply_config_token(std::string_view token, app::FlightConfig& cfg) noexcept;
 
-/// Applies every token after the first (the program name). On an error, bad_token is the
-/// offending token and the function returns its status (earlier tokens stay applied).
+/// The image's own settings, not the flight's.
+struct ImageOptions {
+  /// timer_period_us=<decimal> (1000..1000000): the timer mode's SysTick period. The flight
+  /// still computes with Ts; a longer period is a slowed-down real-time run (windhover-pil
+  /// --realtime --time-scale F), for a link that cannot carry a period's frames in 10 ms.
+  std::uint32_t timer_period_us = 10'000;
+};
+
+/// Applies every token after the first (the program name): timer_period_us= to image, the
+/// others to cfg. On an error, bad_token is the offending token and the function returns its
+/// status (earlier tokens stay applied).
+ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg, ImageOptions& image,
+                                std::string_view& bad_token) noexcept;
+/// The same for a caller that has no use for the image's own settings.
 ConfigStatus apply_command_line(std::string_view line, app::FlightConfig& cfg,
                                 std::string_view& bad_token) noexcept;
 

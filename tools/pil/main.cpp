@@ -79,6 +79,7 @@ nlohmann::json stats_json(const wt::RealtimeSummary::Stats& s) {
 nlohmann::json realtime_json(const wt::RealtimePilResult& rt, const wt::RealtimeSummary& s) {
   return {
       {"period_s", rt.period_s},
+      {"time_scale", rt.time_scale},
       {"plant_phase", rt.plant_phase},
       {"ticks", s.ticks},
       {"ticks_on_time", s.on_time},
@@ -148,8 +149,11 @@ int realtime_main(const wt::PilOptions& o, wt::TraceWriter* trace) {
   const wt::Scenario& sc = o.scenario;
   wt::RealtimeOptions ro;
   ro.plant_phase = o.plant_phase;
+  ro.time_scale = o.time_scale;
   const wt::RealtimePilResult rt = wt::run_pil_realtime(sc, o.qemu, ro, trace);
   if (!rt.pil.ok) {
+    // The ticks that were flown say why (e.g. a link that fell behind): written all the same.
+    if (std::string ignored; !o.ticks_csv_path.empty() && !rt.ticks.empty()) write_ticks_csv(o.ticks_csv_path, rt, ignored);
     std::fprintf(stderr, "windhover-pil: %s\n", rt.pil.error.c_str());
     if (!rt.pil.image_output.empty() && o.verbose) std::fprintf(stderr, "image output:\n%s", rt.pil.image_output.c_str());
     return 1;

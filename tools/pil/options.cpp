@@ -37,6 +37,12 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                  "and sends the next sensor frames, as a fraction of Ts after the SysTick interrupt")
       ->check(finite_range(0.05, 0.95))
       ->capture_default_str();
+  app.add_option("--time-scale", o.time_scale,
+                 "with --realtime: run the wall clock F times slower than the flight (the image's "
+                 "SysTick and the plant's periods F x 10 ms; the flight still computes with Ts): "
+                 "1 is real time")
+      ->transform(int_range(1, 100))
+      ->capture_default_str();
   app.add_flag("--compare-lockstep", o.compare_lockstep,
                "with --realtime: also fly the lockstep PIL run of the same flags and report the "
                "metrics' and rotor commands' differences");
@@ -53,7 +59,7 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
   app.add_flag("--json", o.json, "print one JSON summary object on stdout");
   app.add_flag("--verbose", o.verbose, "when the image fails, print QEMU's output too (otherwise one line)");
   for (const char* flag : {"--trace", "--image", "--qemu", "--ticks-csv"}) app.get_option(flag)->check(file_name());
-  for (const char* flag : {"--plant-phase", "--compare-lockstep", "--ticks-csv"}) {
+  for (const char* flag : {"--plant-phase", "--time-scale", "--compare-lockstep", "--ticks-csv"}) {
     app.get_option(flag)->needs(app.get_option("--realtime"));
   }
   app.get_option("--icount-align")->needs(app.get_option("--icount"));

@@ -22,6 +22,7 @@ struct PilOptions {
   /// --realtime: the image in timer mode, the plant on the wall clock (realtime_flight.hpp).
   bool realtime = false;
   double plant_phase = 0.5;        ///< --plant-phase
+  int time_scale = 1;              ///< --time-scale
   bool compare_lockstep = false;   ///< --compare-lockstep: also fly the lockstep PIL run
   std::string ticks_csv_path;      ///< --ticks-csv FILE: one row per SysTick tick
 };

@@ -84,6 +84,23 @@ TEST(ImageConfig, CarriesTheNavigationConfig) {
   }
 }
 
+TEST(ImageConfig, TheTimerPeriodIsTheImagesOwnSetting) {
+  FlightConfig cfg;
+  wb::ImageOptions image;
+  std::string_view bad;
+  EXPECT_EQ(image.timer_period_us, 10'000u);  // Ts unless told otherwise
+  ASSERT_EQ(wb::apply_command_line("fw estimator=neuro timer_period_us=40000", cfg, image, bad), wb::ConfigStatus::kOk);
+  EXPECT_EQ(image.timer_period_us, 40'000u);
+  EXPECT_EQ(cfg.estimator, windhover::estimation::Mode::kNeuro);
+  for (const char* line : {"fw timer_period_us=999", "fw timer_period_us=1000001", "fw timer_period_us=",
+                           "fw timer_period_us=4e4"}) {
+    wb::ImageOptions before;
+    EXPECT_EQ(wb::apply_command_line(line, cfg, before, bad), wb::ConfigStatus::kBadValue) << line;
+    EXPECT_EQ(std::string(bad), std::string(line).substr(3)) << line;
+    EXPECT_EQ(before.timer_period_us, 10'000u) << line;
+  }
+}
+
 TEST(ImageConfig, RefusesBadTokensAndNamesThem) {
   const char* lines[] = {"fw estimator=psychic", "fw seed=-1", "fw seed=12x", "fw mass=1.5",
                          "fw mass=3FF800000000000", "fw reversible=2", "fw colour=blue",

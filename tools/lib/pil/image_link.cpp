@@ -1,10 +1,12 @@
 #include "tools/lib/pil/image_link.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <thread>
 
 #include <poll.h>
 #include <time.h>
@@ -162,7 +164,22 @@ bool ImageLink::read_lines(double timeout_s, std::vector<std::string>& lines, st
 bool ImageLink::close(double timeout_s, std::string& error) {
   std::string ignored;
   write_all("C\r", timeout_s, ignored);
-  const int rc = qemu_.wait(timeout_s);
+  // A free-running image keeps sending until it reads the "C": its UART writes byte by byte,
+  // so a host that stopped reading fills QEMU's socket after a few hundred bytes and the image
+  // would wait on its transmitter for ever. Read (and drop) what it sends until it exits.
+  int rc = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!qemu_.exited(rc)) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      rc = qemu_.wait(0.0);
+      break;
+    }
+    pollfd p{qemu_.fd(), POLLIN, 0};
+    if (::poll(&p, 1, 10) > 0) {
+      char tmp[4096];
+      if (::read(qemu_.fd(), tmp, sizeof tmp) <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   counters_ = image_close_counters(output());
   if (rc != 0 || counters_.empty()) {
     error = "the image did not close cleanly (QEMU exit code " + std::to_string(rc) + "); image output: " +

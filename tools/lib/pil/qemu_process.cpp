@@ -113,6 +113,15 @@ int QemuProcess::wait(double timeout_s) {
   }
 }
 
+bool QemuProcess::exited(int& code) {
+  if (pid_ <= 0) return true;
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+  pid_ = -1;
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return true;
+}
+
 std::string QemuProcess::output() const {
   std::ifstream in(dir_ + "/qemu.log");
   std::stringstream ss;

@@ -34,6 +34,8 @@ class QemuProcess {
   [[nodiscard]] int fd() const noexcept { return fd_; }
   /// Waits up to timeout_s for QEMU to exit; its exit code, or -1 (then it is killed).
   int wait(double timeout_s);
+  /// True once QEMU has exited (code: its exit code, -1 if killed by a signal); never blocks.
+  bool exited(int& code);
   /// What QEMU and the image printed (semihosting reports, QEMU's own errors).
   [[nodiscard]] std::string output() const;
 

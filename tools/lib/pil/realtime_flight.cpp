@@ -58,6 +58,9 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
   PilResult& res = out.pil;
   QemuOptions qopt = qemu_in;
   qopt.image_args = image_args(flight_config(sc));
+  const std::uint64_t period_us = static_cast<std::uint64_t>(std::llround(control::kTs_s * 1e6));
+  const std::uint64_t wall_period_us = period_us * static_cast<std::uint64_t>(o.time_scale);
+  if (o.time_scale != 1) qopt.image_args.push_back("timer_period_us=" + std::to_string(wall_period_us));
   ImageLink image;
   const auto t0 = Steady::now();
   if (!image.start(qopt, res.error)) return out;
@@ -70,10 +73,11 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
   sitl::PlantNode node(rig->plant(), *plant_port, /*publish_truth=*/true);
   bus.set_observer(bus_observer);
   sitl::Plant& plant = rig->plant();
-  const std::uint64_t period_us = static_cast<std::uint64_t>(std::llround(control::kTs_s * 1e6));
-  const double ts = static_cast<double>(period_us) * 1e-6;
+  const double ts = static_cast<double>(period_us) * 1e-6;             // the flight's period
+  const double wall_ts = static_cast<double>(wall_period_us) * 1e-6;  // the SysTick's, the plant's
   const std::uint64_t last = last_tick(sc);
-  out.period_s = ts;
+  out.period_s = wall_ts;
+  out.time_scale = o.time_scale;
   out.plant_phase = o.plant_phase;
   out.ticks.assign(last, RealtimeTick{});
   MetricsAccumulator acc;
@@ -105,7 +109,7 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
   constexpr std::size_t kPhaseWindow = 16;
   std::array<double, kPhaseWindow> phase_estimates{};
   std::size_t phase_count = 0;
-  double first_interrupt = ts;
+  double first_interrupt = wall_ts;
   double earliest_interrupt = 0.0;  // the least delayed estimate of the whole run
   bool phased = false;
   hal::CanFrame pending{};  // the last RawCommand, until its stamp names its tick
@@ -129,7 +133,7 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
         std::array<std::int16_t, 4> cmd{};
         if (raw_command(pending, cmd)) res.commands[stamp.tick - 1] = cmd;
         const double interrupt_1 = pending_arrival - static_cast<double>(stamp.command_counts) * kCountToSeconds -
-                                   static_cast<double>(stamp.tick - 1) * ts;
+                                   static_cast<double>(stamp.tick - 1) * wall_ts;
         phase_estimates[phase_count++ % kPhaseWindow] = interrupt_1;
         const std::size_t n = std::min(phase_count, kPhaseWindow);
         first_interrupt = *std::min_element(phase_estimates.begin(), phase_estimates.begin() + static_cast<long>(n));
@@ -156,7 +160,7 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
   for (std::uint64_t k = 1; k <= last; ++k) {
     double boundary = 0.0;
     for (;;) {
-      boundary = first_interrupt + (static_cast<double>(k - 1) + o.plant_phase) * ts;
+      boundary = first_interrupt + (static_cast<double>(k - 1) + o.plant_phase) * wall_ts;
       const double now = since_open();
       // The plant's clock starts with the image's: no boundary before the first stamp.
       if (phased && now >= boundary) break;
@@ -165,7 +169,7 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
                     " s of \"O\" (an image without timer-mode stamps?)");
       }
       lines.clear();
-      if (!image.read_lines(phased ? boundary - now : ts, lines, res.error)) {
+      if (!image.read_lines(phased ? boundary - now : wall_ts, lines, res.error)) {
         return fail("tick " + std::to_string(k) + ": " + res.error);
       }
       const double arrival = since_open();

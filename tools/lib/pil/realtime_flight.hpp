@@ -33,6 +33,10 @@ namespace windhover::tools {
 
 struct RealtimeOptions {
   double plant_phase = 0.5;      ///< plant boundary after the image's interrupt [periods], (0, 1)
+  /// The wall clock's period is time_scale x Ts (the image's SysTick and the plant's boundaries;
+  /// the flight still computes with Ts): 1 is real time, more a slowed-down run for a link
+  /// that cannot carry a period's frames within Ts.
+  int time_scale = 1;
   double start_timeout_s = 10.0;  ///< the first command must come within this after "O"
 };
 
@@ -51,7 +55,8 @@ struct RealtimeTick {
 struct RealtimePilResult {
   PilResult pil;                   ///< metrics, counters, commands (by sample), wall time
   std::vector<RealtimeTick> ticks;  ///< ticks[n - 1] for SysTick tick n = 1 .. last
-  double period_s = 0.0;
+  double period_s = 0.0;  ///< the wall clock's period: time_scale x Ts
+  int time_scale = 1;
   double plant_phase = 0.0;
   double first_interrupt_s = 0.0;  ///< interrupt 1 on the host's clock, least delayed estimate [s from "O"]
   std::uint64_t stamps_beyond = 0;  ///< stamps of ticks after the last one (the image ran on)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures of a real-time PIL run from its per-tick file (windhover-pil --realtime --ticks-csv):
 
-  realtime_figures.py TICKS.csv OUTPREFIX [--title T]
+  realtime_figures.py TICKS.csv OUTPREFIX [--title T] [--period-ms P]
       OUTPREFIX_latency.png  histogram of the time from each SysTick interrupt to the
                              RawCommand's last UART byte (the image's stamps, 40 ns counts),
                              and of the interrupt-to-step-start dispatch
@@ -23,7 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 SAVE = {"dpi": 110, "metadata": {"Software": None, "Creation Time": None}}
-PERIOD_MS = 10.0
+TS_S = 0.01  # the flight's period: tick n is flight time n Ts
 COLUMNS = ["tick", "stamped", "command_latency_us", "dispatch_us", "arrival_ms", "interrupt_ms",
            "at_plant", "boundary_late_us"]
 
@@ -54,7 +54,9 @@ def main():
     ap.add_argument("ticks")
     ap.add_argument("prefix")
     ap.add_argument("--title", default="real-time PIL")
+    ap.add_argument("--period-ms", type=float, default=10.0, help="the SysTick's period (--time-scale x Ts)")
     a = ap.parse_args()
+    period_ms = a.period_ms
     ticks, total = read_ticks(a.ticks)
     latency = [t[1] for t in ticks]
     dispatch = [t[2] for t in ticks]
@@ -67,18 +69,18 @@ def main():
     ax.set_yscale("log")
     ax.set_xlabel("time after the SysTick interrupt [µs] (image's SysTick counter, 40 ns)")
     ax.set_ylabel("ticks")
-    ax.set_title(f"{a.title}: {len(ticks)} of {total} ticks stamped, Ts = {PERIOD_MS:g} ms")
+    ax.set_title(f"{a.title}: {len(ticks)} of {total} ticks stamped, SysTick period {period_ms:g} ms")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(f"{a.prefix}_latency.png", **SAVE)
     plt.close(fig)
 
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    pairs = [(b[0], (b[3] - p[3] - PERIOD_MS) * 1e3) for p, b in zip(ticks, ticks[1:]) if b[0] == p[0] + 1]
-    ax1.plot([p[0] * PERIOD_MS / 1e3 for p in pairs], [p[1] for p in pairs], ".", ms=2, color="tab:blue")
-    ax1.set_ylabel("interrupt spacing - Ts [µs]\n(host clock)")
+    pairs = [(b[0], (b[3] - p[3] - period_ms) * 1e3) for p, b in zip(ticks, ticks[1:]) if b[0] == p[0] + 1]
+    ax1.plot([p[0] * TS_S for p in pairs], [p[1] for p in pairs], ".", ms=2, color="tab:blue")
+    ax1.set_ylabel("interrupt spacing - period [µs]\n(host clock)")
     ax1.set_title(f"{a.title}: the tick's jitter")
-    ax2.plot([t[0] * PERIOD_MS / 1e3 for t in ticks], latency, ".", ms=2, color="tab:red")
+    ax2.plot([t[0] * TS_S for t in ticks], latency, ".", ms=2, color="tab:red")
     ax2.set_ylabel("interrupt to last byte [µs]")
     ax2.set_xlabel("flight time [s]")
     fig.tight_layout()

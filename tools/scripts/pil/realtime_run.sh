@@ -12,7 +12,8 @@ shift || true
 mkdir -p "$out"
 "${PIL:-build/bin/windhover-pil}" --realtime --compare-lockstep --estimator neuro --payload step \
   --duration 15 --ticks-csv "$out/ticks.csv" --json "$@" >"$out/realtime.json"
-/usr/bin/python3 tools/scripts/pil/realtime_figures.py "$out/ticks.csv" "${FIGURES:-$out}/realtime"
+period_ms=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["pil"]["realtime"]["period_s"] * 1e3)' "$out/realtime.json")
+/usr/bin/python3 tools/scripts/pil/realtime_figures.py "$out/ticks.csv" "${FIGURES:-$out}/realtime" --period-ms "$period_ms"
 python3 -c '
 import json, sys
 j = json.load(open(sys.argv[1])); p = j["pil"]; r = p["realtime"]; c = p["compare_lockstep"]
