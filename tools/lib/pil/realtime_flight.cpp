@@ -185,8 +185,11 @@ RealtimePilResult run_pil_realtime(const Scenario& sc, const QemuOptions& qemu_i
     sample(k);
     if (k == last) break;
     node.publish();
-    if (!frames_as_text(*link_port, text, res.error) || !image.send_text(text, 10.0, res.error)) {
-      return fail("tick " + std::to_string(k) + ": " + res.error);
+    if (!frames_as_text(*link_port, text, res.error)) return fail("tick " + std::to_string(k) + ": " + res.error);
+    if (!image.send_text(text, 10.0, res.error)) {
+      return fail("tick " + std::to_string(k) + ": the image reads its UART slower than the plant sends "
+                  "(the link carries less than a period's frames per period; --time-scale slows the run): " +
+                  res.error);
     }
   }
   out.first_interrupt_s = earliest_interrupt;
