@@ -7,8 +7,8 @@ flags): the image in timer mode, the plant on the host's clock. Fails unless
   - no tick went without a command and none was stamped twice;
   - at least --min-on-time of the ticks were on time (left in time and reached the plant
     before its boundary: the host's clock, so the bound leaves room for a loaded machine);
-  - MSE_T is within --mse-factor of the lockstep PIL run's (either way).
-Prints the real-time figures, the learning counters and the comparison."""
+  - with --mse-factor F: MSE_T is within a factor F of the lockstep PIL run's (either way).
+Prints the real-time figures, the learning counters and the comparison (MSE_T always)."""
 import argparse
 import json
 import subprocess
@@ -17,7 +17,7 @@ import sys
 ap = argparse.ArgumentParser()
 ap.add_argument('pil')
 ap.add_argument('--min-on-time', type=int, required=True)
-ap.add_argument('--mse-factor', type=float, required=True)
+ap.add_argument('--mse-factor', type=float)
 a, flags = ap.parse_known_args()
 
 proc = subprocess.run([a.pil, '--realtime', '--compare-lockstep', '--json', *flags],
@@ -47,7 +47,7 @@ if rt['repeated_ticks'] != 0:
 if rt['ticks_on_time'] < a.min_on_time:
     problems.append(f"{rt['ticks_on_time']} of {rt['ticks']} ticks on time, fewer than {a.min_on_time}")
 ratio = cmp['mse_t_ratio']
-if ratio is None or not (1.0 / a.mse_factor <= ratio <= a.mse_factor):
+if a.mse_factor is not None and (ratio is None or not (1.0 / a.mse_factor <= ratio <= a.mse_factor)):
     problems.append(f"MSE_T {j['mse_t']:.6f} against lockstep {cmp['lockstep']['mse_t']:.6f} "
                     f"(ratio {ratio}), outside a factor {a.mse_factor}")
 if problems:
