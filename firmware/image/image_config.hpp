@@ -11,6 +11,7 @@
 //   nav=<0|1>   nav_horizon=<decimal>                    real sensors through the EKF (NavConfig)
 //   nav_pos_x.. nav_att_x.. nav_field_x.. nav_baro_pa= nav_baro_k= nav_pos_sigma=
 //   nav_vel_sigma= nav_att_sigma= nav_lat= nav_lon= nav_height=   hex bits as above
+//   timer_period_us=<decimal>   the image's own: the timer mode's SysTick period (ImageOptions)
 //
 // The PIL host writes it from the same flight_config() the SITL runner uses, so both fly the
 // same firmware configuration. Pure code (no I/O): the image and the host share it.

@@ -14,6 +14,10 @@
 // of t_{k-1} -> command of interrupt k -> plant period [t_{k-1}, t_k]); a command that does
 // not is late at the plant, which then flies that period on the command before.
 //
+// With time_scale F the SysTick (image key timer_period_us=) and the plant's periods are F x Ts
+// of wall clock while the flight computes with Ts: a slowed-down run for a link that cannot
+// carry a period's frames within Ts (QEMU's UART on a loaded machine: docs/timing.md).
+//
 // What is measured, per SysTick tick n = 1 .. last:
 //   - the image's stamp (hal/slcan/tick_stamp.hpp): SysTick counts from interrupt n to the
 //     moment the RawCommand's last byte had been written to the UART, and to the step's start:
