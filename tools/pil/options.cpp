@@ -47,8 +47,8 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                "with --realtime: also fly the lockstep PIL run of the same flags and report the "
                "metrics' and rotor commands' differences");
   app.add_option("--ticks-csv", o.ticks_csv_path,
-                 "with --realtime: write one row per SysTick tick (stamped latencies, host arrival "
-                 "times) to FILE (tools/scripts/pil/realtime_figures.py plots it)");
+                 "write one row per SysTick tick (stamped latencies, host arrival times) to FILE; "
+                 "with --realtime (tools/scripts/pil/realtime_figures.py plots it)");
   app.add_option("--tick-timeout", o.tick_timeout_s, "seconds to wait for the image's answer to one tick")
       ->check(finite_range(0.1, 600.0))
       ->capture_default_str();
