@@ -52,7 +52,7 @@ CONTEXT = {
     ("pil", "--plant-phase"): ["--realtime"],
     ("pil", "--time-scale"): ["--realtime"],
     ("pil", "--ticks-csv"): ["--realtime"],
-    ("pil", "--icount-align"): ["--icount", "1"],
+    ("pil", "--icount-align"): ["--realtime", "--icount", "1"],
 }
 # Flags whose FILE is not a file this suite can vary: a program to run, a directory to keep or
 # write into, directories to merge (their own cases are in bad_input_test.py).

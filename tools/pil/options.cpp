@@ -27,7 +27,8 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
                  "with --realtime, so that an idle guest's clock follows the host's")
       ->transform(int_range(0, 10));
   app.add_flag("--icount-align", qemu.icount_align,
-               "with --icount: align=on (QEMU holds back a guest that runs ahead of the host)");
+               "with --realtime and --icount: align=on (QEMU holds back a guest that runs ahead of "
+               "the host)");
   app.add_flag("--realtime", o.realtime,
                "real time instead of lockstep: the image in timer mode (one control step per 10 ms "
                "SysTick), the plant on the host's clock locked to the image's ticks, taking the "
@@ -59,11 +60,17 @@ CliParse parse_pil_options(int argc, const char* const* argv, const std::string&
   app.add_flag("--json", o.json, "print one JSON summary object on stdout");
   app.add_flag("--verbose", o.verbose, "when the image fails, print QEMU's output too (otherwise one line)");
   for (const char* flag : {"--trace", "--image", "--qemu", "--ticks-csv"}) app.get_option(flag)->check(file_name());
-  for (const char* flag : {"--plant-phase", "--time-scale", "--compare-lockstep", "--ticks-csv"}) {
-    app.get_option(flag)->needs(app.get_option("--realtime"));
-  }
-  app.get_option("--icount-align")->needs(app.get_option("--icount"));
   CliParse p = parse_cli(app, argc, argv);
+  if (!p.run) return p;
+  // (checked here, not with CLI11's needs(), whose "Needs:" would stand in --help's type column)
+  if (!o.realtime) {
+    for (const char* flag : {"--plant-phase", "--time-scale", "--compare-lockstep", "--ticks-csv", "--icount-align"}) {
+      if (app.count(flag) != 0) return cli_error(2, std::string("windhover-pil: ") + flag + " needs --realtime");
+    }
+  }
+  if (o.qemu.icount_align && o.qemu.icount_shift < 0) {
+    return cli_error(2, "windhover-pil: --icount-align needs --icount");
+  }
   o.qemu.icount_sleep = o.realtime;
   if (p.run) o.scenario = to_scenario(flags);
   o.scenario_path = flags.scenario_file;
