@@ -54,9 +54,9 @@ endforeach()
 # emulated UART carries a period's sensor frames in ~31 ms (tools/scripts/pil/uart_rate.py), so
 # a 10 ms run cannot keep up. Bounds (check_realtime.py), on what held in every run measured:
 # no late command by the image's own SysTick stamps, every tick commanded once, at least 1350
-# of 1500 ticks on time by the host's clock too (measured 1497 and 1499 on a machine at load
-# 12-13). MSE_T is reported, not bounded: it follows the sensor frames the image missed, which
-# follow the host's load (measured 3.2 and 72 times the lockstep run's; timing.md).
+# of 1500 ticks on time by the host's clock too (measured 1497, 1499 and 1495 at load 4-13).
+# MSE_T is reported, not bounded: it follows the sensor frames the image missed, which follow
+# the host's load (measured 1.0014, 3.2 and 72 times the lockstep run's; timing.md).
 # RUN_SERIAL: a wall-clock test shares the machine with no other test.
 add_test(NAME pil.realtime_payload_step
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_realtime.py $<TARGET_FILE:windhover-pil>
