@@ -22,6 +22,7 @@
 
 #include "firmware/app/flight_task.hpp"
 #include "firmware/image/image_config.hpp"
+#include "firmware/image/tick_stamp_port.hpp"
 #include "hal/board/mps2/board.hpp"
 #include "hal/slcan/slcan_port.hpp"
 
@@ -34,13 +35,16 @@ namespace {
 // Static storage, built once in app_main and never destroyed (no exit-time registration, which
 // would reach newlib's atexit). The flight task carries the estimators' workspace (~300 KiB).
 alignas(wh::SlcanPort) unsigned char g_port_storage[sizeof(wh::SlcanPort)];
+alignas(wb::TickStampPort) unsigned char g_stamp_storage[sizeof(wb::TickStampPort)];
 alignas(wa::FlightTask) unsigned char g_task_storage[sizeof(wa::FlightTask)];
 wa::FlightConfig g_config;
+wb::ImageOptions g_image;
 
 // Timer mode (the handlers below act only once it is on).
 constexpr std::size_t kLearningStackWords = 128u * 1024u / 4u;
 alignas(8) std::uint32_t g_learning_stack[kLearningStackWords];
 wh::SlcanPort* g_port = nullptr;
+wb::TickStampPort* g_stamp = nullptr;
 wa::FlightTask* g_task = nullptr;
 volatile bool g_timer_mode = false;
 struct TimerCounters {
@@ -67,6 +71,7 @@ extern "C" void board_uart0_rx_hook() {
 extern "C" void board_systick_hook() {
   if (!g_timer_mode) return;
   g_port->service();  // whatever arrived since the last UART interrupt
+  g_stamp->begin_tick(wb::systick_count());  // this interrupt's RawCommand gets its stamp
   g_task->control_part();
   ++g_timer.ticks;
   // The command is out; the next tick's interrupt already pending means this one overran.
@@ -95,7 +100,7 @@ extern "C" void board_thread_main() {
 extern "C" int app_main() {
   wb::uart0().init();
   std::string_view bad;
-  const wb::ConfigStatus st = wb::apply_command_line(wb::semihosting::command_line(), g_config, bad);
+  const wb::ConfigStatus st = wb::apply_command_line(wb::semihosting::command_line(), g_config, g_image, bad);
   if (st != wb::ConfigStatus::kOk) {
     wb::semihosting::write("windhover-fw: ");
     wb::semihosting::write(st == wb::ConfigStatus::kUnknownKey ? "unknown argument '" : "bad value in '");
@@ -104,8 +109,12 @@ extern "C" int app_main() {
     return 2;
   }
   wh::SlcanPort& port = *new (g_port_storage) wh::SlcanPort(wb::uart0());
-  wa::FlightTask& task = *new (g_task_storage) wa::FlightTask(g_config, port);
+  // The task's port: the SLCAN port, which in timer mode also stamps each tick's RawCommand
+  // (tick_stamp_port.hpp; windhover-pil --realtime reads the stamps).
+  wb::TickStampPort& stamp_port = *new (g_stamp_storage) wb::TickStampPort(port, wb::uart0());
+  wa::FlightTask& task = *new (g_task_storage) wa::FlightTask(g_config, stamp_port);
   g_port = &port;
+  g_stamp = &stamp_port;
   g_task = &task;
   wb::semihosting::write("windhover-fw: ready (");
   wb::semihosting::write(sizeof(windhover::Real) == sizeof(double) ? "double" : "float");
@@ -128,7 +137,7 @@ extern "C" int app_main() {
       task.set_background_learning(true);
       wb::set_interrupt_priorities();
       g_timer_mode = true;
-      wb::start_systick(10'000);
+      wb::start_systick(g_image.timer_period_us);
       wb::run_on_process_stack(g_learning_stack, kLearningStackWords);
       g_timer_mode = false;  // a SysTick still pending runs no control part
       wb::stop_systick();

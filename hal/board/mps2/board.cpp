@@ -46,7 +46,7 @@ constexpr std::uint32_t kStateRxFull = 1u << 1;
 constexpr std::uintptr_t kShpr3 = 0xE000ED20u;   // SysTick priority in bits 31:24
 constexpr std::uintptr_t kNvicIpr0 = 0xE000E400u;  // IRQ0's priority in bits 7:0
 constexpr std::uintptr_t kIcsr = 0xE000ED04u;
-constexpr std::uint32_t kIcsrPendStSet = 1u << 26;
+constexpr std::uint32_t kIcsrPendStSet = 1u << 26;  // a SysTick exception is pending
 constexpr std::uintptr_t kSystCsr = 0xE000E010u;
 constexpr std::uintptr_t kSystRvr = 0xE000E014u;
 constexpr std::uintptr_t kSystCvr = 0xE000E018u;
@@ -133,6 +133,24 @@ std::size_t painted_unused_bytes(const std::uint32_t* base, std::size_t words) n
   const std::uint32_t* p = base;
   while (p < base + words && *p == kStackPaint) ++p;
   return static_cast<std::size_t>(p - base) * sizeof(std::uint32_t);
+}
+
+SystickTime systick_now() noexcept {
+  // The counter reloads between any two reads: read until the handler's count and the pending
+  // bit are the same before and after the counter, so that counter and count belong together.
+  for (;;) {
+    const std::uint32_t ticks = g_systicks;
+    const bool pending = (reg(kIcsr) & kIcsrPendStSet) != 0;
+    const std::uint32_t current = reg(kSystCvr);
+    const bool pending_after = (reg(kIcsr) & kIcsrPendStSet) != 0;
+    if (ticks == g_systicks && pending == pending_after) {
+      return {ticks + (pending ? 1u : 0u), reg(kSystRvr) - current};  // SYST_CVR counts down
+    }
+  }
+}
+
+std::uint32_t systick_period_counts() noexcept {
+  return (reg(kSystCsr) & 1u) != 0 ? reg(kSystRvr) + 1u : 0u;
 }
 
 void wait_for_interrupt() noexcept { asm volatile("wfi" ::: "memory"); }

@@ -44,7 +44,9 @@ bool QemuProcess::start(const QemuOptions& opt, std::string& error) {
                                    "-serial", "unix:" + sock + ",server=on,wait=on",
                                    "-semihosting-config", semi, "-kernel", opt.image};
   if (opt.icount_shift >= 0) {
-    argv.insert(argv.end(), {"-icount", "shift=" + std::to_string(opt.icount_shift) + ",sleep=off"});
+    argv.insert(argv.end(), {"-icount", "shift=" + std::to_string(opt.icount_shift) +
+                                            (opt.icount_sleep ? ",sleep=on" : ",sleep=off") +
+                                            (opt.icount_align ? ",align=on" : "")});
   }
   const std::string log = dir_ + "/qemu.log";
   pid_ = ::fork();
@@ -109,6 +111,15 @@ int QemuProcess::wait(double timeout_s) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+}
+
+bool QemuProcess::exited(int& code) {
+  if (pid_ <= 0) return true;
+  int status = 0;
+  if (::waitpid(pid_, &status, WNOHANG) != pid_) return false;
+  pid_ = -1;
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return true;
 }
 
 std::string QemuProcess::output() const {
