@@ -72,11 +72,12 @@ set_tests_properties(wcet.budget_neuro_packed PROPERTIES LABELS "wcet;image" TIM
 # Learning after the command (docs/timing.md, "Learning after the command"): the flight task
 # sends the rotor command before the estimators learn, so the command's latency is the tick up
 # to the send. Its budget on the paper's configuration: measured worst + 5 %, under the 48 000
-# instructions of 100 us at 480 MHz: 25 547 since the control part and the learning are two
-# entry points (+1 330; docs/timing.md, "Pre-emptible learning"; 24 217 and a budget of 24 600
-# before).
+# instructions of 100 us at 480 MHz: 28 120 with the rls bootstrap, now the default (its
+# estimate and the blend run in the control part before the command: 26 780 with --bootstrap
+# none; docs/estimators.md "Bootstrap"); 25 547 and a budget of 26 900 with the two entry points
+# alone (docs/timing.md, "Pre-emptible learning"), 24 217 and 24 600 before them.
 add_test(NAME wcet.latency_neuro
-  COMMAND ${WCET_CHECK} latency $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 26900)
+  COMMAND ${WCET_CHECK} latency $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE} neuro 29500)
 set_tests_properties(wcet.latency_neuro PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
 # The floating-point contract (docs/floating-point.md): every rotor command of the image's 4 500
