@@ -56,7 +56,10 @@ echo "0.50,1,2" >>"$dir/short_row.csv"
 expect_refused short_row "short_row.csv:51: 3 fields" "$dir/short_row.csv"
 sed '10s/^[^,]*,/0.09x,/' "$dir/flight.csv" >"$dir/bad_number.csv"
 expect_refused bad_number "bad_number.csv:10: t_s \"0.09x\" is not a number" "$dir/bad_number.csv"
-sed '20s/,0\.52,0\.52,/,0.52,nan,/' "$dir/flight.csv" >"$dir/nan.csv"
+# NaN in line 20's mass_est_kg, found by its header (the value there depends on the estimator's
+# defaults: with the rls bootstrap it is no longer the nominal mass).
+est_col=$(head -n 1 "$dir/flight.csv" | tr ',' '\n' | grep -nx mass_est_kg | cut -d: -f1)
+awk -F, -v OFS=, -v c="$est_col" 'NR == 20 { $c = "nan" } 1' "$dir/flight.csv" >"$dir/nan.csv"
 expect_refused nan "nan.csv:20: mass_est_kg \"nan\" is not finite" "$dir/nan.csv"
 head -n 2 "$dir/flight.csv" >"$dir/one_row.csv"
 expect_refused one_row "1 data rows" "$dir/one_row.csv"
