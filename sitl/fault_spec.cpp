@@ -157,9 +157,15 @@ std::string_view sensor_signal_name(std::size_t index) noexcept {
 
 std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& error) {
   const std::string_view whole = spec;
+  const KindName* kind = nullptr;
+  // The kind's own syntax once it is known, else the kinds' names (one line stays short: the
+  // whole syntax of every kind is --help's).
   auto fail = [&](const std::string& why) -> std::optional<FaultSpec> {
-    error = "bad fault " + quoted(whole) + ": " + why + " (expected one of " + fault_kinds_syntax() +
-            ", optionally @START-END in seconds)";
+    std::string names;
+    for (const KindName& k : kKinds) names += (names.empty() ? "" : ", ") + std::string(k.name);
+    error = "bad fault " + quoted(whole) + ": " + why +
+            (kind != nullptr ? " (" + std::string(kind->syntax) + ", optionally @START-END in seconds)"
+                             : " (one of " + names + "; each optionally @START-END in seconds, syntax in --help)");
     return std::nullopt;
   };
   if (spec.empty()) return fail("empty");
@@ -187,7 +193,6 @@ std::optional<FaultSpec> parse_fault_spec(std::string_view spec, std::string& er
     if (c == std::string_view::npos) break;
     spec = spec.substr(c + 1);
   }
-  const KindName* kind = nullptr;
   for (const KindName& k : kKinds) {
     if (k.name == parts[0]) kind = &k;
   }

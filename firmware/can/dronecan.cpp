@@ -35,7 +35,7 @@ PackResult pack_raw_command_payload(std::span<const std::int16_t> cmd,
   for (const std::int16_t c : cmd) {
     // Two's complement in 14 bits: the conversion to uint32 is modular, the mask keeps 14 bits.
     const std::uint32_t raw = static_cast<std::uint32_t>(static_cast<std::int32_t>(c)) & 0x3FFFu;
-    write_bits64(out, bit, kInt14Bits, raw);
+    write_bits32(out, bit, kInt14Bits, raw);
     bit += kInt14Bits;
   }
   return {Status::kOk, (bit + 7u) / 8u};
@@ -86,7 +86,7 @@ Status decode_raw_command(const hal::CanFrame& frame, RawCommand& out,
   RawCommand rc;
   rc.count = static_cast<std::uint8_t>(count);
   for (std::size_t i = 0; i < count; ++i) {
-    const auto raw = static_cast<std::uint32_t>(read_bits64(payload, i * kInt14Bits, kInt14Bits));
+    const auto raw = read_bits32(payload, i * kInt14Bits, kInt14Bits);
     // Sign-extend int14 without relying on implementation-defined narrowing.
     const std::int32_t v = static_cast<std::int32_t>(raw) - ((raw & 0x2000u) != 0 ? 0x4000 : 0);
     rc.cmd[i] = static_cast<std::int16_t>(v);
@@ -105,11 +105,11 @@ Status encode_node_status(const NodeStatus& status, std::uint8_t priority,
   }
   begin_frame(priority, kNodeStatusTypeId, source_node, out);
   const std::span<std::uint8_t> payload(out.data.data(), kNodeStatusPayload);
-  write_bits64(payload, 0, 32, status.uptime_sec);
-  write_bits64(payload, 32, 2, status.health);
-  write_bits64(payload, 34, 3, status.mode);
-  write_bits64(payload, 37, 3, status.sub_mode);
-  write_bits64(payload, 40, 16, status.vendor_specific_status_code);
+  write_bits32(payload, 0, 32, status.uptime_sec);
+  write_bits32(payload, 32, 2, status.health);
+  write_bits32(payload, 34, 3, status.mode);
+  write_bits32(payload, 37, 3, status.sub_mode);
+  write_bits32(payload, 40, 16, status.vendor_specific_status_code);
   out.data[kNodeStatusPayload] = tail_byte(transfer_id);
   out.len = kNodeStatusPayload + 1u;
   return Status::kOk;
@@ -123,11 +123,11 @@ Status decode_node_status(const hal::CanFrame& frame, NodeStatus& out,
   if (frame.len != kNodeStatusPayload + 1u) return Status::kBadLength;
   const std::span<const std::uint8_t> payload(frame.data.data(), kNodeStatusPayload);
   NodeStatus ns;
-  ns.uptime_sec = static_cast<std::uint32_t>(read_bits64(payload, 0, 32));
-  ns.health = static_cast<std::uint8_t>(read_bits64(payload, 32, 2));
-  ns.mode = static_cast<std::uint8_t>(read_bits64(payload, 34, 3));
-  ns.sub_mode = static_cast<std::uint8_t>(read_bits64(payload, 37, 3));
-  ns.vendor_specific_status_code = static_cast<std::uint16_t>(read_bits64(payload, 40, 16));
+  ns.uptime_sec = read_bits32(payload, 0, 32);
+  ns.health = static_cast<std::uint8_t>(read_bits32(payload, 32, 2));
+  ns.mode = static_cast<std::uint8_t>(read_bits32(payload, 34, 3));
+  ns.sub_mode = static_cast<std::uint8_t>(read_bits32(payload, 37, 3));
+  ns.vendor_specific_status_code = static_cast<std::uint16_t>(read_bits32(payload, 40, 16));
   out = ns;
   info = ti;
   return Status::kOk;

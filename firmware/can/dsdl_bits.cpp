@@ -31,8 +31,11 @@ std::uint32_t shift_round_half_away(std::uint32_t m, unsigned shift) noexcept {
 
 }  // namespace
 
-void write_bits64(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits,
-                  std::uint64_t value) noexcept {
+namespace {
+// The one packer, in the width of the value: 32-bit fields (the single-frame RawCommand and
+// NodeStatus, on the command's path) do not pay for 64-bit shifts on a 32-bit core.
+template <class U>
+void write_bits_as(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits, U value) noexcept {
   std::size_t pos = bit_offset;
   for (unsigned chunk_lsb = 0; chunk_lsb < bits; chunk_lsb += 8u) {
     const unsigned len = (bits - chunk_lsb) < 8u ? bits - chunk_lsb : 8u;
@@ -41,17 +44,38 @@ void write_bits64(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned 
   }
 }
 
-std::uint64_t read_bits64(std::span<const std::uint8_t> buf, std::size_t bit_offset,
-                          unsigned bits) noexcept {
-  std::uint64_t value = 0;
+template <class U>
+U read_bits_as(std::span<const std::uint8_t> buf, std::size_t bit_offset, unsigned bits) noexcept {
+  U value = 0;
   std::size_t pos = bit_offset;
   for (unsigned chunk_lsb = 0; chunk_lsb < bits; chunk_lsb += 8u) {
     const unsigned len = (bits - chunk_lsb) < 8u ? bits - chunk_lsb : 8u;
-    std::uint64_t chunk = 0;
-    for (unsigned i = 0; i < len; ++i) chunk = (chunk << 1) | (get_bit(buf, pos++) ? 1u : 0u);
-    value |= chunk << chunk_lsb;
+    U chunk = 0;
+    for (unsigned i = 0; i < len; ++i) chunk = static_cast<U>((chunk << 1) | (get_bit(buf, pos++) ? 1u : 0u));
+    value |= static_cast<U>(chunk << chunk_lsb);
   }
   return value;
+}
+}  // namespace
+
+void write_bits64(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits,
+                  std::uint64_t value) noexcept {
+  write_bits_as(buf, bit_offset, bits, value);
+}
+
+std::uint64_t read_bits64(std::span<const std::uint8_t> buf, std::size_t bit_offset,
+                          unsigned bits) noexcept {
+  return read_bits_as<std::uint64_t>(buf, bit_offset, bits);
+}
+
+void write_bits32(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits,
+                  std::uint32_t value) noexcept {
+  write_bits_as(buf, bit_offset, bits, value);
+}
+
+std::uint32_t read_bits32(std::span<const std::uint8_t> buf, std::size_t bit_offset,
+                          unsigned bits) noexcept {
+  return read_bits_as<std::uint32_t>(buf, bit_offset, bits);
 }
 
 std::uint16_t float_to_float16(float value) noexcept {

@@ -28,6 +28,12 @@ void write_bits64(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned 
 /// Inverse of write_bits64 (no sign extension).
 std::uint64_t read_bits64(std::span<const std::uint8_t> buf, std::size_t bit_offset,
                           unsigned bits) noexcept;
+/// The same packer for fields of at most 32 bits, in 32-bit arithmetic (the single-frame
+/// messages on the command's path: a 64-bit shift costs several instructions on the Cortex-M7).
+void write_bits32(std::span<std::uint8_t> buf, std::size_t bit_offset, unsigned bits,
+                  std::uint32_t value) noexcept;
+std::uint32_t read_bits32(std::span<const std::uint8_t> buf, std::size_t bit_offset,
+                          unsigned bits) noexcept;
 
 /// Saturated conversion to binary16, ties away from zero (see the file comment).
 std::uint16_t float_to_float16(float value) noexcept;

@@ -42,6 +42,24 @@ TEST(DsdlBits, Write64PacksTheReferenceVectors) {
   EXPECT_EQ(ns, (std::array<std::uint8_t, 7>{0xEF, 0xBE, 0xAD, 0xDE, 0b11'010'101, 0x5A, 0xA5}));
 }
 
+TEST(DsdlBits, Write32AgreesWithWrite64UpTo32Bits) {
+  // The packer's 32-bit width (RawCommand, NodeStatus) against its 64-bit one.
+  std::mt19937_64 rng(64);
+  for (unsigned bits = 1; bits <= 32; ++bits) {
+    for (std::size_t offset = 0; offset < 16; ++offset) {
+      const std::uint64_t v = rng();
+      std::array<std::uint8_t, 8> a{};
+      std::array<std::uint8_t, 8> b{};
+      a.fill(0x5A);
+      b.fill(0x5A);
+      dc::write_bits32(a, offset, bits, static_cast<std::uint32_t>(v));
+      dc::write_bits64(b, offset, bits, v);
+      ASSERT_EQ(a, b) << bits << "@" << offset;
+      ASSERT_EQ(dc::read_bits64(b, offset, bits), dc::read_bits32(a, offset, bits));
+    }
+  }
+}
+
 TEST(DsdlBits, Write64RoundTripsEveryWidthAndOffsetWithoutTouchingNeighbours) {
   std::mt19937_64 rng(65);
   for (unsigned bits = 1; bits <= 64; ++bits) {
