@@ -9,3 +9,10 @@ target_link_libraries(windhover_pil PUBLIC windhover_runner windhover_hal_slcan 
 add_library(windhover_image_path STATIC image_path.cpp)
 target_include_directories(windhover_image_path PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(windhover_image_path PRIVATE windhover_input_file windhover_warnings)
+
+# What windhover-pil does after its checks: the lockstep or real-time flight, the reference
+# flights, the report (nlohmann/json private to pil_report.cpp).
+add_library(windhover_pil_report STATIC pil_report.cpp)
+target_include_directories(windhover_pil_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(windhover_pil_report PUBLIC windhover_pil PRIVATE windhover_candump nlohmann_json::nlohmann_json
+  windhover_warnings)
