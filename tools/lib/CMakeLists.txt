@@ -8,6 +8,7 @@ add_subdirectory(train)     # training from recorded flights
 add_subdirectory(campaign)  # experiments × estimators × seeds, the paper's tables
 add_subdirectory(replay)    # trace replay through the flight task (host and image targets)
 add_subdirectory(pil)       # the firmware image in QEMU against the host plant
+add_subdirectory(navlog)    # the onboard EKF against the plant's truth, shadow EKFs (windhover-navlog)
 add_subdirectory(timing)    # worst-case timing streams, host timing, the image target
 add_subdirectory(canproc)   # the two-process programs' drivers and their SocketCAN side
 add_subdirectory(faults)    # the fault relay of windhover-faultproxy
