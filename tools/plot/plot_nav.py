@@ -5,7 +5,7 @@ pitch.
 
   plot_nav.py NAVLOG.csv OUT.png [--title T]
 
-NAVLOG.csv is `windhover-navlog --sensors gnss ... --csv` (tools/navlog/main.cpp). A missing or
+NAVLOG.csv is `windhover-navlog --sensors gnss ... --csv` (tools/lib/navlog/navlog_flight.cpp). A missing or
 malformed file is refused with one line naming the file, line and cause, and exit code 2.
 Run with Debian's /usr/bin/python3 and python3-matplotlib (tools/setup-deps.sh installs it).
 """
