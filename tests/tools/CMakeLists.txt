@@ -11,7 +11,7 @@ if(TARGET windhover_canbench_options)
     SOURCES test_tool_options.cpp
     LIBS windhover_sim_options windhover_train_options windhover_replay_options windhover_campaign_options
          windhover_wcet_options windhover_qformat_options windhover_canbench_options
-         windhover_faultproxy_options
+         windhover_faultproxy_options windhover_navlog_options
     LABELS tools unit)
   target_compile_definitions(windhover_tool_options_tests PRIVATE WINDHOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -11,6 +11,7 @@
 #include "tools/bench/options.hpp"
 #include "tools/campaign/options.hpp"
 #include "tools/faultproxy/options.hpp"
+#include "tools/navlog/options.hpp"
 #include "tools/qformat/options.hpp"
 #include "tools/replay/options.hpp"
 #include "tools/sim/options.hpp"
@@ -52,6 +53,32 @@ TEST(ToolOptions, ACliErrorIsReturnedNotPrinted) {
   EXPECT_FALSE(p.run);
   EXPECT_GE(p.exit_code, 100);  // CLI11's codes
   EXPECT_NE(p.err.find("--duration: \"nan\" is not a number"), std::string::npos) << p.err;
+  EXPECT_TRUE(p.out.empty());
+}
+
+TEST(ToolOptions, NavlogFillsTheShadowSettings) {
+  const Argv a("windhover-navlog", {"--sensors", "gnss", "--att-error-deg", "20", "--outage-from", "3", "--outage-s",
+                                    "2", "--shadow-gnss-sigma-h", "1.5", "--csv", "n.csv", "--json"});
+  wt::NavlogOptions o;
+  const wt::CliParse p = wt::parse_navlog_options(a.argc(), a.ptrs.data(), o);
+  ASSERT_TRUE(p.run) << p.err;
+  EXPECT_TRUE(o.scenario.sensors.gnss.enabled);
+  EXPECT_DOUBLE_EQ(o.settings.att_error_deg, 20.0);
+  EXPECT_DOUBLE_EQ(o.settings.outage_from_s, 3.0);
+  EXPECT_DOUBLE_EQ(o.settings.outage_s, 2.0);
+  EXPECT_DOUBLE_EQ(o.settings.gnss_sigma_h_m, 1.5);
+  EXPECT_LT(o.settings.gnss_sigma_v_m, 0.0);  // not given: the flight's
+  EXPECT_EQ(o.csv_path, "n.csv");
+  EXPECT_TRUE(o.json);
+}
+
+TEST(ToolOptions, NavlogRefusesIdealSensorsWithExit2) {
+  const Argv a("windhover-navlog", {"--duration", "1"});
+  wt::NavlogOptions o;
+  const wt::CliParse p = wt::parse_navlog_options(a.argc(), a.ptrs.data(), o);
+  EXPECT_FALSE(p.run);
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_EQ(p.err, "windhover-navlog: needs --sensors mocap or gnss (ideal flies without the EKF)\n");
   EXPECT_TRUE(p.out.empty());
 }
 
