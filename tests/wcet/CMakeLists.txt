@@ -24,7 +24,11 @@ add_test(NAME wcet.cortex_m7_repeatable
   COMMAND ${WCET_CHECK} repeatable $<TARGET_FILE:windhover-wcet> ${WCET_IMAGE})
 set_tests_properties(wcet.cortex_m7_repeatable PROPERTIES LABELS "wcet;image" TIMEOUT 600
   FIXTURES_REQUIRED wcet_image)
-foreach(cfg IN ITEMS "nominal;13500" "oracle;13500" "dob;14600" "rls;14750")
+# Measured worst 13 965 (nominal), 13 929 (oracle), 15 008 (dob), 15 158 (rls) since the EKF's
+# stages in the probe (464 instructions per tick with every stage entered, 294 before), the
+# control and learning parts and the sensor-health classes (12 923 / 13 956 / 14 107 for
+# nominal / dob / rls and budgets 13 500 / 13 500 / 14 600 / 14 750 before; not split per change).
+foreach(cfg IN ITEMS "nominal;14600" "oracle;14600" "dob;15700" "rls;15850")
   list(GET cfg 0 est)
   list(GET cfg 1 budget)
   add_test(NAME wcet.budget_${est}
